@@ -1,0 +1,1 @@
+gazed_add_subfolders()
