@@ -1,0 +1,252 @@
+// gazectl: talks to a running gazed over its control socket (one JSON object per line).
+// Human-readable by default, --json for the raw replies. See docs/daemon.md "Control socket".
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using nlohmann::json;
+
+std::string default_socket() {
+  if (const char* env = std::getenv("GAZED_SOCKET")) return env;
+  return "/run/gazed/gazed.sock";
+}
+
+/// A blocking line-oriented client: this is a person's tool, not the control path.
+class Client {
+ public:
+  explicit Client(const std::string& path) {
+    fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd_ < 0) throw std::runtime_error(std::string("socket: ") + std::strerror(errno));
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    if (path.size() >= sizeof(addr.sun_path)) throw std::runtime_error("socket path too long: " + path);
+    std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
+    if (::connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0)
+      throw std::runtime_error("cannot connect to gazed at " + path + ": " + std::strerror(errno) +
+                               " (is gazed running? --socket or $GAZED_SOCKET names the socket)");
+  }
+  ~Client() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  Client(const Client&) = delete;
+  Client& operator=(const Client&) = delete;
+
+  void send(const json& request) {
+    const std::string line = request.dump() + "\n";
+    std::size_t done = 0;
+    while (done < line.size()) {
+      const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) throw std::runtime_error(std::string("write: ") + std::strerror(errno));
+      done += static_cast<std::size_t>(n);
+    }
+  }
+
+  /// The next reply line, or nullopt at end of stream.
+  std::optional<json> receive() {
+    for (;;) {
+      if (auto nl = buffer_.find('\n'); nl != std::string::npos) {
+        std::string line = buffer_.substr(0, nl);
+        buffer_.erase(0, nl + 1);
+        json reply = json::parse(line, nullptr, false);
+        if (reply.is_discarded()) throw std::runtime_error("gazed sent a line that is not JSON: " + line);
+        return reply;
+      }
+      char chunk[4096];
+      const ssize_t n = ::read(fd_, chunk, sizeof chunk);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) throw std::runtime_error(std::string("read: ") + std::strerror(errno));
+      if (n == 0) return std::nullopt;
+      buffer_.append(chunk, static_cast<std::size_t>(n));
+    }
+  }
+
+ private:
+  int fd_ = -1;
+  std::string buffer_;
+};
+
+std::string fixed(const json& v, int digits) {
+  if (!v.is_number()) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v.get<double>());
+  return buf;
+}
+
+std::string triple(const json& v, int digits, const char* unit) {
+  if (!v.is_array() || v.size() != 3) return "-";
+  return fixed(v[0], digits) + " " + fixed(v[1], digits) + " " + fixed(v[2], digits) + " " + unit;
+}
+
+std::string axes(const json& v, int digits, const char* unit) {
+  if (!v.is_object()) return "-";
+  return "tilt " + fixed(v.value("tilt", json()), digits) + unit + "  left " +
+         fixed(v.value("pan_left", json()), digits) + unit + "  right " +
+         fixed(v.value("pan_right", json()), digits) + unit;
+}
+
+std::string counters_line(const json& c) {
+  if (!c.is_object()) return "-";
+  std::ostringstream out;
+  out << c.value("frames", 0) << " frames";
+  if (auto r = c.find("rejects"); r != c.end() && r->is_object()) {
+    std::ostringstream why;
+    long total = 0;
+    for (const auto& [name, n] : r->items())
+      if (n.is_number_integer() && n.get<long>() > 0) {
+        total += n.get<long>();
+        why << (why.tellp() > 0 ? ", " : "") << name << " " << n.get<long>();
+      }
+    out << ", " << total << " rejected";
+    if (total > 0) out << " (" << why.str() << ")";
+  }
+  for (const auto& [name, n] : c.items())
+    if (name != "frames" && name != "rejects" && n.is_primitive()) out << ", " << name << " " << n;
+  return out.str();
+}
+
+void print_status(const json& s) {
+  auto row = [](const char* name, const std::string& value) {
+    std::cout << "  " << name << std::string(13 - std::strlen(name), ' ') << value << "\n";
+  };
+  row("state", s.value("state", "?") + " (" + s.value("mode", "?") + ")" +
+                   (s.contains("state_reason") ? " - " + s["state_reason"].get<std::string>() : ""));
+  row("target", triple(s.value("target_lab_mm", json()), 1, "mm (LAB)"));
+  if (const auto& ls = s.value("last_sample", json()); ls.is_object())
+    row("last sample", triple(json::array({ls["loc"][0], ls["loc"][1], ls["loc"][2]}), 1, "mm") +
+                           "  O,A,T " +
+                           triple(json::array({ls["loc"][3], ls["loc"][4], ls["loc"][5]}), 2, "deg") +
+                           "  (" + fixed(ls.value("age_ms", json()), 0) + " ms ago)");
+  else
+    row("last sample", "none yet");
+  row("head", axes(s.value("head_deg", json()), 3, "°"));
+  row("commanded", axes(s.value("commanded_dps", json()), 3, "°/s"));
+  if (const auto& c = s.value("counters", json()); c.is_object())
+    for (const auto& [line, counters] : c.items()) row(("line " + line).c_str(), counters_line(counters));
+  row("motor faults", std::to_string(s.value("motor_faults", 0)));
+  if (const auto& cfg = s.value("config", json()); cfg.is_object())
+    row("config", "generation " + std::to_string(cfg.value("generation", 0)) + ", " +
+                      cfg.value("path", std::string("?")) + ", last reload " +
+                      cfg.value("last_reload", std::string("-")));
+  if (const auto& l = s.value("latency_us", json()); l.is_object())
+    row("latency", "sample to command p50 " + fixed(l.value("p50", json()), 0) + " µs, p99 " +
+                       fixed(l.value("p99", json()), 0) + " µs, max " + fixed(l.value("max", json()), 0) +
+                       " µs over " + std::to_string(l.value("count", 0)) + " samples");
+  if (s.contains("last_error") && !s["last_error"].is_null())
+    row("last error", s["last_error"].get<std::string>());
+}
+
+void print_reply(const json& reply, bool as_json) {
+  if (as_json) {
+    std::cout << reply.dump() << "\n";
+    return;
+  }
+  if (!reply.value("ok", false)) {
+    std::cerr << "gazectl: gazed refused: " << reply.value("error", std::string("(no reason given)")) << "\n";
+    return;
+  }
+  if (reply.contains("state")) return print_status(reply);
+  if (reply.contains("angles_deg")) {
+    const auto& a = reply["angles_deg"];
+    std::cout << "  angles       " << axes(a, 3, "°") << "\n";
+    std::cout << "  reachable    " << (reply.value("reachable", false) ? "yes" : "no") << "\n";
+    if (reply.contains("reason")) std::cout << "  reason       " << reply["reason"].get<std::string>() << "\n";
+    if (reply.value("dry_run", false)) std::cout << "  (dry run: nothing moved)\n";
+    return;
+  }
+  std::cout << reply.value("message", std::string("ok")) << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gazectl: control a running gazed over its control socket"};
+  app.require_subcommand(1);
+  std::string socket_path = default_socket();
+  bool as_json = false;
+  app.add_option("--socket", socket_path, "control socket of gazed (default $GAZED_SOCKET or /run/gazed/gazed.sock)");
+  app.add_flag("--json", as_json, "print gazed's JSON replies as they are");
+
+  auto* status = app.add_subcommand("status", "show state, mode, target, last sample, angles, counters");
+  double watch_hz = 2;
+  auto* watch = app.add_subcommand("watch", "stream the status until interrupted");
+  watch->add_option("--rate", watch_hz, "updates per second")->check(CLI::Range(0.1, 50.0));
+  std::vector<double> target;
+  std::vector<double> target_velocity;
+  bool dry_run = false;
+  auto* tgt = app.add_subcommand("target", "set the LAB target (mm); refused if unreachable");
+  tgt->add_option("xyz", target, "X Y Z in LAB, mm")->expected(3)->required();
+  tgt->add_option("--velocity", target_velocity, "target velocity VX VY VZ, mm/s")->expected(3);
+  tgt->add_flag("--dry-run", dry_run, "show the angles and whether they are reachable, move nothing");
+  std::string mode_name;
+  auto* mode = app.add_subcommand("mode", "switch the stabilization method (bumpless)");
+  mode->add_option("name", mode_name, "predictive | differencing | jacobian")
+      ->required()
+      ->check(CLI::IsMember({"predictive", "differencing", "jacobian"}));
+  auto* hold = app.add_subcommand("hold", "stop the motors and hold the head");
+  auto* resume = app.add_subcommand("resume", "re-aim at the target and stabilize again");
+  auto* reload = app.add_subcommand("reload", "re-read the config file (as SIGHUP)");
+  std::string jog_axis;
+  double jog_deg = 0;
+  auto* jog = app.add_subcommand("jog", "move one axis by DEG degrees (calibration, TR394 6.2)");
+  jog->add_option("axis", jog_axis, "tilt | left | right")->required()->check(CLI::IsMember({"tilt", "left", "right"}));
+  jog->add_option("deg", jog_deg, "relative move, degrees")->required();
+  auto* zero = app.add_subcommand("zero", "make the present angles the straight-ahead, parallel reference");
+
+  CLI11_PARSE(app, argc, argv);
+
+  json request;
+  if (*status) request = {{"cmd", "status"}};
+  if (*watch) request = {{"cmd", "watch"}, {"rate_hz", watch_hz}};
+  if (*tgt) {
+    request = {{"cmd", "target"}, {"target_lab_mm", target}, {"dry_run", dry_run}};
+    if (!target_velocity.empty()) request["velocity_lab_mm_s"] = target_velocity;
+  }
+  if (*mode) request = {{"cmd", "mode"}, {"mode", mode_name}};
+  if (*hold) request = {{"cmd", "hold"}};
+  if (*resume) request = {{"cmd", "resume"}};
+  if (*reload) request = {{"cmd", "reload"}};
+  if (*jog) request = {{"cmd", "jog"}, {"axis", jog_axis}, {"deg", jog_deg}};
+  if (*zero) request = {{"cmd", "zero"}};
+
+  try {
+    Client client(socket_path);
+    client.send(request);
+    if (*watch) {
+      const bool tty = ::isatty(STDOUT_FILENO) != 0 && !as_json;
+      while (auto reply = client.receive()) {
+        if (tty) std::cout << "\x1b[H\x1b[2J";
+        print_reply(*reply, as_json);
+        std::cout.flush();
+      }
+      return 0;
+    }
+    const auto reply = client.receive();
+    if (!reply) {
+      std::cerr << "gazectl: gazed closed the connection without replying\n";
+      return 1;
+    }
+    print_reply(*reply, as_json);
+    return reply->value("ok", false) ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "gazectl: " << e.what() << "\n";
+    return 1;
+  }
+}
