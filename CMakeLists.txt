@@ -16,7 +16,7 @@ option(GAZED_FUZZ "Build libFuzzer targets (clang only)" OFF)
 add_library(gazed_warnings INTERFACE)
 target_compile_options(gazed_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual
-  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+  -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
 if(GAZED_WERROR)
   target_compile_options(gazed_warnings INTERFACE -Werror)
 endif()

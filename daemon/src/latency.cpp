@@ -1,0 +1,65 @@
+#include "gazed/daemon/latency.hpp"
+
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+namespace gazed::daemon {
+
+double LatencyHistogram::upper_edge(int bucket) {
+  if (bucket >= kBuckets - 1) return INFINITY;
+  return std::exp2(static_cast<double>(bucket) / 4.0);  // bucket 0: [0, 1) µs
+}
+
+void LatencyHistogram::add(double us) {
+  if (!(us >= 0)) us = 0;  // NaN or a negative clock step counts as zero
+  int b = 0;
+  if (us >= 1.0) b = 1 + static_cast<int>(std::floor(std::log2(us) * 4.0));
+  if (b > kBuckets - 1) b = kBuckets - 1;
+  // Float rounding at an edge: keep the invariant us < upper_edge(b).
+  while (b < kBuckets - 1 && us >= upper_edge(b)) ++b;
+  ++counts_[static_cast<std::size_t>(b)];
+  ++count_;
+  if (us > max_) max_ = us;
+}
+
+double LatencyHistogram::quantile(double q) const {
+  if (count_ == 0) return 0;
+  const auto rank = static_cast<std::uint64_t>(std::ceil(q * static_cast<double>(count_)));
+  std::uint64_t seen = 0;
+  for (int b = 0; b < kBuckets; ++b) {
+    seen += counts_[static_cast<std::size_t>(b)];
+    if (seen >= rank && seen > 0) return b == kBuckets - 1 ? max_ : std::min(upper_edge(b), max_);
+  }
+  return max_;
+}
+
+std::vector<std::pair<double, std::uint64_t>> LatencyHistogram::buckets() const {
+  std::vector<std::pair<double, std::uint64_t>> out;
+  for (int b = 0; b < kBuckets; ++b)
+    if (counts_[static_cast<std::size_t>(b)] > 0)
+      out.emplace_back(b == kBuckets - 1 ? max_ : upper_edge(b), counts_[static_cast<std::size_t>(b)]);
+  return out;
+}
+
+std::vector<std::string> apply_realtime(int priority, bool lock_memory) {
+  std::vector<std::string> warnings;
+  if (priority > 0) {
+    sched_param param{};
+    param.sched_priority = priority;
+    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0)
+      warnings.push_back("realtime.sched_fifo_priority " + std::to_string(priority) +
+                         " refused (" + std::strerror(errno) +
+                         "); running with normal scheduling (grant LimitRTPRIO in the unit)");
+  }
+  if (lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    warnings.push_back(std::string("realtime.lock_memory refused (") + std::strerror(errno) +
+                       "); memory stays pageable (grant LimitMEMLOCK in the unit)");
+  return warnings;
+}
+
+}  // namespace gazed::daemon
