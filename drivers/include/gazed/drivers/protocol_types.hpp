@@ -3,6 +3,7 @@
 // live beside this header; the simulator and the daemon speak these types.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 
@@ -33,6 +34,22 @@ enum class Axis : std::uint8_t { tilt = 0, left = 1, right = 2 };
 inline constexpr std::array<Axis, 3> kAxes{Axis::tilt, Axis::left, Axis::right};
 constexpr char axis_letter(Axis a) { return a == Axis::tilt ? 'T' : a == Axis::left ? 'L' : 'R'; }
 constexpr std::size_t axis_index(Axis a) { return static_cast<std::size_t>(a); }
+
+/// The axes one controller drives: all three on one line (the default topology), or a single
+/// axis when each axis has its own controller on its own line (PROTOCOLS.md "Motor controller").
+class AxisSet {
+ public:
+  constexpr AxisSet() = default;
+  static constexpr AxisSet all() { return AxisSet(0b111); }
+  static constexpr AxisSet only(Axis a) { return AxisSet(static_cast<std::uint8_t>(1U << axis_index(a))); }
+  constexpr bool contains(Axis a) const { return ((bits_ >> axis_index(a)) & 1U) != 0; }
+  constexpr bool empty() const { return bits_ == 0; }
+  constexpr bool operator==(const AxisSet&) const = default;
+
+ private:
+  constexpr explicit AxisSet(std::uint8_t bits) : bits_(bits) {}
+  std::uint8_t bits_ = 0;
+};
 
 /// Host-to-controller commands. Values in degrees and degrees per second, at most three
 /// fraction digits on the wire.

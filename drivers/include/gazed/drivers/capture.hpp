@@ -1,0 +1,119 @@
+#pragma once
+// Captures of what crossed the serial lines (shared/PROTOCOLS.md "Captures (gazecap 1)"):
+//
+//     # gazecap 1
+//     # key: value
+//     <t> <port> <dir> "<bytes>"
+//
+// A writer onto a std::ostream (other code attaches it to the lines and passes the time), a
+// strict parser of the format, and a parser of `socat -v -x` transcripts into the same records.
+
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gazed::drivers {
+
+enum class CapturePort : std::uint8_t { val, motor };
+enum class CaptureDirection : std::uint8_t {
+  rx,  ///< bytes the daemon received from the device
+  tx,  ///< bytes the daemon sent
+};
+std::string_view name(CapturePort port);
+std::string_view name(CaptureDirection dir);
+
+struct CaptureRecord {
+  double t_s = 0;  ///< seconds since the capture began (a multiple of 1 µs once written)
+  CapturePort port = CapturePort::val;
+  CaptureDirection dir = CaptureDirection::rx;
+  std::string bytes;  ///< the chunk exactly as read or written (need not be a whole frame)
+  bool operator==(const CaptureRecord&) const = default;
+};
+
+struct CaptureHeader {
+  std::string key;
+  std::string value;
+  bool operator==(const CaptureHeader&) const = default;
+};
+
+struct Capture {
+  std::vector<CaptureHeader> header;  ///< the "# key: value" lines before the first record
+  std::vector<CaptureRecord> records;
+};
+
+struct CaptureError {
+  std::size_t line = 0;  ///< 1-based line of the input
+  std::string message;
+};
+
+/// A parse: the capture, or the first error (with what was read before it).
+struct CaptureParse {
+  Capture capture;
+  std::optional<CaptureError> error;
+  bool ok() const { return !error.has_value(); }
+};
+
+/// The C-escaping of PROTOCOLS.md: \r \n \t \\ \" and \xHH (two lower-case hex digits) for
+/// any other byte outside 0x20 .. 0x7e; every other byte as itself.
+void append_capture_escaped(std::string& out, std::string_view bytes);
+std::string capture_escaped(std::string_view bytes);
+
+/// Writes a capture to a stream. Nothing is written by a call that returns an error.
+class CaptureWriter {
+ public:
+  explicit CaptureWriter(std::ostream& out) : out_(out) {}
+
+  /// "# gazecap 1" and one "# key: value" line per header. start_s: the monotonic time the
+  /// capture begins at; records are stamped relative to it. Keys: letters, digits, '_', '-',
+  /// '.'; values: printable ASCII (0x20 .. 0x7e). Call once, first.
+  std::optional<std::string> begin(std::span<const CaptureHeader> header, double start_s);
+
+  /// One record: `<t> <port> <dir> "<bytes>"`, t = now_s - start_s with six fraction digits.
+  /// Errors: begin() not called, non-finite or negative t, t earlier than the previous
+  /// record's (to the microsecond), a failed stream. An empty chunk writes nothing.
+  std::optional<std::string> record(double now_s, CapturePort port, CaptureDirection dir,
+                                    std::string_view bytes);
+
+  /// A comment line "# text" (printable ASCII only), anywhere after begin().
+  std::optional<std::string> comment(std::string_view text);
+
+ private:
+  std::ostream& out_;
+  bool begun_ = false;
+  double start_s_ = 0;
+  std::int64_t last_us_ = 0;
+};
+
+/// Writes a whole capture (header and records, t_s as given) in gazecap 1.
+std::optional<std::string> write_capture(std::ostream& out, const Capture& capture);
+
+/// Parses gazecap 1, strictly: the first line is "# gazecap 1"; other lines starting with '#'
+/// are comments anywhere ("# key: value" before the first record are the header); empty lines
+/// are skipped; a record is `<t> <port> <dir> "<bytes>"` with t = digits '.' six digits,
+/// single spaces between fields, nothing after the closing quote, only the escapes above,
+/// no empty chunk, and records in time order (equal times allowed). A CR anywhere is an
+/// error (the file was given CR LF line ends). The error names the line and what was wrong.
+CaptureParse parse_capture(std::string_view text);
+
+/// How to read a `socat -v -x` transcript of one line.
+struct SocatOptions {
+  CapturePort port = CapturePort::val;
+  /// socat marks data from its first address to its second with '>', the other way with '<'.
+  /// With the device first (`socat -v -x /dev/ttyS0,raw PTY,link=...`), '>' is rx.
+  char rx_marker = '>';
+  /// socat 1.7.4 prints the microseconds of its timestamps padded to nine digits
+  /// (".000257820" is 0.257820 s). Set false for a socat that prints real nanoseconds.
+  bool microseconds_in_nine_digits = true;
+};
+
+/// Parses the stderr of `socat -v -x` (blocks of a header line "> 2026/12/13 08:32:50.000851503
+/// length=37 from=0 to=36", hex-dump lines, and "--"). Times become seconds since the first
+/// block; the hex bytes are checked against length=, from= and to= (the dump's text column is
+/// ignored). Lines not belonging to a block are errors, as are times going backwards.
+CaptureParse parse_socat_transcript(std::string_view text, const SocatOptions& options = {});
+
+}  // namespace gazed::drivers

@@ -1,0 +1,436 @@
+#include "gazed/drivers/capture.hpp"
+
+#include "gazed/drivers/wire_text.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+
+namespace gazed::drivers {
+
+namespace {
+
+constexpr std::string_view kMagic = "# gazecap 1";
+constexpr std::string_view kHex = "0123456789abcdef";
+
+bool printable(char c) { return c >= 0x20 && c <= 0x7e; }
+
+bool key_char(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
+         c == '.';
+}
+
+int hex_value(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+std::string byte_text(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  std::string s = "0x";
+  s += kHex[u >> 4U];
+  s += kHex[u & 0xfU];
+  return s;
+}
+
+/// Microseconds as "<s>.<6 digits>".
+std::string format_micros(std::int64_t us) {
+  std::array<char, 32> buf{};
+  const auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), us / 1'000'000);
+  std::string s(buf.data(), ec == std::errc() ? static_cast<std::size_t>(ptr - buf.data()) : 0);
+  std::int64_t frac = us % 1'000'000;
+  std::array<char, 6> digits{};
+  for (int i = 5; i >= 0; --i) {
+    digits[static_cast<std::size_t>(i)] = static_cast<char>('0' + frac % 10);
+    frac /= 10;
+  }
+  s += '.';
+  s.append(digits.data(), digits.size());
+  return s;
+}
+
+/// Unsigned decimal digits (at most max_digits), the whole text.
+std::optional<std::int64_t> parse_digits(std::string_view s, std::size_t max_digits) {
+  if (s.empty() || s.size() > max_digits) return std::nullopt;
+  std::int64_t v = 0;
+  for (char c : s) {
+    if (c < '0' || c > '9') return std::nullopt;
+    v = v * 10 + (c - '0');
+  }
+  return v;
+}
+
+/// Iterates the lines of a text (split at LF; a last line without LF counts).
+class Lines {
+ public:
+  explicit Lines(std::string_view text) : text_(text) {}
+  bool next(std::string_view& line) {
+    if (pos_ >= text_.size()) return false;
+    const std::size_t end = text_.find('\n', pos_);
+    const std::size_t stop = end == std::string_view::npos ? text_.size() : end;
+    line = text_.substr(pos_, stop - pos_);
+    pos_ = end == std::string_view::npos ? text_.size() : end + 1;
+    ++number_;
+    return true;
+  }
+  std::size_t number() const { return number_; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+  std::size_t number_ = 0;
+};
+
+CaptureParse fail(CaptureParse& p, std::size_t line, std::string message) {
+  p.error = CaptureError{line, std::move(message)};
+  return std::move(p);
+}
+
+/// Parses `"<escaped bytes>"` that must end the line. Returns an error text.
+std::optional<std::string> parse_quoted(std::string_view s, std::string& out) {
+  if (s.empty() || s[0] != '"') return std::string("expected '\"' before the bytes");
+  std::size_t i = 1;
+  while (true) {
+    if (i >= s.size()) return std::string("no closing '\"'");
+    const char c = s[i];
+    if (c == '"') break;
+    if (c == '\\') {
+      if (i + 1 >= s.size()) return std::string("'\\' at the end of the line");
+      const char e = s[i + 1];
+      switch (e) {
+        case 'r': out += '\r'; i += 2; continue;
+        case 'n': out += '\n'; i += 2; continue;
+        case 't': out += '\t'; i += 2; continue;
+        case '\\': out += '\\'; i += 2; continue;
+        case '"': out += '"'; i += 2; continue;
+        case 'x': {
+          const int hi = i + 2 < s.size() ? hex_value(s[i + 2]) : -1;
+          const int lo = i + 3 < s.size() ? hex_value(s[i + 3]) : -1;
+          if (hi < 0 || lo < 0) return std::string("\\x must be followed by two hex digits");
+          out += static_cast<char>(hi * 16 + lo);
+          i += 4;
+          continue;
+        }
+        default:
+          return "unknown escape '\\" + std::string(printable(e) ? std::string(1, e) : byte_text(e)) +
+                 "' (allowed: \\r \\n \\t \\\\ \\\" \\xHH)";
+      }
+    }
+    if (!printable(c)) return "byte " + byte_text(c) + " must be written \\xHH";
+    out += c;
+    ++i;
+  }
+  if (i + 1 != s.size()) return std::string("text after the closing '\"'");
+  if (out.empty()) return std::string("empty chunk \"\"");
+  return std::nullopt;
+}
+
+/// Days since 1970-01-01 of a civil date (proleptic Gregorian; H. Hinnant's algorithm).
+std::int64_t days_from_civil(std::int64_t y, std::int64_t m, std::int64_t d) {
+  y -= m <= 2 ? 1 : 0;
+  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
+  const std::int64_t yoe = y - era * 400;
+  const std::int64_t doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
+  const std::int64_t doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  return era * 146097 + doe - 719468;
+}
+
+/// "2026/12/13" "08:32:50.000851503" -> microseconds since the epoch (as if UTC).
+std::optional<std::string> parse_socat_time(std::string_view date, std::string_view time, bool quirk,
+                                            std::int64_t& us) {
+  if (date.size() != 10 || date[4] != '/' || date[7] != '/') return std::string("bad date '" + std::string(date) + "'");
+  const auto y = parse_digits(date.substr(0, 4), 4);
+  const auto mo = parse_digits(date.substr(5, 2), 2);
+  const auto d = parse_digits(date.substr(8, 2), 2);
+  if (!y || !mo || !d || *mo < 1 || *mo > 12 || *d < 1 || *d > 31) return "bad date '" + std::string(date) + "'";
+  if (time.size() < 10 || time[2] != ':' || time[5] != ':' || time[8] != '.') {
+    return "bad time '" + std::string(time) + "'";
+  }
+  const auto h = parse_digits(time.substr(0, 2), 2);
+  const auto mi = parse_digits(time.substr(3, 2), 2);
+  const auto s = parse_digits(time.substr(6, 2), 2);
+  const std::string_view frac = time.substr(9);
+  const auto f = parse_digits(frac, 9);
+  if (!h || !mi || !s || !f || *h > 23 || *mi > 59 || *s > 60) return "bad time '" + std::string(time) + "'";
+  std::int64_t micros = 0;
+  if (frac.size() == 6) {
+    micros = *f;
+  } else if (frac.size() == 9 && quirk) {
+    if (frac.substr(0, 3) != "000") {
+      return "time fraction '" + std::string(frac) +
+             "' is not socat 1.7.4's microseconds padded to nine digits (read it as nanoseconds)";
+    }
+    micros = *f;
+  } else if (frac.size() == 9) {
+    micros = *f / 1000;
+  } else {
+    return "time fraction '" + std::string(frac) + "' must have six or nine digits";
+  }
+  us = ((days_from_civil(*y, *mo, *d) * 24 + *h) * 60 + *mi) * 60 * 1'000'000 + *s * 1'000'000 + micros;
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::string_view name(CapturePort port) { return port == CapturePort::val ? "val" : "motor"; }
+std::string_view name(CaptureDirection dir) { return dir == CaptureDirection::rx ? "rx" : "tx"; }
+
+void append_capture_escaped(std::string& out, std::string_view bytes) {
+  for (char c : bytes) {
+    switch (c) {
+      case '\r': out += "\\r"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\\': out += "\\\\"; break;
+      case '"': out += "\\\""; break;
+      default:
+        if (printable(c)) {
+          out += c;
+        } else {
+          const auto u = static_cast<unsigned char>(c);
+          out += "\\x";
+          out += kHex[u >> 4U];
+          out += kHex[u & 0xfU];
+        }
+    }
+  }
+}
+
+std::string capture_escaped(std::string_view bytes) {
+  std::string out;
+  append_capture_escaped(out, bytes);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writer
+
+std::optional<std::string> CaptureWriter::begin(std::span<const CaptureHeader> header, double start_s) {
+  if (begun_) return std::string("capture: begin() called twice");
+  if (!std::isfinite(start_s)) return std::string("capture: start time is not finite");
+  std::string text(kMagic);
+  text += '\n';
+  for (const auto& h : header) {
+    if (h.key.empty()) return std::string("capture: empty header key");
+    for (char c : h.key) {
+      if (!key_char(c)) return "capture: header key '" + h.key + "' has " + byte_text(c) + " (allowed: A-Z a-z 0-9 _ - .)";
+    }
+    for (char c : h.value) {
+      if (!printable(c)) return "capture: header '" + h.key + "' value has " + byte_text(c) + " (printable ASCII only)";
+    }
+    text += "# " + h.key + ": " + h.value + "\n";
+  }
+  out_ << text;
+  out_.flush();
+  if (!out_) return std::string("capture: write failed");
+  begun_ = true;
+  start_s_ = start_s;
+  last_us_ = 0;
+  return std::nullopt;
+}
+
+std::optional<std::string> CaptureWriter::record(double now_s, CapturePort port, CaptureDirection dir,
+                                                 std::string_view bytes) {
+  if (!begun_) return std::string("capture: record() before begin()");
+  const double t = now_s - start_s_;
+  if (!std::isfinite(t) || t < 0 || t > 1e12) return "capture: time " + std::to_string(t) + " s is out of range";
+  const std::int64_t us = std::llround(t * 1e6);
+  if (us < last_us_) {
+    return "capture: time " + format_micros(us) + " s is earlier than the previous record's " + format_micros(last_us_);
+  }
+  if (bytes.empty()) return std::nullopt;
+  std::string line = format_micros(us);
+  line += ' ';
+  line += name(port);
+  line += ' ';
+  line += name(dir);
+  line += " \"";
+  append_capture_escaped(line, bytes);
+  line += "\"\n";
+  out_ << line;
+  if (!out_) return std::string("capture: write failed");
+  last_us_ = us;
+  return std::nullopt;
+}
+
+std::optional<std::string> CaptureWriter::comment(std::string_view text) {
+  if (!begun_) return std::string("capture: comment() before begin()");
+  for (char c : text) {
+    if (!printable(c)) return "capture: comment has " + byte_text(c) + " (printable ASCII only)";
+  }
+  out_ << "# " << text << '\n';
+  if (!out_) return std::string("capture: write failed");
+  return std::nullopt;
+}
+
+std::optional<std::string> write_capture(std::ostream& out, const Capture& capture) {
+  CaptureWriter w(out);
+  if (auto e = w.begin(capture.header, 0.0)) return e;
+  for (const auto& r : capture.records) {
+    if (auto e = w.record(r.t_s, r.port, r.dir, r.bytes)) return e;
+  }
+  return std::nullopt;
+}
+
+// ---------------------------------------------------------------------------------------------
+// gazecap 1 parser
+
+CaptureParse parse_capture(std::string_view text) {
+  CaptureParse p;
+  Lines lines(text);
+  std::string_view line;
+  if (!lines.next(line)) return fail(p, 1, "empty input: the first line must be '# gazecap 1'");
+  if (line.find('\r') != std::string_view::npos) {
+    return fail(p, 1, "carriage return in the line (CR LF line ends? gazecap lines end with LF alone)");
+  }
+  if (line != kMagic) return fail(p, 1, "the first line must be '# gazecap 1', got '" + std::string(line.substr(0, 40)) + "'");
+
+  std::int64_t last_us = 0;
+  while (lines.next(line)) {
+    const std::size_t n = lines.number();
+    if (line.find('\r') != std::string_view::npos) {
+      return fail(p, n, "carriage return in the line (CR LF line ends? gazecap lines end with LF alone)");
+    }
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      if (!p.capture.records.empty() || line.size() < 3 || line[1] != ' ') continue;  // a comment
+      const std::size_t colon = line.find(": ", 2);
+      if (colon == std::string_view::npos || colon == 2) continue;
+      const std::string_view key = line.substr(2, colon - 2);
+      bool is_key = true;
+      for (char c : key) is_key = is_key && key_char(c);
+      if (is_key) p.capture.header.push_back({std::string(key), std::string(line.substr(colon + 2))});
+      continue;
+    }
+
+    // <t> <port> <dir> "<bytes>"
+    CaptureRecord r;
+    const std::size_t sp1 = line.find(' ');
+    if (sp1 == std::string_view::npos) return fail(p, n, "a record is '<t> <port> <dir> \"<bytes>\"'");
+    const std::string_view t = line.substr(0, sp1);
+    const std::size_t point = t.find('.');
+    const auto whole = point == std::string_view::npos ? std::nullopt : parse_digits(t.substr(0, point), 12);
+    const auto frac = point == std::string_view::npos ? std::nullopt : parse_digits(t.substr(point + 1), 6);
+    if (!whole || !frac || t.size() - point - 1 != 6) {
+      return fail(p, n, "time '" + std::string(t.substr(0, 40)) + "' must be seconds with six fraction digits (12.345678)");
+    }
+    const std::int64_t us = *whole * 1'000'000 + *frac;
+    if (us < last_us) {
+      return fail(p, n, "time " + std::string(t) + " is earlier than the previous record's " + format_micros(last_us) +
+                            " (records must be in time order)");
+    }
+    last_us = us;
+    r.t_s = static_cast<double>(us) / 1e6;
+
+    const std::size_t sp2 = line.find(' ', sp1 + 1);
+    const std::string_view port = line.substr(sp1 + 1, sp2 == std::string_view::npos ? std::string_view::npos : sp2 - sp1 - 1);
+    if (port == "val") {
+      r.port = CapturePort::val;
+    } else if (port == "motor") {
+      r.port = CapturePort::motor;
+    } else {
+      return fail(p, n, "port '" + std::string(port.substr(0, 40)) + "' must be 'val' or 'motor' (one space between fields)");
+    }
+    if (sp2 == std::string_view::npos) return fail(p, n, "missing direction and bytes after the port");
+    const std::size_t sp3 = line.find(' ', sp2 + 1);
+    const std::string_view dir = line.substr(sp2 + 1, sp3 == std::string_view::npos ? std::string_view::npos : sp3 - sp2 - 1);
+    if (dir == "rx") {
+      r.dir = CaptureDirection::rx;
+    } else if (dir == "tx") {
+      r.dir = CaptureDirection::tx;
+    } else {
+      return fail(p, n, "direction '" + std::string(dir.substr(0, 40)) + "' must be 'rx' or 'tx' (one space between fields)");
+    }
+    if (sp3 == std::string_view::npos) return fail(p, n, "missing bytes after the direction");
+    if (auto e = parse_quoted(line.substr(sp3 + 1), r.bytes)) return fail(p, n, *e);
+    p.capture.records.push_back(std::move(r));
+  }
+  return p;
+}
+
+// ---------------------------------------------------------------------------------------------
+// socat -v -x transcripts
+
+CaptureParse parse_socat_transcript(std::string_view text, const SocatOptions& options) {
+  CaptureParse p;
+  Lines lines(text);
+  std::string_view line;
+  bool have_first = false;
+  std::int64_t first_us = 0;
+  std::int64_t last_us = 0;
+  std::array<std::optional<std::int64_t>, 2> next_offset{};  // by direction (rx, tx)
+
+  while (lines.next(line)) {
+    const std::size_t n = lines.number();
+    if (line.empty()) continue;
+    if (line[0] != '>' && line[0] != '<') {
+      return fail(p, n, "expected a socat block header ('> 2026/12/13 08:32:50.000851503  length=37 from=0 to=36')");
+    }
+    const auto f = split_fields<8>(line);
+    if (f.count != 6 || f.field[0].size() != 1 || f.field[3].substr(0, 7) != "length=" ||
+        f.field[4].substr(0, 5) != "from=" || f.field[5].substr(0, 3) != "to=") {
+      return fail(p, n, "bad socat block header (expected '<dir> <date> <time>  length=N from=N to=N'; run socat with -v -x)");
+    }
+    std::int64_t us = 0;
+    if (auto e = parse_socat_time(f.field[1], f.field[2], options.microseconds_in_nine_digits, us)) {
+      return fail(p, n, *e);
+    }
+    const auto length = parse_digits(f.field[3].substr(7), 9);
+    const auto from = parse_digits(f.field[4].substr(5), 15);
+    const auto to = parse_digits(f.field[5].substr(3), 15);
+    if (!length || !from || !to || *length == 0 || *to != *from + *length - 1) {
+      return fail(p, n, "inconsistent length=, from=, to= in the block header");
+    }
+    CaptureRecord r;
+    r.port = options.port;
+    r.dir = line[0] == options.rx_marker ? CaptureDirection::rx : CaptureDirection::tx;
+    auto& expected_from = next_offset[r.dir == CaptureDirection::rx ? 0 : 1];
+    if (expected_from && *expected_from != *from) {
+      return fail(p, n, "from=" + std::to_string(*from) + " but the previous block of this direction ended at " +
+                            std::to_string(*expected_from - 1) + " (bytes missing from the transcript)");
+    }
+    expected_from = *to + 1;
+    if (!have_first) {
+      have_first = true;
+      first_us = us;
+      last_us = us;
+    }
+    if (us < last_us) return fail(p, n, "time goes backwards (the wall clock was set back?)");
+    last_us = us;
+    r.t_s = static_cast<double>(us - first_us) / 1e6;
+
+    // Hex-dump lines: " hh hh ...  text", at most 16 bytes each, then "--".
+    bool closed = false;
+    while (lines.next(line)) {
+      const std::size_t m = lines.number();
+      if (line == "--") {
+        closed = true;
+        break;
+      }
+      if (line.empty() || line[0] != ' ') return fail(p, m, "expected a hex-dump line or '--'");
+      std::size_t i = 0;
+      int count = 0;
+      while (i + 2 < line.size() && line[i] == ' ' && hex_value(line[i + 1]) >= 0 && hex_value(line[i + 2]) >= 0 &&
+             (i + 3 == line.size() || line[i + 3] == ' ')) {
+        r.bytes += static_cast<char>(hex_value(line[i + 1]) * 16 + hex_value(line[i + 2]));
+        i += 3;
+        ++count;
+      }
+      if (count == 0 || count > 16) return fail(p, m, "a hex-dump line holds 1 to 16 bytes");
+      if (r.bytes.size() > static_cast<std::size_t>(*length)) {
+        return fail(p, m, "more bytes than the block's length=" + std::to_string(*length));
+      }
+    }
+    if (!closed) return fail(p, lines.number(), "block not closed by '--'");
+    if (r.bytes.size() != static_cast<std::size_t>(*length)) {
+      return fail(p, lines.number(), "the block has " + std::to_string(r.bytes.size()) + " bytes, its header says length=" +
+                                         std::to_string(*length));
+    }
+    p.capture.records.push_back(std::move(r));
+  }
+  return p;
+}
+
+}  // namespace gazed::drivers

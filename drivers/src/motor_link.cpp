@@ -1,0 +1,401 @@
+#include "gazed/drivers/motor_link.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace gazed::drivers {
+
+namespace {
+
+std::int64_t limit_thousandths(double limit) {
+  // Rounded down, so that a value clamped to the limit never exceeds it on the wire.
+  return static_cast<std::int64_t>(std::floor(limit * 1000.0 + 1e-6));
+}
+
+bool positive_finite_below(double v, double max) { return std::isfinite(v) && v > 0 && v < max; }
+
+/// Which replies can answer a command (PROTOCOLS.md: K to V, A, S; P<axis> to P<axis>; Q to Q;
+/// E1 to anything; E2 to a value beyond the limits; E3 to all but S).
+bool can_answer(MotorCommand::Kind kind, Axis axis, const MotorReply& r) {
+  using K = MotorReply::Kind;
+  switch (kind) {
+    case MotorCommand::Kind::velocity:
+    case MotorCommand::Kind::slew:
+      return r.kind == K::ack || r.kind == K::error_syntax || r.kind == K::error_range || r.kind == K::error_fault;
+    case MotorCommand::Kind::position:
+      return (r.kind == K::position && r.axis == axis) || r.kind == K::error_syntax || r.kind == K::error_fault;
+    case MotorCommand::Kind::query:
+      return r.kind == K::state || r.kind == K::error_syntax || r.kind == K::error_fault;
+    case MotorCommand::Kind::stop:
+      return r.kind == K::ack || r.kind == K::error_syntax;
+  }
+  return false;
+}
+
+bool is_motion(MotorCommand::Kind k) { return k == MotorCommand::Kind::velocity || k == MotorCommand::Kind::slew; }
+
+}  // namespace
+
+std::optional<std::string> validate(const MotorLinkConfig& c) {
+  if (c.axes.empty()) return std::string("motor link: axes is empty");
+  if (c.buffer_size < 1 || c.buffer_size > MotorLink::kMaxBufferSize) {
+    return "motor link: buffer_size must be in [1, " + std::to_string(MotorLink::kMaxBufferSize) + "], got " +
+           std::to_string(c.buffer_size);
+  }
+  if (c.window < 1 || c.window > c.buffer_size) {
+    return "motor link: window must be in [1, buffer_size = " + std::to_string(c.buffer_size) + "], got " +
+           std::to_string(c.window);
+  }
+  // A live controller empties a full buffer in buffer_size * 5 ms; 50 ms more covers a command
+  // and its reply on a 9600-baud wire.
+  const double min_timeout_s = c.buffer_size * kMotorCommandPeriodS + 0.05;
+  if (!std::isfinite(c.reply_timeout_s) || c.reply_timeout_s < min_timeout_s || c.reply_timeout_s > 60) {
+    return "motor link: reply_timeout_s must be in [" + std::to_string(min_timeout_s) + ", 60], got " +
+           std::to_string(c.reply_timeout_s);
+  }
+  if (!std::isfinite(c.position_period_s) || c.position_period_s < 0 ||
+      (c.position_period_s > 0 && c.position_period_s < 0.005)) {
+    return "motor link: position_period_s must be 0 (off) or at least 0.005, got " +
+           std::to_string(c.position_period_s);
+  }
+  if (!positive_finite_below(c.limits.tilt_deg, 360.0)) return "motor link: limits.tilt_deg must be in (0, 360)";
+  if (!positive_finite_below(c.limits.pan_deg, 360.0)) return "motor link: limits.pan_deg must be in (0, 360)";
+  if (!positive_finite_below(c.limits.velocity_dps, kMotorValueLimit)) {
+    return "motor link: limits.velocity_dps must be in (0, 100000)";
+  }
+  return std::nullopt;
+}
+
+MotorLink::MotorLink(const MotorLinkConfig& config)
+    : config_(config), velocity_limit_thousandths_(limit_thousandths(config.limits.velocity_dps)) {
+  angle_limit_thousandths_[axis_index(Axis::tilt)] = limit_thousandths(config.limits.tilt_deg);
+  angle_limit_thousandths_[axis_index(Axis::left)] = limit_thousandths(config.limits.pan_deg);
+  angle_limit_thousandths_[axis_index(Axis::right)] = limit_thousandths(config.limits.pan_deg);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Requests
+
+MotorRequest MotorLink::set_velocity(Axis axis, double velocity_dps) {
+  if (!config_.axes.contains(axis)) {
+    events_.add(MotorLinkEvent::refused_axis);
+    return MotorRequest::refused;
+  }
+  if (!std::isfinite(velocity_dps)) {
+    events_.add(MotorLinkEvent::refused_non_finite);
+    return MotorRequest::refused;
+  }
+  const std::int64_t limit = velocity_limit_thousandths_;
+  std::int64_t t = 0;
+  if (std::fabs(velocity_dps) * 1000.0 > static_cast<double>(limit)) {
+    events_.add(MotorLinkEvent::velocity_clamped);
+    t = velocity_dps > 0 ? limit : -limit;
+  } else {
+    t = std::llround(velocity_dps * 1000.0);  // the rounding rule of to_thousandths
+    if (t > limit || t < -limit) t = t > 0 ? limit : -limit;
+  }
+  return queue_motion(axis, MotorCommand::Kind::velocity, t);
+}
+
+MotorRequest MotorLink::slew_to(Axis axis, double angle_deg) {
+  if (!config_.axes.contains(axis)) {
+    events_.add(MotorLinkEvent::refused_axis);
+    return MotorRequest::refused;
+  }
+  if (!std::isfinite(angle_deg)) {
+    events_.add(MotorLinkEvent::refused_non_finite);
+    return MotorRequest::refused;
+  }
+  const std::int64_t limit = angle_limit_thousandths_[axis_index(axis)];
+  std::int64_t t = 0;
+  if (std::fabs(angle_deg) * 1000.0 > static_cast<double>(limit)) {
+    events_.add(MotorLinkEvent::angle_clamped);
+    t = angle_deg > 0 ? limit : -limit;
+  } else {
+    t = std::llround(angle_deg * 1000.0);
+    if (t > limit || t < -limit) t = t > 0 ? limit : -limit;
+  }
+  return queue_motion(axis, MotorCommand::Kind::slew, t);
+}
+
+MotorRequest MotorLink::queue_motion(Axis axis, MotorCommand::Kind kind, std::int64_t thousandths) {
+  Motion& m = motion_[axis_index(axis)];
+  const Velocity& v = velocity_[axis_index(axis)];
+  if (kind == MotorCommand::Kind::velocity && config_.suppress_repeats && v.known && v.thousandths == thousandths) {
+    if (m.pending) {  // an unsent change is overtaken by a return to the velocity in effect
+      m.pending = false;
+      events_.add(MotorLinkEvent::velocity_replaced);
+    }
+    events_.add(MotorLinkEvent::velocity_unchanged);
+    return MotorRequest::unchanged;
+  }
+  if (m.pending) {
+    events_.add(MotorLinkEvent::velocity_replaced);  // keeps its place in line
+  } else {
+    m.pending = true;
+    m.seq = next_seq_++;
+  }
+  m.kind = kind;
+  m.thousandths = thousandths;
+  return MotorRequest::queued;
+}
+
+void MotorLink::stop() {
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (motion_[i].pending) events_.add(MotorLinkEvent::discarded_by_stop);
+    if (position_[i].pending) events_.add(MotorLinkEvent::discarded_by_stop);
+    motion_[i].pending = false;
+    position_[i].pending = false;
+  }
+  if (query_.pending) events_.add(MotorLinkEvent::discarded_by_stop);
+  query_.pending = false;
+  stop_pending_ = true;
+}
+
+void MotorLink::request_state() {
+  if (query_.pending) return;
+  query_.pending = true;
+  query_.seq = next_seq_++;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Output
+
+void MotorLink::pop_oldest() {
+  in_flight_head_ = (in_flight_head_ + 1) % in_flight_.size();
+  --in_flight_size_;
+}
+
+void MotorLink::clear_in_flight() {
+  in_flight_head_ = 0;
+  in_flight_size_ = 0;
+}
+
+void MotorLink::forget_velocities() {
+  for (auto& v : velocity_) v.known = false;
+}
+
+std::optional<MotorLine> MotorLink::send(const Sent& s) {
+  const auto line = encode_motor_command_thousandths(s.kind, s.axis, s.thousandths);
+  if (!line) return std::nullopt;  // unreachable: values are clamped within validated limits
+  in_flight_[(in_flight_head_ + in_flight_size_) % in_flight_.size()] = s;
+  ++in_flight_size_;
+  events_.add(MotorLinkEvent::command_sent);
+  if (s.kind == MotorCommand::Kind::velocity) velocity_[axis_index(s.axis)] = {true, s.thousandths};
+  if (s.kind == MotorCommand::Kind::slew) velocity_[axis_index(s.axis)].known = false;
+  return line;
+}
+
+void MotorLink::check_timeout(double now_s) {
+  if (in_flight_size_ == 0 || now_s - oldest().sent_s < config_.reply_timeout_s) return;
+  events_.add(MotorLinkEvent::reply_timeout);
+  if (state_ == MotorLinkState::stopping) stop_pending_ = true;  // the S may be lost: again later
+  state_ = MotorLinkState::unresponsive;
+  clear_in_flight();
+  forget_velocities();
+}
+
+void MotorLink::schedule_read_backs(double now_s) {
+  if (config_.position_period_s <= 0) return;
+  for (Axis a : kAxes) {
+    const std::size_t i = axis_index(a);
+    if (!config_.axes.contains(a) || now_s < next_read_back_s_[i]) continue;
+    if (!position_[i].pending) {
+      position_[i].pending = true;
+      position_[i].seq = next_seq_++;
+    }
+    const double behind = std::floor((now_s - next_read_back_s_[i]) / config_.position_period_s);
+    next_read_back_s_[i] += (behind + 1.0) * config_.position_period_s;
+    if (next_read_back_s_[i] <= now_s) next_read_back_s_[i] = now_s + config_.position_period_s;
+  }
+}
+
+std::optional<MotorLine> MotorLink::poll(double now_s) {
+  if (!started_) {
+    started_ = true;
+    next_read_back_s_.fill(now_s);
+  }
+  check_timeout(now_s);
+  schedule_read_backs(now_s);
+
+  if (state_ == MotorLinkState::unresponsive) {
+    if (in_flight_size_ > 0) return std::nullopt;
+    return send(Sent{MotorCommand::Kind::query, Axis::tilt, 0, now_s, true});
+  }
+  if (in_flight_size_ >= static_cast<std::size_t>(config_.window)) return std::nullopt;
+  if (stop_pending_) {
+    stop_pending_ = false;
+    state_ = MotorLinkState::stopping;
+    return send(Sent{MotorCommand::Kind::stop, Axis::tilt, 0, now_s, false});
+  }
+  if (state_ != MotorLinkState::ok) return std::nullopt;
+
+  // The oldest queued item goes first.
+  constexpr std::uint64_t none = std::numeric_limits<std::uint64_t>::max();
+  std::uint64_t best = none;
+  Sent next;
+  for (Axis a : kAxes) {
+    const std::size_t i = axis_index(a);
+    if (motion_[i].pending && motion_[i].seq < best) {
+      best = motion_[i].seq;
+      next = Sent{motion_[i].kind, a, motion_[i].thousandths, now_s, false};
+    }
+    if (position_[i].pending && position_[i].seq < best) {
+      best = position_[i].seq;
+      next = Sent{MotorCommand::Kind::position, a, 0, now_s, false};
+    }
+  }
+  if (query_.pending && query_.seq < best) {
+    best = query_.seq;
+    next = Sent{MotorCommand::Kind::query, Axis::tilt, 0, now_s, false};
+  }
+  if (best == none) return std::nullopt;
+  switch (next.kind) {
+    case MotorCommand::Kind::velocity:
+    case MotorCommand::Kind::slew:
+      motion_[axis_index(next.axis)].pending = false;
+      break;
+    case MotorCommand::Kind::position:
+      position_[axis_index(next.axis)].pending = false;
+      break;
+    case MotorCommand::Kind::query:
+      query_.pending = false;
+      break;
+    case MotorCommand::Kind::stop:
+      break;
+  }
+  return send(next);
+}
+
+double MotorLink::next_deadline_s() const {
+  if (!started_) return -std::numeric_limits<double>::infinity();
+  double t = std::numeric_limits<double>::infinity();
+  if (in_flight_size_ > 0) t = oldest().sent_s + config_.reply_timeout_s;
+  if (config_.position_period_s > 0) {
+    for (Axis a : kAxes) {
+      if (config_.axes.contains(a)) t = std::min(t, next_read_back_s_[axis_index(a)]);
+    }
+  }
+  return t;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Input
+
+std::optional<MotorLinkReport> MotorLink::push(char byte, double now_s) {
+  const auto reply = decoder_.push(byte);
+  if (!decoder_.last_ended_line()) return std::nullopt;
+  if (reply) return handle_reply(*reply, now_s);
+  events_.add(MotorLinkEvent::invalid_reply);
+  // A garbled line is taken as the answer of the oldest command (whatever it said), so that
+  // the count of unanswered commands stays in step with the controller.
+  if (in_flight_size_ > 0 && state_ != MotorLinkState::unresponsive) {
+    if (is_motion(oldest().kind)) velocity_[axis_index(oldest().axis)].known = false;
+    pop_oldest();
+  }
+  return std::nullopt;
+}
+
+std::optional<MotorLinkReport> MotorLink::enter_fault(const Sent& answered, const MotorReply& reply,
+                                                      double now_s) {
+  if (state_ == MotorLinkState::stopping || state_ == MotorLinkState::fault) return std::nullopt;
+  state_ = MotorLinkState::fault;
+  forget_velocities();
+  events_.add(MotorLinkEvent::fault_entered);
+  MotorLinkReport r;
+  r.kind = MotorLinkReport::Kind::fault;
+  r.command = MotorCommand{answered.kind, answered.axis, static_cast<double>(answered.thousandths) / 1000.0};
+  r.reply = reply;
+  r.sent_s = answered.sent_s;
+  r.received_s = now_s;
+  return r;
+}
+
+std::optional<MotorLinkReport> MotorLink::handle_reply(const MotorReply& reply, double now_s) {
+  using K = MotorReply::Kind;
+  if (in_flight_size_ == 0) {
+    events_.add(MotorLinkEvent::unsolicited_reply);
+    return std::nullopt;
+  }
+  const Sent answered = oldest();
+  MotorLinkReport report;
+  report.command = MotorCommand{answered.kind, answered.axis, static_cast<double>(answered.thousandths) / 1000.0};
+  report.reply = reply;
+  report.sent_s = answered.sent_s;
+  report.received_s = now_s;
+
+  if (state_ == MotorLinkState::unresponsive) {
+    // Only the probe's answer ends a recovery: a Q reply, or E3 from a controller in FAULT
+    // (which answers E3 to everything but S). Anything else answers an older, forgotten command.
+    if (!answered.probe || (reply.kind != K::state && reply.kind != K::error_fault)) {
+      events_.add(MotorLinkEvent::late_reply);
+      return std::nullopt;
+    }
+    events_.add(reply.kind == K::state ? MotorLinkEvent::state_reply : MotorLinkEvent::error_fault);
+    events_.add(MotorLinkEvent::recovered);
+    clear_in_flight();
+    state_ = MotorLinkState::ok;
+    if (reply.kind == K::error_fault || reply.fault) return enter_fault(answered, reply, now_s);
+    report.kind = MotorLinkReport::Kind::recovered;
+    return report;
+  }
+
+  if (!can_answer(answered.kind, answered.axis, reply)) {
+    events_.add(MotorLinkEvent::late_reply);
+    return std::nullopt;
+  }
+  pop_oldest();
+  const std::size_t i = axis_index(answered.axis);
+  switch (reply.kind) {
+    case K::ack:
+      events_.add(MotorLinkEvent::ack);
+      if (answered.kind == MotorCommand::Kind::stop) {
+        for (auto& v : velocity_) v = {true, 0};  // S: every axis at velocity 0
+        if (state_ == MotorLinkState::stopping) state_ = MotorLinkState::ok;
+      }
+      return std::nullopt;
+    case K::position:
+      events_.add(MotorLinkEvent::position_reply);
+      report.kind = MotorLinkReport::Kind::angle;
+      last_angle_[axis_index(reply.axis)] = report;
+      return report;
+    case K::state:
+      events_.add(MotorLinkEvent::state_reply);
+      if (reply.fault) return enter_fault(answered, reply, now_s);
+      report.kind = MotorLinkReport::Kind::state;
+      return report;
+    case K::error_syntax:
+      events_.add(MotorLinkEvent::error_syntax);
+      if (is_motion(answered.kind)) velocity_[i].known = false;
+      report.kind = MotorLinkReport::Kind::syntax_error;
+      return report;
+    case K::error_range:
+      events_.add(MotorLinkEvent::error_range);
+      if (is_motion(answered.kind)) velocity_[i].known = false;
+      report.kind = MotorLinkReport::Kind::range_error;
+      return report;
+    case K::error_fault:
+      events_.add(MotorLinkEvent::error_fault);
+      return enter_fault(answered, reply, now_s);
+  }
+  return std::nullopt;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+MotorLinkConfig MotorLinks::config_for(MotorTopology topology, const MotorLinkConfig& base, std::size_t line) {
+  MotorLinkConfig c = base;
+  c.axes = topology == MotorTopology::shared_line ? AxisSet::all() : AxisSet::only(kAxes[line]);
+  return c;
+}
+
+MotorLinks::MotorLinks(MotorTopology topology, const MotorLinkConfig& base)
+    : topology_(topology),
+      links_{MotorLink(config_for(topology, base, 0)), MotorLink(config_for(topology, base, 1)),
+             MotorLink(config_for(topology, base, 2))} {}
+
+void MotorLinks::stop() {
+  for (std::size_t i = 0; i < line_count(); ++i) links_[i].stop();
+}
+
+}  // namespace gazed::drivers
