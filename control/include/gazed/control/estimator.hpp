@@ -1,0 +1,71 @@
+#pragma once
+// Alpha-beta-gamma estimation of the head pose and its rates (TR394 8 plans alpha-beta(-gamma)
+// filters after Bar-Shalom and Fortmann for this; Brookner's "critically damped" g-h-k form).
+//
+// Position: per LAB axis, state (p, v, a). Orientation: the rotation R = lab_from_tool with the
+// LAB angular velocity w and acceleration, the residual taken as the rotation vector
+// log(R_measured R_predicted^T), so that no Euler angle (and no O/T wrap or A = -90°
+// degeneracy, ERRATA 3) ever enters the filter. Samples may come at any interval:
+//
+//   predict  x- = x + v dt + a dt^2/2,  v- = v + a dt,  a- = a
+//   correct  r = z - x-;  x = x- + alpha r;  v = v- + beta r / dt;  a = a- + 2 gamma r / dt^2
+
+#include "gazed/kinematics/transform.hpp"
+
+#include <cstddef>
+
+namespace gazed::control {
+
+struct AbgGains {
+  double alpha = 0.5;
+  double beta = 0.1;
+  double gamma = 0.005;
+  /// The critically damped (fading-memory) gains of discount theta in [0, 1): alpha = 1 - th^3,
+  /// beta = 1.5 (1 - th)^2 (1 + th), gamma = 0.5 (1 - th)^3. Larger theta: more smoothing, more lag.
+  static AbgGains fading_memory(double theta);
+  /// Finite, alpha in (0, 1], beta > 0, gamma >= 0, and a stable filter: every eigenvalue of
+  /// the error transition (I - K H) F at a constant interval inside the unit circle.
+  bool valid() const;
+};
+
+/// The estimated pose and its rates at a time.
+struct PoseEstimate {
+  double t_s = 0;
+  kin::Vec3 position_lab = kin::Vec3::Zero();          ///< mm
+  kin::Vec3 velocity_lab = kin::Vec3::Zero();          ///< mm/s
+  kin::Vec3 acceleration_lab = kin::Vec3::Zero();      ///< mm/s^2
+  kin::Mat3 lab_from_tool = kin::Mat3::Identity();
+  kin::Vec3 angular_velocity_lab = kin::Vec3::Zero();  ///< rad/s, R' = [w]x R
+  kin::Vec3 angular_acceleration_lab = kin::Vec3::Zero();  ///< rad/s^2
+};
+
+class PoseFilter {
+ public:
+  explicit PoseFilter(const AbgGains& position = AbgGains{}, const AbgGains& rotation = AbgGains{})
+      : position_gains_(position), rotation_gains_(rotation) {}
+
+  void reset() { count_ = 0; }
+  /// Incorporates a pose measured at t_s. The first sample sets the pose (rates zero), the
+  /// second the velocities by a two-point difference; filtering starts with the third.
+  /// Returns false and changes nothing when t_s is not after the previous sample or a value is
+  /// not finite.
+  bool update(double t_s, const kin::Vec3& position_lab, const kin::Mat3& lab_from_tool);
+
+  std::size_t count() const { return count_; }
+  const PoseEstimate& state() const { return state_; }
+  /// The pose extrapolated to t_s with constant accelerations (precondition count() > 0).
+  PoseEstimate predict(double t_s) const;
+
+  void set_gains(const AbgGains& position, const AbgGains& rotation) {
+    position_gains_ = position;
+    rotation_gains_ = rotation;
+  }
+
+ private:
+  AbgGains position_gains_;
+  AbgGains rotation_gains_;
+  PoseEstimate state_;
+  std::size_t count_ = 0;
+};
+
+}  // namespace gazed::control

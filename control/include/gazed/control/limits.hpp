@@ -1,0 +1,34 @@
+#pragma once
+// Per-axis limits on what the stabilizer commands: an angle range it never leaves, a velocity
+// bound and an acceleration bound (the change of commanded velocity per second). Approaching
+// an end of the range, the allowed speed towards it shrinks so that the axis can still stop
+// inside: the controller itself would stop the axis hard at its own limit (PROTOCOLS.md).
+
+namespace gazed::control {
+
+struct AxisLimits {
+  double min_rad = -1.0;
+  double max_rad = 1.0;
+  double max_velocity_rad_s = 1.0;
+  double max_acceleration_rad_s2 = 10.0;
+  bool valid() const;
+};
+
+/// The largest speed v from which an axis `distance_rad` from a limit can still stop short of
+/// it, when it keeps going for `reaction_s` before slowing at `deceleration_rad_s2`:
+/// v reaction + v^2 / (2 a) <= distance. Zero for distance <= 0.
+double stopping_speed(double distance_rad, double deceleration_rad_s2, double reaction_s);
+
+struct LimitedVelocity {
+  double velocity_rad_s = 0;
+  bool limited = false;  ///< some bound changed the desired velocity
+};
+
+/// Applies, in order: the range approach (at `angle_rad`, reaction time `reaction_s`), the
+/// acceleration bound against `previous_rad_s` commanded `since_previous_s` ago, and the
+/// velocity bound. A desired velocity that is not finite is taken as zero. The result is finite
+/// and within +-max_velocity.
+LimitedVelocity limit_velocity(double desired_rad_s, const AxisLimits& limits, double angle_rad,
+                               double reaction_s, double previous_rad_s, double since_previous_s);
+
+}  // namespace gazed::control

@@ -1,0 +1,234 @@
+#pragma once
+// The stabilizer: stamped VAL locations (and motor read-backs) in, per-axis velocity commands
+// out. One step per sample, time passed in, state explicit, no allocation and no exceptions
+// after construction. docs/stabilization.md describes the data flow and every choice made here.
+//
+//   sample -> history + pose filter -> method (predictive | differencing | jacobian)
+//          -> bumpless blend -> limits (range approach, acceleration, velocity) -> commands
+//
+// Methods:
+//  - differencing (TR394 5, eq. 6): the aim at the newest sample minus the aim `window` samples
+//    before, over their time difference, is the PID's input (TR394 5's PID, default gains).
+//  - jacobian (TR394 6.1): the pose rate over the same window, through the aim Jacobian (3.4),
+//    is the PID's input.
+//  - predictive (default; TR394 8's plan): an alpha-beta-gamma filter on the pose predicts it
+//    at the moment each command takes effect; the aim rate there is fed forward (compensated
+//    for the motor's lag) and the angle error between the aim at the predicted pose and the
+//    motor's angle (dead-reckoned from the commands, corrected by read-backs) is fed back.
+
+#include "gazed/control/axis_model.hpp"
+#include "gazed/control/estimator.hpp"
+#include "gazed/control/gaze_rate.hpp"
+#include "gazed/control/history.hpp"
+#include "gazed/control/limits.hpp"
+#include "gazed/control/pid.hpp"
+#include "gazed/control/tuning.hpp"
+#include "gazed/kinematics/head.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+namespace gazed::control {
+
+enum class Method : std::uint8_t { predictive, differencing, jacobian };
+const char* to_string(Method m);
+std::optional<Method> method_from_string(std::string_view name);
+
+/// Head axes in the order of every per-axis array here (PROTOCOLS.md letters T, L, R).
+enum class Axis : std::uint8_t { tilt = 0, left = 1, right = 2 };
+constexpr std::size_t index(Axis a) { return static_cast<std::size_t>(a); }
+
+/// What the PID of the differencing and Jacobian methods is fed, and how its output becomes a
+/// command. The reports leave it open; docs/stabilization.md "PID input" compares both.
+enum class PidInput : std::uint8_t {
+  /// e_n = the desired aim rate; the command is m_n (TR394 5 and Fig. 16: the PID smooths the
+  /// differenced velocity and its output is what goes to the motors). The default.
+  desired_velocity,
+  /// e_n = desired rate - the axis's current commanded rate; the command is that rate + m_n
+  /// (a reading of TR394 6.1's "desired and current actual eye velocities").
+  velocity_error,
+};
+
+struct StabilizerConfig {
+  Method method = Method::predictive;
+  /// Samples between the two differenced locations (TR394 6.2: 10).
+  std::size_t window = 10;
+  /// Differencing and Jacobian: a velocity command every n samples (TR394 6.2 "threshold": 4).
+  int send_every = 4;
+  /// Predictive: a velocity command every n samples.
+  int predictive_send_every = 1;
+  PidGains tilt_pid = kTr394TiltGains;
+  PidGains pan_pid = kTr394PanGains;  ///< both pans
+  PidInput pid_input = PidInput::desired_velocity;
+  PredictiveTuning predictive = kPredictiveTuning;
+  /// Pose history ring capacity (> window).
+  std::size_t history_capacity = 256;
+
+  /// What the stabilizer never commands beyond: 1° inside the controller's default limits
+  /// (PROTOCOLS.md: tilt ±40°, pans ±60°, |v| <= 90°/s).
+  AxisLimits tilt_limits{kin::deg_to_rad(-39.0), kin::deg_to_rad(39.0), kin::deg_to_rad(90.0),
+                         kin::deg_to_rad(1000.0)};
+  AxisLimits pan_limits{kin::deg_to_rad(-59.0), kin::deg_to_rad(59.0), kin::deg_to_rad(90.0),
+                        kin::deg_to_rad(1000.0)};
+
+  /// The motor line (PROTOCOLS.md: 9600 baud 8N1) and the controller's timing.
+  double motor_baud = 9600;
+  double motor_bits_per_byte = 10;
+  /// From a command's last byte arriving to its execution: half the 5 ms execution period.
+  double motor_delay_s = 0.0025;
+  /// The controller's first-order velocity lag time constant.
+  double motor_lag_s = 0.020;
+
+  /// No sample for this long: the head is stopped (tick()) and the status is no_data.
+  double stale_after_s = 0.25;
+  /// A gap this long between samples restarts the history and the filter.
+  double restart_gap_s = 0.5;
+  /// After a method switch the command moves from the old method's towards the new method's
+  /// with this time constant (bumpless transfer).
+  double bumpless_tau_s = 0.2;
+};
+
+/// A configuration problem: the field and what is wrong with it; ok() when there is none.
+struct ConfigError {
+  const char* field = nullptr;
+  const char* problem = nullptr;
+  bool ok() const { return field == nullptr; }
+};
+ConfigError check_config(const StabilizerConfig& config);
+
+enum class Status : std::uint8_t {
+  ok,
+  warming_up,          ///< too few samples yet for the method's rates
+  holding,             ///< hold() was asked: the head is stopped
+  target_unreachable,  ///< the aim is impossible or outside the range: the head is held
+  no_target,           ///< no target was set
+  no_data,             ///< no sample for stale_after_s: the head is stopped
+  motors_unknown,      ///< an axis angle has not been read back or set yet: nothing is sent
+  bad_sample,          ///< the sample was not finite or not newer than the last: ignored
+  non_finite,          ///< a computation was not finite: the head is held
+  invalid_config,      ///< check_config failed: nothing is ever sent
+};
+const char* to_string(Status s);
+
+/// One stamped VAL location as the host received it (drivers/: robotalk or probocom).
+struct PoseSample {
+  double t_s = 0;    ///< host monotonic stamp, s (robotalk: arrival of the terminator)
+  double age_s = 0;  ///< how long before t_s VAL took the pose: the frame's wire time for
+                     ///< robotalk; 0 when the stamp is already the sample time (probocom)
+  kin::Loc loc;      ///< mm and rad
+};
+
+struct AxisCommand {
+  bool send = false;          ///< send this velocity now
+  double velocity_rad_s = 0;  ///< the commanded velocity (rounded as on the wire)
+  double velocity_dps = 0;    ///< the same in degrees per second, three fraction digits
+  bool limited = false;       ///< a limit changed it
+};
+
+struct StepResult {
+  Status status = Status::no_data;
+  kin::AimStatus aim_status = kin::AimStatus::ok;
+  Method method = Method::predictive;
+  std::array<AxisCommand, 3> axes{};  ///< tilt, left, right
+  AxisArray aim_rad{};                ///< the aim the commands are for
+  AxisArray desired_rad_s{};          ///< the method's velocity, before the limits
+  AxisArray motor_rad{};              ///< the model's angle where the commands take effect
+  double t_effect_s = 0;              ///< when the first command is expected to take effect
+  bool any_send() const { return axes[0].send || axes[1].send || axes[2].send; }
+};
+
+class Stabilizer {
+ public:
+  explicit Stabilizer(const kin::HeadModel& head, const StabilizerConfig& config = {});
+
+  const StabilizerConfig& config() const { return config_; }
+  const ConfigError& config_error() const { return config_error_; }
+
+  /// A LAB target (mm) moving with a constant LAB velocity (mm/s) from t_s on.
+  void set_target(const kin::Vec3& target_lab_mm, const kin::Vec3& velocity_lab_mm_s, double t_s);
+  void clear_target() { has_target_ = false; }
+  bool has_target() const { return has_target_; }
+  /// The target's position at t_s.
+  kin::Vec3 target_at(double t_s) const;
+
+  /// Switches method at the next sample, bumplessly.
+  void set_method(Method m) { pending_method_ = m; }
+  Method method() const { return method_; }
+
+  void hold() { holding_ = true; }
+  void resume() { holding_ = false; }
+  bool holding() const { return holding_; }
+
+  /// An axis angle the motors reported (P read-back), measured at t_s (host time).
+  void observe_motor_angle(Axis axis, double angle_rad, double t_s);
+  /// Declares all three angles at t_s, at rest (after a slew or at start-up).
+  void set_motor_angles(const kin::HeadAngles& angles, double t_s);
+  /// The controller stopped every axis at t_s (an S, or a FAULT): velocities go to zero.
+  void on_motors_stopped(double t_s);
+
+  /// One sample: history, estimate, method, limits. t_now_s is when this step runs (stamp plus
+  /// the processing so far); line_backlog_s how long the motor line is still busy with bytes
+  /// already queued. Commands marked `send` are assumed sent now, in axis order.
+  const StepResult& step(const PoseSample& sample, double t_now_s, double line_backlog_s = 0.0);
+  /// No new sample: stops the head when the stream is stale.
+  const StepResult& tick(double t_now_s, double line_backlog_s = 0.0);
+  const StepResult& last() const { return result_; }
+
+  const PoseHistory& history() const { return history_; }
+  const PoseFilter& filter() const { return filter_; }
+  const AxisModel& axis_model(Axis a) const { return models_[index(a)]; }
+  const kin::HeadModel& head() const { return head_; }
+
+ private:
+  struct Timing {
+    std::array<double, 3> t_effect{};  // per axis
+    double hold_s = 0;                 // until the next command of the same axis
+    double reaction_s = 0;             // for the range approach
+  };
+  Timing timing(double t_now, double backlog) const;
+  const AxisLimits& limits(std::size_t axis) const { return axis == 0 ? config_.tilt_limits : config_.pan_limits; }
+  bool in_range(const AxisArray& aim) const;
+  /// The method's desired velocities; false with result_.status set when there are none.
+  bool predictive(const Timing& tm, AxisArray& desired);
+  bool differencing(AxisArray& desired);
+  bool jacobian(AxisArray& desired);
+  void run_pids(const AxisArray& rate, AxisArray& desired);
+  void prime_pids(const AxisArray& rate);
+  /// Limits, rounding and the send decision for `desired` (zeros when holding or stopping).
+  void finish(const Timing& tm, const AxisArray& desired, double t_now, bool send_now);
+  double sample_interval_s() const;
+
+  kin::HeadModel head_;
+  StabilizerConfig config_;
+  ConfigError config_error_;
+
+  PoseHistory history_;
+  PoseFilter filter_;
+  std::array<Pid, 3> pids_;
+  std::array<AxisModel, 3> models_;
+
+  Method method_;
+  std::optional<Method> pending_method_;
+  bool has_target_ = false;
+  kin::Vec3 target_lab_ = kin::Vec3::Zero();
+  kin::Vec3 target_velocity_ = kin::Vec3::Zero();
+  double target_t_s_ = 0;
+  bool holding_ = false;
+
+  std::array<double, 3> last_command_{};   // rad/s, as last sent
+  std::array<double, 3> last_sent_t_{};    // host time of the last send, per axis
+  std::array<bool, 3> ever_sent_{};
+  std::array<double, 3> bump_offset_{};    // bumpless transfer
+  double bump_t_s_ = 0;
+  std::uint64_t samples_ = 0;              // accepted samples since start
+  std::uint64_t method_samples_ = 0;       // samples since the method last changed
+  double last_stamp_s_ = 0;
+  bool stale_ = false;
+  bool prime_pids_ = false;
+  StepResult result_;
+};
+
+}  // namespace gazed::control

@@ -1,0 +1,105 @@
+#include "gazed/control/estimator.hpp"
+
+#include "gazed/control/so3.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+
+namespace gazed::control {
+
+AbgGains AbgGains::fading_memory(double theta) {
+  const double u = 1.0 - theta;
+  return AbgGains{1.0 - theta * theta * theta, 1.5 * u * u * (1.0 + theta), 0.5 * u * u * u};
+}
+
+bool AbgGains::valid() const {
+  if (!(std::isfinite(alpha) && std::isfinite(beta) && std::isfinite(gamma) && alpha > 0 &&
+        alpha <= 1 && beta > 0 && gamma >= 0))
+    return false;
+  // The estimate error e' = (I - K H) F e at a unit interval (the interval scales out):
+  // F the constant-acceleration transition, K = (alpha, beta, 2 gamma), H = (1, 0, 0).
+  Eigen::Matrix3d f;
+  f << 1, 1, 0.5,  //
+      0, 1, 1,     //
+      0, 0, 1;
+  const Eigen::Vector3d k(alpha, beta, 2.0 * gamma);
+  Eigen::RowVector3d h(1, 0, 0);
+  const Eigen::Matrix3d m = (Eigen::Matrix3d::Identity() - k * h) * f;
+  const Eigen::EigenSolver<Eigen::Matrix3d> es(m, false);
+  return es.eigenvalues().cwiseAbs().maxCoeff() < 1.0;
+}
+
+namespace {
+
+kin::Mat3 reorthonormalize(const kin::Mat3& r) {
+  // One Newton step towards the nearest rotation: R (3 I - R^T R) / 2. The filter composes
+  // exact rotations, so this only removes rounding.
+  return 0.5 * r * (3.0 * kin::Mat3::Identity() - r.transpose() * r);
+}
+
+}  // namespace
+
+bool PoseFilter::update(double t_s, const kin::Vec3& p, const kin::Mat3& r) {
+  if (!std::isfinite(t_s) || !p.allFinite() || !r.allFinite()) return false;
+  if (count_ > 0 && !(t_s > state_.t_s)) return false;
+  PoseEstimate& s = state_;
+  if (count_ == 0) {
+    s = PoseEstimate{};
+    s.t_s = t_s;
+    s.position_lab = p;
+    s.lab_from_tool = r;
+    count_ = 1;
+    return true;
+  }
+  const double dt = t_s - s.t_s;
+  if (count_ == 1) {
+    s.velocity_lab = (p - s.position_lab) / dt;
+    s.angular_velocity_lab = so3_log(r * s.lab_from_tool.transpose()) / dt;
+    s.t_s = t_s;
+    s.position_lab = p;
+    s.lab_from_tool = r;
+    count_ = 2;
+    return true;
+  }
+  // Position.
+  {
+    const AbgGains& g = position_gains_;
+    const kin::Vec3 x_pred = s.position_lab + s.velocity_lab * dt + 0.5 * dt * dt * s.acceleration_lab;
+    const kin::Vec3 v_pred = s.velocity_lab + s.acceleration_lab * dt;
+    const kin::Vec3 res = p - x_pred;
+    s.position_lab = x_pred + g.alpha * res;
+    s.velocity_lab = v_pred + (g.beta / dt) * res;
+    s.acceleration_lab += (2.0 * g.gamma / (dt * dt)) * res;
+  }
+  // Orientation, on the tangent space at the prediction.
+  {
+    const AbgGains& g = rotation_gains_;
+    const kin::Mat3 r_pred =
+        so3_exp(s.angular_velocity_lab * dt + 0.5 * dt * dt * s.angular_acceleration_lab) *
+        s.lab_from_tool;
+    const kin::Vec3 w_pred = s.angular_velocity_lab + s.angular_acceleration_lab * dt;
+    const kin::Vec3 res = so3_log(r * r_pred.transpose());
+    s.lab_from_tool = reorthonormalize(so3_exp(g.alpha * res) * r_pred);
+    s.angular_velocity_lab = w_pred + (g.beta / dt) * res;
+    s.angular_acceleration_lab += (2.0 * g.gamma / (dt * dt)) * res;
+  }
+  s.t_s = t_s;
+  ++count_;
+  return true;
+}
+
+PoseEstimate PoseFilter::predict(double t_s) const {
+  PoseEstimate e = state_;
+  const double dt = t_s - state_.t_s;
+  e.t_s = t_s;
+  e.position_lab += state_.velocity_lab * dt + 0.5 * dt * dt * state_.acceleration_lab;
+  e.velocity_lab += state_.acceleration_lab * dt;
+  e.lab_from_tool =
+      so3_exp(state_.angular_velocity_lab * dt + 0.5 * dt * dt * state_.angular_acceleration_lab) *
+      state_.lab_from_tool;
+  e.angular_velocity_lab += state_.angular_acceleration_lab * dt;
+  return e;
+}
+
+}  // namespace gazed::control

@@ -1,0 +1,416 @@
+#include "gazed/control/stabilizer.hpp"
+
+#include "gazed/control/wire.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gazed::control {
+
+const char* to_string(Method m) {
+  switch (m) {
+    case Method::predictive: return "predictive";
+    case Method::differencing: return "differencing";
+    case Method::jacobian: return "jacobian";
+  }
+  return "unknown";
+}
+
+std::optional<Method> method_from_string(std::string_view name) {
+  if (name == "predictive") return Method::predictive;
+  if (name == "differencing") return Method::differencing;
+  if (name == "jacobian") return Method::jacobian;
+  return std::nullopt;
+}
+
+const char* to_string(Status s) {
+  switch (s) {
+    case Status::ok: return "ok";
+    case Status::warming_up: return "warming up";
+    case Status::holding: return "holding";
+    case Status::target_unreachable: return "target unreachable";
+    case Status::no_target: return "no target";
+    case Status::no_data: return "no data";
+    case Status::motors_unknown: return "motor angles unknown";
+    case Status::bad_sample: return "bad sample";
+    case Status::non_finite: return "non-finite result";
+    case Status::invalid_config: return "invalid configuration";
+  }
+  return "unknown";
+}
+
+namespace {
+
+bool finite_positive(double v) { return std::isfinite(v) && v > 0; }
+
+bool valid_pid(const PidGains& g) {
+  return std::isfinite(g.kp) && std::isfinite(g.ki) && std::isfinite(g.kd) && std::isfinite(g.kg) &&
+         std::isfinite(g.c) && g.c >= 0 && g.c < 1;
+}
+
+}  // namespace
+
+ConfigError check_config(const StabilizerConfig& c) {
+  if (c.window < 1) return {"window", "must be at least 1"};
+  if (c.history_capacity <= c.window) return {"history_capacity", "must exceed window"};
+  if (c.send_every < 1) return {"send_every", "must be at least 1"};
+  if (c.predictive_send_every < 1) return {"predictive_send_every", "must be at least 1"};
+  if (!valid_pid(c.tilt_pid)) return {"tilt_pid", "gains must be finite with 0 <= c < 1"};
+  if (!valid_pid(c.pan_pid)) return {"pan_pid", "gains must be finite with 0 <= c < 1"};
+  if (!c.predictive.position.valid()) return {"predictive.position", "alpha-beta-gamma gains are not a stable filter"};
+  if (!c.predictive.rotation.valid()) return {"predictive.rotation", "alpha-beta-gamma gains are not a stable filter"};
+  if (!(std::isfinite(c.predictive.feedback_gain_per_s) && c.predictive.feedback_gain_per_s >= 0))
+    return {"predictive.feedback_gain_per_s", "must be finite and >= 0"};
+  if (!(std::isfinite(c.predictive.readback_gain) && c.predictive.readback_gain >= 0 &&
+        c.predictive.readback_gain <= 1))
+    return {"predictive.readback_gain", "must be within [0, 1]"};
+  if (!c.tilt_limits.valid()) return {"tilt_limits", "need min < max and positive finite velocity and acceleration bounds"};
+  if (!c.pan_limits.valid()) return {"pan_limits", "need min < max and positive finite velocity and acceleration bounds"};
+  if (!finite_positive(c.motor_baud)) return {"motor_baud", "must be positive"};
+  if (!finite_positive(c.motor_bits_per_byte)) return {"motor_bits_per_byte", "must be positive"};
+  if (!(std::isfinite(c.motor_delay_s) && c.motor_delay_s >= 0)) return {"motor_delay_s", "must be finite and >= 0"};
+  if (!(std::isfinite(c.motor_lag_s) && c.motor_lag_s >= 0)) return {"motor_lag_s", "must be finite and >= 0"};
+  if (!finite_positive(c.stale_after_s)) return {"stale_after_s", "must be positive"};
+  if (!finite_positive(c.restart_gap_s)) return {"restart_gap_s", "must be positive"};
+  if (!(std::isfinite(c.bumpless_tau_s) && c.bumpless_tau_s >= 0)) return {"bumpless_tau_s", "must be finite and >= 0"};
+  return {};
+}
+
+Stabilizer::Stabilizer(const kin::HeadModel& head, const StabilizerConfig& config)
+    : head_(head),
+      config_(config),
+      config_error_(check_config(config)),
+      history_(std::max(config.history_capacity, config.window + 1)),
+      filter_(config.predictive.position, config.predictive.rotation),
+      pids_{Pid(config.tilt_pid), Pid(config.pan_pid), Pid(config.pan_pid)},
+      models_{AxisModel(config.motor_lag_s, config.tilt_limits.min_rad, config.tilt_limits.max_rad),
+              AxisModel(config.motor_lag_s, config.pan_limits.min_rad, config.pan_limits.max_rad),
+              AxisModel(config.motor_lag_s, config.pan_limits.min_rad, config.pan_limits.max_rad)},
+      method_(config.method) {
+  result_.method = method_;
+  result_.status = config_error_.ok() ? Status::no_data : Status::invalid_config;
+}
+
+void Stabilizer::set_target(const kin::Vec3& target, const kin::Vec3& velocity, double t_s) {
+  if (!target.allFinite() || !velocity.allFinite() || !std::isfinite(t_s)) {
+    has_target_ = false;
+    return;
+  }
+  target_lab_ = target;
+  target_velocity_ = velocity;
+  target_t_s_ = t_s;
+  has_target_ = true;
+}
+
+kin::Vec3 Stabilizer::target_at(double t_s) const {
+  return target_lab_ + target_velocity_ * (t_s - target_t_s_);
+}
+
+void Stabilizer::observe_motor_angle(Axis axis, double angle_rad, double t_s) {
+  if (!std::isfinite(angle_rad) || !std::isfinite(t_s)) return;
+  models_[index(axis)].observe(t_s, angle_rad, config_.predictive.readback_gain);
+}
+
+void Stabilizer::set_motor_angles(const kin::HeadAngles& angles, double t_s) {
+  const AxisArray a = to_array(angles);
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!std::isfinite(a[i]) || !std::isfinite(t_s)) continue;
+    models_[i].reset(t_s, a[i], 0.0);
+    last_command_[i] = 0;
+  }
+}
+
+void Stabilizer::on_motors_stopped(double t_s) {
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (models_[i].known()) models_[i].command(t_s, 0.0);
+    last_command_[i] = 0;
+    last_sent_t_[i] = t_s;
+  }
+}
+
+double Stabilizer::sample_interval_s() const {
+  const double dt = history_.mean_interval_s(config_.window);
+  return dt > 0 ? dt : 0.05;  // until two samples are in: TR394 4's ~20 Hz
+}
+
+Stabilizer::Timing Stabilizer::timing(double t_now, double backlog) const {
+  // Each axis's command follows the previous ones on the shared motor line; its length is
+  // estimated from the axis's last velocity (a byte either way is ~1 ms at 9600 baud).
+  Timing tm;
+  double t = t_now + std::max(0.0, backlog);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double bytes = velocity_command_bytes(round_velocity_dps(kin::rad_to_deg(last_command_[i])));
+    t += wire_time_s(bytes, config_.motor_baud, config_.motor_bits_per_byte);
+    tm.t_effect[i] = t + config_.motor_delay_s;
+  }
+  const int every = method_ == Method::predictive ? config_.predictive_send_every : config_.send_every;
+  tm.hold_s = sample_interval_s() * every;
+  // The axis keeps the command for a hold interval, then decelerates through the lag: the
+  // range approach allows for both (plus half an interval for the discrete deceleration).
+  tm.reaction_s = 1.5 * tm.hold_s + config_.motor_lag_s;
+  return tm;
+}
+
+bool Stabilizer::in_range(const AxisArray& aim) const {
+  for (std::size_t i = 0; i < 3; ++i) {
+    const AxisLimits& l = limits(i);
+    if (!(aim[i] >= l.min_rad && aim[i] <= l.max_rad)) return false;
+  }
+  return true;
+}
+
+namespace {
+
+bool aim_has_angles(kin::AimStatus s) {
+  return s == kin::AimStatus::ok || s == kin::AimStatus::tilt_out_of_range ||
+         s == kin::AimStatus::pan_out_of_range;
+}
+
+}  // namespace
+
+bool Stabilizer::predictive(const Timing& tm, AxisArray& desired) {
+  // Pose at the middle axis's effect time and one hold interval later (TR394 8: predict over
+  // the sensory and motor delays).
+  const double t_a = tm.t_effect[1];
+  const double t_b = t_a + tm.hold_s;
+  AxisArray aim_a{}, aim_b{}, rate_a{}, rate_b{};
+  for (int k = 0; k < 2; ++k) {
+    const double t = k == 0 ? t_a : t_b;
+    const PoseEstimate e = filter_.predict(t);
+    const kin::Loc loc = loc_from_pose(e.position_lab, e.lab_from_tool);
+    const kin::Vec3 target = target_at(t);
+    const kin::AimWithJacobian aj = head_.aim_and_jacobian(loc, target);
+    if (k == 0) result_.aim_status = aj.aim.status;
+    if (!aim_has_angles(aj.aim.status)) {
+      result_.aim_status = aj.aim.status;
+      result_.status = Status::target_unreachable;
+      return false;
+    }
+    const AxisArray aim = to_array(aj.aim.angles);
+    const AxisArray rate = aim_rate(aj.jacobian, e.position_lab, e.velocity_lab,
+                                    e.angular_velocity_lab, target, target_velocity_);
+    (k == 0 ? aim_a : aim_b) = aim;
+    (k == 0 ? rate_a : rate_b) = rate;
+  }
+  if (!in_range(aim_a) || !in_range(aim_b)) {
+    result_.status = Status::target_unreachable;
+    return false;
+  }
+  const double h = tm.hold_s;
+  const double tau = config_.motor_lag_s;
+  const double k_fb = config_.predictive.feedback_gain_per_s;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double te = tm.t_effect[i];
+    // The aim where this axis's command takes effect and a hold interval later, from the two
+    // predictions and their rates (the axes' effect times differ by a command's wire time).
+    const double aim_start = aim_a[i] + rate_a[i] * (te - t_a);
+    const double aim_end = aim_b[i] + rate_b[i] * (te + h - t_b);
+    const double mean_rate = (aim_end - aim_start) / h;
+    // Feed-forward: the input of a first-order lag whose output follows the aim rate is
+    // rate + tau rate'.
+    const double rate_change = (rate_b[i] - rate_a[i]) / h;
+    const double feed_forward = mean_rate + tau * rate_change;
+    const double error = aim_start - models_[i].angle_at(te);
+    desired[i] = feed_forward + k_fb * error;
+    result_.aim_rad[i] = aim_start;
+  }
+  return true;
+}
+
+bool Stabilizer::differencing(AxisArray& desired) {
+  // TR394 5 eq. 6: v = (phi_(i+j) - phi_i) / dt, for the tilt and both pans.
+  const std::size_t span = std::min(config_.window, history_.size() - 1);
+  const StampedPose& now = history_.back(0);
+  const StampedPose& then = history_.back(span);
+  const kin::AimResult a_now = head_.aim(now.loc, target_at(now.t_s));
+  const kin::AimResult a_then = head_.aim(then.loc, target_at(then.t_s));
+  result_.aim_status = a_now.status;
+  if (!aim_has_angles(a_now.status) || !aim_has_angles(a_then.status)) {
+    if (!aim_has_angles(a_then.status)) result_.aim_status = a_then.status;
+    result_.status = Status::target_unreachable;
+    return false;
+  }
+  const AxisArray aim_now = to_array(a_now.angles), aim_then = to_array(a_then.angles);
+  if (!in_range(aim_now)) {
+    result_.status = Status::target_unreachable;
+    return false;
+  }
+  const double dt = now.t_s - then.t_s;
+  AxisArray rate{};
+  for (std::size_t i = 0; i < 3; ++i) rate[i] = (aim_now[i] - aim_then[i]) / dt;
+  result_.aim_rad = aim_now;
+  run_pids(rate, desired);
+  return true;
+}
+
+bool Stabilizer::jacobian(AxisArray& desired) {
+  // TR394 6.1: the pose rate over the window, through the Jacobian at the newest pose.
+  const PoseRate r = history_.rate(config_.window);
+  const StampedPose& now = history_.back(0);
+  const kin::Vec3 target = target_at(now.t_s);
+  const kin::AimWithJacobian aj = head_.aim_and_jacobian(now.loc, target);
+  result_.aim_status = aj.aim.status;
+  if (!aim_has_angles(aj.aim.status)) {
+    result_.status = Status::target_unreachable;
+    return false;
+  }
+  const AxisArray aim = to_array(aj.aim.angles);
+  if (!in_range(aim)) {
+    result_.status = Status::target_unreachable;
+    return false;
+  }
+  const AxisArray rate = aim_rate(aj.jacobian, now.position_lab, r.velocity_lab_mm_s,
+                                  r.angular_velocity_lab, target, target_velocity_);
+  result_.aim_rad = aim;
+  run_pids(rate, desired);
+  return true;
+}
+
+void Stabilizer::run_pids(const AxisArray& rate, AxisArray& desired) {
+  // TR394 5: dt is the sampling interval, between this sample and the previous one.
+  const double dt = history_.size() >= 2 ? history_.back(0).t_s - history_.back(1).t_s : 0.0;
+  if (prime_pids_) prime_pids(rate);
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (config_.pid_input == PidInput::desired_velocity) {
+      desired[i] = pids_[i].update(rate[i], dt);
+    } else {
+      desired[i] = last_command_[i] + pids_[i].update(rate[i] - last_command_[i], dt);
+    }
+  }
+}
+
+void Stabilizer::prime_pids(const AxisArray& rate) {
+  for (std::size_t i = 0; i < 3; ++i) {
+    pids_[i].prime(config_.pid_input == PidInput::desired_velocity ? rate[i]
+                                                                     : rate[i] - last_command_[i]);
+  }
+}
+
+void Stabilizer::finish(const Timing& tm, const AxisArray& desired, double t_now, bool send_now) {
+  result_.t_effect_s = tm.t_effect[0];
+  for (std::size_t i = 0; i < 3; ++i) {
+    AxisCommand& cmd = result_.axes[i];
+    const double angle = models_[i].angle_at(tm.t_effect[i]);
+    result_.motor_rad[i] = angle;
+    const double since = ever_sent_[i] ? t_now - last_sent_t_[i] : tm.hold_s;
+    const LimitedVelocity lv =
+        limit_velocity(desired[i], limits(i), angle, tm.reaction_s, last_command_[i], since);
+    // As the wire carries it: degrees per second to three fraction digits, then back, so that
+    // the dead-reckoned model integrates exactly what the controller will.
+    double dps = round_velocity_dps(kin::rad_to_deg(lv.velocity_rad_s));
+    const double max_dps = kin::rad_to_deg(limits(i).max_velocity_rad_s);
+    if (std::fabs(dps) > max_dps) dps = std::trunc(std::copysign(max_dps, dps) * 1000.0) / 1000.0;
+    cmd.velocity_dps = dps;
+    cmd.velocity_rad_s = kin::deg_to_rad(dps);
+    cmd.limited = lv.limited;
+    cmd.send = send_now && (!ever_sent_[i] || cmd.velocity_rad_s != last_command_[i]);
+    if (!cmd.send) continue;
+    models_[i].command(tm.t_effect[i], cmd.velocity_rad_s);
+    last_command_[i] = cmd.velocity_rad_s;
+    last_sent_t_[i] = t_now;
+    ever_sent_[i] = true;
+  }
+}
+
+const StepResult& Stabilizer::step(const PoseSample& sample, double t_now, double backlog) {
+  for (AxisCommand& a : result_.axes) a = AxisCommand{};
+  result_.desired_rad_s = {};
+  if (!config_error_.ok()) {
+    result_.status = Status::invalid_config;
+    return result_;
+  }
+  const double t_pose = sample.t_s - sample.age_s;
+  const bool finite = std::isfinite(sample.t_s) && std::isfinite(sample.age_s) && sample.age_s >= 0 &&
+                      sample.loc.all_finite() && std::isfinite(t_now);
+  if (!finite || (!history_.empty() && !(t_pose > history_.back().t_s))) {
+    result_.status = Status::bad_sample;
+    return result_;
+  }
+  if (!history_.empty() && t_pose - history_.back().t_s > config_.restart_gap_s) {
+    history_.clear();
+    filter_.reset();
+  }
+  history_.push(t_pose, sample.loc);
+  const StampedPose& newest = history_.back();
+  filter_.update(t_pose, newest.position_lab, newest.lab_from_tool);
+  ++samples_;
+  last_stamp_s_ = sample.t_s;
+  stale_ = false;
+
+  bool switched = false;
+  if (pending_method_) {
+    switched = *pending_method_ != method_;
+    method_ = *pending_method_;
+    pending_method_.reset();
+    if (switched) method_samples_ = 0;
+  }
+  result_.method = method_;
+  ++method_samples_;
+  // Entering a PID method: its PIDs start from the steady state of their present input, so
+  // that no stale error or derivative kick reaches the command (bumpless transfer).
+  prime_pids_ = switched && method_ != Method::predictive;
+
+  const Timing tm = timing(t_now, backlog);
+  AxisArray desired{};
+  result_.status = Status::ok;
+  bool active = false;
+  if (!models_[0].known() || !models_[1].known() || !models_[2].known()) {
+    result_.status = Status::motors_unknown;
+    return result_;  // nothing is sent before every angle is known
+  }
+  if (!has_target_) {
+    result_.status = Status::no_target;
+  } else if (holding_) {
+    result_.status = Status::holding;
+  } else if (history_.size() < 2) {
+    result_.status = Status::warming_up;
+  } else {
+    switch (method_) {
+      case Method::predictive: active = predictive(tm, desired); break;
+      case Method::differencing: active = differencing(desired); break;
+      case Method::jacobian: active = jacobian(desired); break;
+    }
+  }
+  if (active) {
+    bool finite_out = true;
+    for (double d : desired) finite_out = finite_out && std::isfinite(d);
+    if (!finite_out) {
+      result_.status = Status::non_finite;
+      active = false;
+    }
+  }
+  if (!active) {
+    desired = {};
+    // Stopped: a PID method starts afresh when it resumes (TR394 5, from n = 0).
+    for (Pid& p : pids_) p.reset();
+  }
+  if (active && switched) {
+    // Bumpless transfer: keep the last command now, converge to the new method's.
+    for (std::size_t i = 0; i < 3; ++i) bump_offset_[i] = last_command_[i] - desired[i];
+    bump_t_s_ = t_now;
+  }
+  if (active && config_.bumpless_tau_s > 0) {
+    const double w = std::exp(-(t_now - bump_t_s_) / config_.bumpless_tau_s);
+    for (std::size_t i = 0; i < 3; ++i) desired[i] += bump_offset_[i] * w;
+  }
+  result_.desired_rad_s = desired;
+  const int every = method_ == Method::predictive ? config_.predictive_send_every : config_.send_every;
+  const bool send_now = (method_samples_ - 1) % static_cast<std::uint64_t>(every) == 0 || !active;
+  finish(tm, desired, t_now, send_now);
+  return result_;
+}
+
+const StepResult& Stabilizer::tick(double t_now, double backlog) {
+  for (AxisCommand& a : result_.axes) a = AxisCommand{};
+  if (!config_error_.ok() || samples_ == 0 || !std::isfinite(t_now)) return result_;
+  if (t_now - last_stamp_s_ < config_.stale_after_s) return result_;
+  if (!models_[0].known() || !models_[1].known() || !models_[2].known()) return result_;
+  stale_ = true;
+  result_.status = Status::no_data;
+  result_.desired_rad_s = {};
+  for (Pid& p : pids_) p.reset();
+  finish(timing(t_now, backlog), AxisArray{}, t_now, true);
+  return result_;
+}
+
+}  // namespace gazed::control
