@@ -1,0 +1,219 @@
+#pragma once
+// The daemon's configuration as a plain typed struct: the result of loading gazed.yaml.
+//
+// Every field here is declared exactly once, with its YAML key, type, default, bounds, unit,
+// description and whether a reload may change it, in the parameter table (params.cpp; see
+// params.hpp and docs/config.md). The struct has no default member values on purpose: the
+// defaults live in that table alone, so a Config is obtained from defaults() or from the loader
+// (load.hpp), never by value-initialising one.
+//
+// Units are in the names (mm, deg, dps, ms, hz) because this is a boundary of the system
+// (STYLE.md "Units in the name where a value crosses a boundary"). Paths are absolute after
+// loading (a relative path in the file is taken relative to the file's folder).
+
+#include "gazed/kinematics/loc.hpp"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace gazed::config {
+
+/// A closed interval [min, max] as written in YAML: `[min, max]`.
+template <class T>
+struct Interval {
+  T min;
+  T max;
+  bool operator==(const Interval&) const = default;
+};
+
+// --- Enumerations (each with its YAML spelling; to_string and the table agree by construction)
+
+enum class Protocol : std::uint8_t { robotalk, probocom };         ///< PROTOCOLS.md
+enum class Parity : std::uint8_t { none, even, odd };
+enum class FlowControl : std::uint8_t { none, rtscts, xonxoff };
+enum class Mode : std::uint8_t { predictive, differencing, jacobian };  ///< TR394 5, 6; predictive
+enum class LogLevel : std::uint8_t { trace, debug, info, warn, error, critical, off };  ///< spdlog's
+enum class ToolKind : std::uint8_t { nulltool, flange_tool, custom };  ///< VAL's TOOL setting
+/// The simulated world's scenarios (the simulator's names, TR394 7 and 8).
+enum class Scenario : std::uint8_t { circle, sweep_y, sweep_o, step, random, moving_target };
+
+std::string_view to_string(Protocol v);
+std::string_view to_string(Parity v);
+std::string_view to_string(FlowControl v);
+std::string_view to_string(Mode v);
+std::string_view to_string(LogLevel v);
+std::string_view to_string(ToolKind v);
+std::string_view to_string(Scenario v);
+
+/// How head.profile tells a head file from a profile name: a path contains '/' or ends in
+/// ".yaml" or ".yml"; anything else is a built-in profile name.
+bool is_head_file_path(std::string_view profile);
+
+/// The named TOOLs as VAL locations (X, Y, Z mm, O, A, T deg), TR259 3.2 and TR394 2.1.
+inline constexpr std::array<double, 6> kNulltoolVal{0, 0, 0, 90, -90, 0};
+inline constexpr std::array<double, 6> kFlangeToolVal{0, 0, 0, -180, 0, -90};
+
+// --- Sections
+
+/// RS-232 settings shared by the VAL line and the motor line(s) (PROTOCOLS.md: 9600 8N1, no
+/// flow control by default).
+struct SerialSettings {
+  int baud;                          ///< one of the standard termios rates
+  int data_bits;                     ///< 5..8
+  Parity parity;
+  int stop_bits;                     ///< 1 or 2
+  FlowControl flow_control;
+  Interval<int> reopen_backoff_ms;   ///< [first retry delay, longest delay]; doubles in between
+  /// Bits on the wire per byte: start bit, data bits, parity bit if any, stop bits.
+  int bits_per_byte() const { return 1 + data_bits + (parity == Parity::none ? 0 : 1) + stop_bits; }
+};
+
+/// `val:` the VAL II controller's line (TR394 4).
+struct ValConfig : SerialSettings {
+  std::string device;       ///< tty path; empty: the VAL side is simulated
+  Protocol protocol;
+  double poll_hz;           ///< probocom request rate (TR394 4: about 15 Hz)
+  int reply_timeout_ms;     ///< probocom: a request unanswered this long is a timeout
+  bool simulated() const { return device.empty(); }
+};
+
+/// `motors.limits:` what the daemon never commands beyond (PROTOCOLS.md's controller limits).
+struct MotorLimits {
+  Interval<double> tilt_deg;
+  Interval<double> pan_deg;
+  double velocity_dps;       ///< |velocity| bound of every axis
+  double acceleration_dps2;  ///< |change of commanded velocity| per second, every axis
+};
+
+/// `motors:` the head's motor controller: one line for all three axes (`device`), or one line
+/// per axis (`tilt`, `left`, `right`); all empty: the motors are simulated.
+struct MotorsConfig : SerialSettings {
+  std::string device;
+  std::string tilt;
+  std::string left;
+  std::string right;
+  int buffer_size;        ///< the controller's input buffer (PROTOCOLS.md: 8)
+  int in_flight;          ///< unanswered commands the host allows itself, <= buffer_size
+  double readback_hz;     ///< `P` angle read-back rate; 0: no read-back (dead reckoning)
+  int reply_timeout_ms;   ///< a command unanswered this long: the window is resynchronised
+  MotorLimits limits;
+  double delay_ms;        ///< configured motor delay: command sent to velocity reached
+  bool per_axis() const { return !tilt.empty() || !left.empty() || !right.empty(); }
+  bool simulated() const { return device.empty() && !per_axis(); }
+};
+
+/// `head:` which geometry and which TOOL VAL reports locations of (TR394 2.1, ERRATA sets).
+struct HeadConfig {
+  /// A built-in profile name (tr394, tr394-text, tr259) or an absolute path to a head file.
+  std::string profile;
+  ToolKind tool_kind;
+  /// The TOOL as a VAL location relative to T6: X, Y, Z mm and O, A, T deg (for the named tools
+  /// their VAL values: NULLTOOL (0,0,0,90,-90,0), FLANGE_TOOL (0,0,0,-180,0,-90)).
+  std::array<double, 6> tool_val;
+  bool profile_is_path() const;  ///< see is_head_file_path
+  kin::Loc tool() const { return kin::Loc::from_val(tool_val); }
+};
+
+/// One PID of TR394 5: m_n = Kg (Kp e_n + Ki sum_k c^(n-k) e_k + Kd (e_n - e_(n-1)) / dt).
+struct PidGains {
+  double kp;  ///< proportional gain
+  double ki;  ///< integral gain (on the decayed sum of errors)
+  double kd;  ///< differential gain, s
+  double c;   ///< integral decay constant, 0..1
+  double kg;  ///< global gain
+  bool operator==(const PidGains&) const = default;
+};
+
+struct PidConfig {
+  PidGains tilt;
+  PidGains pan;  ///< both pans
+};
+
+/// `stabilization.predictive:` the predictive method's estimator and feedback. These are the
+/// parameters of the method described in docs/config.md "Predictive parameters".
+struct PredictiveConfig {
+  /// Alpha-beta-gamma filter gains on the pose (Bar-Shalom and Fortmann, cited in TR394 8).
+  double alpha;
+  double beta;
+  double gamma;
+  /// Feedback on the angle error (aim at the predicted pose minus the motors' angles): commanded
+  /// rate = feed-forward rate + feedback_gain_per_s * angle error.
+  double feedback_gain_per_s;
+};
+
+/// `stabilization:` method and target (TR394 5-7).
+struct StabilizationConfig {
+  Mode mode;
+  std::array<double, 3> target_lab_mm;
+  std::array<double, 3> target_velocity_lab_mm_s;
+  int window;       ///< samples between the two differenced locations (TR394 6.2: 10)
+  int send_every;   ///< a velocity command every n samples (TR394 6.2 "threshold": 4)
+  PidConfig pid;
+  PredictiveConfig predictive;
+};
+
+/// `watchdog:`
+struct WatchdogConfig {
+  int stream_timeout_ms;  ///< no VAL sample for this long: the head is stopped
+};
+
+/// `control:` the control socket (gazectl).
+struct ControlConfig {
+  std::string socket;       ///< Unix socket path
+  int socket_mode;          ///< permission bits, e.g. 0660 (octal)
+  int max_line_bytes;       ///< longest request line accepted
+  int max_clients;          ///< simultaneous connections
+  double max_watch_hz;      ///< highest status-stream rate a `watch` client may ask for
+};
+
+/// `record:` capture of the serial traffic (PROTOCOLS.md "Captures").
+struct RecordConfig {
+  std::string path;  ///< gazecap file to write; empty: no capture
+  bool enabled() const { return !path.empty(); }
+};
+
+/// `log:`
+struct LogConfig {
+  LogLevel level;
+  double status_interval_s;  ///< a status line in the log this often; 0: never
+};
+
+/// `calibration:` offsets applied after `gazectl zero`.
+struct CalibrationConfig {
+  std::string path;
+};
+
+/// `realtime:`
+struct RealtimeConfig {
+  int sched_fifo_priority;  ///< SCHED_FIFO priority of the loop thread; 0: normal scheduling
+  bool lock_memory;         ///< mlockall(MCL_CURRENT | MCL_FUTURE) at start
+};
+
+/// `simulator:` the simulated world used for whichever side has no device (val.device empty,
+/// motors all empty).
+struct SimulatorConfig {
+  Scenario scenario;
+  std::int64_t seed;
+  double motor_lag_ms;  ///< first-order velocity lag of the simulated motors
+};
+
+struct Config {
+  ValConfig val;
+  MotorsConfig motors;
+  HeadConfig head;
+  StabilizationConfig stabilization;
+  WatchdogConfig watchdog;
+  ControlConfig control;
+  RecordConfig record;
+  LogConfig log;
+  CalibrationConfig calibration;
+  RealtimeConfig realtime;
+  SimulatorConfig simulator;
+};
+
+/// The declared defaults (the parameter table's), equal to config/gazed.yaml.
+Config defaults();
+
+}  // namespace gazed::config

@@ -1,0 +1,36 @@
+#pragma once
+// The parameter table: every configuration key declared once (STYLE.md "Parameters declared
+// once", after MoveIt Servo and ros2_control). The loader, the validator, the defaults,
+// to_yaml(), the reload rules and the table of docs/config.md all come from it.
+
+#include "gazed/config/config.hpp"
+
+#include <string>
+#include <vector>
+
+namespace gazed::config {
+
+/// What a parameter is, as the docs show it.
+struct ParamInfo {
+  std::string path;           ///< dotted YAML key, e.g. "stabilization.pid.tilt.kp"
+  std::string type;           ///< "integer", "number", "boolean", "string", "path", "choice", ...
+  std::string default_value;  ///< the default as written in YAML
+  std::string allowed;        ///< bounds or allowed values, e.g. "2 .. 256", "robotalk | probocom"
+  std::string unit;           ///< "mm", "deg", "ms", ... or "" when dimensionless
+  std::string description;    ///< one line
+  bool reloadable;            ///< may a SIGHUP reload change it
+};
+
+/// Every declared parameter, in declaration (and file) order.
+const std::vector<ParamInfo>& parameters();
+
+/// The parameter of that dotted path, or nullptr.
+const ParamInfo* find_parameter(std::string_view path);
+
+/// The markdown table of docs/config.md: | key | type | default | allowed | unit | reload | description |.
+std::string markdown_table();
+
+/// The whole configuration as YAML text that loads back to the same Config.
+std::string to_yaml(const Config& config);
+
+}  // namespace gazed::config

@@ -1,0 +1,243 @@
+// Names of the enumerations, the defaults, and the views of the parameter table (docs table,
+// YAML dump). The table itself is params.cpp.
+
+#include "param_table.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <unordered_map>
+
+namespace gazed::config {
+
+std::string_view to_string(Protocol v) {
+  switch (v) {
+    case Protocol::robotalk: return "robotalk";
+    case Protocol::probocom: return "probocom";
+  }
+  return "?";
+}
+
+std::string_view to_string(Parity v) {
+  switch (v) {
+    case Parity::none: return "none";
+    case Parity::even: return "even";
+    case Parity::odd: return "odd";
+  }
+  return "?";
+}
+
+std::string_view to_string(FlowControl v) {
+  switch (v) {
+    case FlowControl::none: return "none";
+    case FlowControl::rtscts: return "rtscts";
+    case FlowControl::xonxoff: return "xonxoff";
+  }
+  return "?";
+}
+
+std::string_view to_string(Mode v) {
+  switch (v) {
+    case Mode::predictive: return "predictive";
+    case Mode::differencing: return "differencing";
+    case Mode::jacobian: return "jacobian";
+  }
+  return "?";
+}
+
+std::string_view to_string(LogLevel v) {
+  switch (v) {
+    case LogLevel::trace: return "trace";
+    case LogLevel::debug: return "debug";
+    case LogLevel::info: return "info";
+    case LogLevel::warn: return "warn";
+    case LogLevel::error: return "error";
+    case LogLevel::critical: return "critical";
+    case LogLevel::off: return "off";
+  }
+  return "?";
+}
+
+std::string_view to_string(ToolKind v) {
+  switch (v) {
+    case ToolKind::nulltool: return "nulltool";
+    case ToolKind::flange_tool: return "flange_tool";
+    case ToolKind::custom: return "custom";
+  }
+  return "?";
+}
+
+std::string_view to_string(Scenario v) {
+  switch (v) {
+    case Scenario::circle: return "circle";
+    case Scenario::sweep_y: return "sweep-y";
+    case Scenario::sweep_o: return "sweep-o";
+    case Scenario::step: return "step";
+    case Scenario::random: return "random";
+    case Scenario::moving_target: return "moving-target";
+  }
+  return "?";
+}
+
+bool is_head_file_path(std::string_view profile) {
+  return profile.find('/') != std::string_view::npos || profile.ends_with(".yaml") ||
+         profile.ends_with(".yml");
+}
+
+bool HeadConfig::profile_is_path() const { return is_head_file_path(profile); }
+
+Config defaults() {
+  static const Config d = [] {
+    Config c{};
+    for (const detail::Decl& decl : detail::declarations()) decl.set_default(c);
+    return c;
+  }();
+  return d;
+}
+
+const std::vector<ParamInfo>& parameters() {
+  static const std::vector<ParamInfo> infos = [] {
+    std::vector<ParamInfo> v;
+    for (const detail::Decl& d : detail::declarations()) v.push_back(d.info);
+    return v;
+  }();
+  return infos;
+}
+
+const ParamInfo* find_parameter(std::string_view path) {
+  const auto& infos = parameters();
+  const auto it = std::find_if(infos.begin(), infos.end(), [&](const ParamInfo& p) { return p.path == path; });
+  return it == infos.end() ? nullptr : &*it;
+}
+
+namespace {
+
+// A markdown table cell: '|' escaped, code spans for the values.
+std::string cell(std::string_view s) {
+  std::string out;
+  for (char ch : s) {
+    if (ch == '|') out += "\\|";
+    else out += ch;
+  }
+  return out;
+}
+
+std::string code(std::string_view s) {
+  std::string out(1, '`');
+  out += s.empty() ? std::string("\"\"") : cell(s);
+  out += '`';
+  return out;
+}
+
+}  // namespace
+
+std::string markdown_table() {
+  std::string t =
+      "| key | type | default | allowed | unit | reload | description |\n"
+      "|---|---|---|---|---|---|---|\n";
+  for (const ParamInfo& p : parameters()) {
+    t += "| `" + p.path + "` | " + cell(p.type) + " | " + code(p.default_value) + " | " +
+         cell(p.allowed) + " | " + cell(p.unit) + " | " + (p.reloadable ? "yes" : "no") + " | " +
+         cell(p.description) + " |\n";
+  }
+  return t;
+}
+
+std::string to_yaml(const Config& config) {
+  std::string out;
+  std::vector<std::string> open;  // the sections the previous key sits in
+  for (const detail::Decl& d : detail::declarations()) {
+    std::vector<std::string> parts;
+    std::string_view path = d.info.path;
+    for (std::size_t dot; (dot = path.find('.')) != std::string_view::npos; path.remove_prefix(dot + 1))
+      parts.emplace_back(path.substr(0, dot));
+    std::size_t common = 0;
+    while (common < open.size() && common < parts.size() && open[common] == parts[common]) ++common;
+    open.resize(common);
+    for (std::size_t i = common; i < parts.size(); ++i) {
+      out += std::string(2 * i, ' ') + parts[i] + ":\n";
+      open.push_back(parts[i]);
+    }
+    out += std::string(2 * parts.size(), ' ') + std::string(path) + ": " + d.format(config) + "\n";
+  }
+  return out;
+}
+
+namespace detail {
+
+void Reporter::error(const YAML::Mark& mark, std::string key, std::string message) {
+  Error e;
+  e.file = file_;
+  e.line = mark.line >= 0 ? mark.line + 1 : 0;
+  e.column = mark.column >= 0 && mark.line >= 0 ? mark.column + 1 : 0;
+  e.key = std::move(key);
+  e.message = std::move(message);
+  errors_.push_back(std::move(e));
+}
+
+void Reporter::error(std::string key, std::string message) {
+  error(YAML::Mark::null_mark(), std::move(key), std::move(message));
+}
+
+YAML::Mark Place::mark() const {
+  if (value.IsDefined() && !value.IsNull() && value.Mark().line >= 0) return value.Mark();
+  return key.Mark();
+}
+
+const Decl* find_declaration(std::string_view path) {
+  static const std::unordered_map<std::string_view, const Decl*> index = [] {
+    std::unordered_map<std::string_view, const Decl*> m;
+    for (const Decl& d : declarations()) m.emplace(d.info.path, &d);
+    return m;
+  }();
+  const auto it = index.find(path);
+  return it == index.end() ? nullptr : it->second;
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  const auto lower = [](char ch) { return std::tolower(static_cast<unsigned char>(ch)); };
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      const std::size_t cost = lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) && lower(a[i - 2]) == lower(b[j - 1]))
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[n][m];
+}
+
+std::string quote(std::string_view s) {
+  std::string out = "\"";
+  for (char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (u < 0x20 || u == 0x7f) {
+      static constexpr char kHex[] = "0123456789abcdef";
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 0xf];
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
+}
+
+std::string join_path(std::string_view base_dir, std::string_view p) {
+  std::string full = (p.starts_with('/') || base_dir.empty())
+                         ? std::string(p)
+                         : std::string(base_dir) + (base_dir.ends_with('/') ? "" : "/") + std::string(p);
+  // Drop "./" segments so that the same file always reads the same.
+  for (std::size_t pos; (pos = full.find("/./")) != std::string::npos;) full.erase(pos, 2);
+  if (full.starts_with("./") && full.size() > 2) full.erase(0, 2);
+  return full;
+}
+
+}  // namespace detail
+}  // namespace gazed::config
