@@ -97,7 +97,8 @@ struct EyeAim {
 
 EyeAim aim_eye(const HeadGeometry& g, const Vec3& e, double right_minus_left) {
   EyeAim r;
-  if (!e.allFinite()) {
+  // Beyond kMaxEyeCoordinateMm the squares below (and the Jacobian's products) overflow.
+  if (!e.allFinite() || e.cwiseAbs().maxCoeff() > kMaxEyeCoordinateMm) {
     r.status = AimStatus::non_finite_input;
     return r;
   }

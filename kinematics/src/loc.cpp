@@ -58,7 +58,8 @@ Loc loc_from_lab_from_tool(const Transform& lab_from_tool) {
     loc.a = d(2, 2) > 0 ? -kPi / 2 : kPi / 2;
     const double sa = std::sin(loc.a);
     loc.t = 0.0;
-    loc.o = std::atan2(-d(0, 0) * sa, d(0, 1));
+    // wrap_pi: atan2 may return -pi, outside the documented (-180, 180].
+    loc.o = wrap_pi(std::atan2(-d(0, 0) * sa, d(0, 1)));
     return loc;
   }
   // ERRATA 3: T = atan2(D21, -D20); the printed atan2(D21, D20) gives 180° - T.

@@ -22,13 +22,18 @@ struct HeadAngles {
 /// Why a target cannot be aimed at. Every non-ok result carries finite angles.
 enum class AimStatus {
   ok,
-  non_finite_input,    ///< a NaN or infinity in the location or the target
+  non_finite_input,    ///< a NaN or infinity in the location or the target, or a target
+                       ///< farther than kMaxEyeCoordinateMm from the eye (arithmetic overflows)
   inside_tilt_circle,  ///< within |ALT_OFFSET| of the tilt axis: no tangent optic axis exists
   behind_head,         ///< behind the eye plane (z_e <= 0) or behind a camera's pan axis
   tilt_out_of_range,   ///< aimable, but the tilt is outside the configured range
   pan_out_of_range,    ///< aimable, but a pan is outside the configured range
 };
 const char* to_string(AimStatus s);
+
+/// Largest |coordinate| (mm) of a target in EYE coordinates that aim accepts: squares and the
+/// Jacobian's products stay finite below it. Physical targets are many orders of magnitude closer.
+inline constexpr double kMaxEyeCoordinateMm = 1e150;
 
 struct AimResult {
   HeadAngles angles;  ///< meaningful for ok and *_out_of_range; zeros otherwise
