@@ -5,7 +5,7 @@ file(GLOB gazed_serial_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src
 add_library(gazed_serial ${gazed_serial_sources})
 add_library(gazed::serial ALIAS gazed_serial)
 target_include_directories(gazed_serial PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(gazed_serial PUBLIC Boost::headers PRIVATE util gazed_warnings)
+target_link_libraries(gazed_serial PUBLIC gazed::drivers Boost::headers PRIVATE util gazed_warnings)
 
 # Test support: pty devices driven from a test's thread, an I/O loop on its own thread.
 if(GAZED_BUILD_TESTS)

@@ -8,10 +8,12 @@ endif()
 gazed_add_gtest(serial_tests
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/serial_settings_test.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/byte_stream_test.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/capture_recorder_test.cpp
   LIBS gazed::serial)
 
 # Lines over ptys: real ttys, a loop thread, device loss and return.
 gazed_add_gtest(serial_pty_tests
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/serial_line_pty_test.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/capture_recording_pty_test.cpp
   LIBS gazed::serial gazed::pty_testing
   LABELS pty)

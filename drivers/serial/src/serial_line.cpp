@@ -2,15 +2,10 @@
 
 #include <utility>  // before Asio (Boost 1.74 with C++20)
 
-// GCC 12 at -O2 sees a "potential null pointer dereference" inside Asio's scheduler
-// (scheduler.ipp, inlined into our handlers): a false positive in a system header.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/posix/stream_descriptor.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/write.hpp>
-#pragma GCC diagnostic pop
 
 #include <algorithm>
 #include <cerrno>
