@@ -56,16 +56,21 @@ stabilization:
   mode: predictive           # predictive | differencing (TR394 5) | jacobian (TR394 6); bumpless
   target_lab_mm: [2140, -170, 805]         # the LAB point (TR394 7's target)
   target_velocity_lab_mm_s: [0, 0, 0]      # a moving target's LAB velocity
-  window: 10                 # samples between the two differenced locations (TR394 6.2)
+  window: 10                 # samples between the two differenced locations (TR394 6.2), 2..255
   send_every: 4              # differencing/jacobian: a command every n samples (TR394 "threshold")
+  pid_input: desired_velocity  # differencing/jacobian: desired_velocity | velocity_error
   pid:                       # TR394 5: m = Kg (Kp e + Ki sum c^(n-k) e_k + Kd (e_n - e_n-1) / dt)
     tilt: {kp: 1.5, ki: 0.1, kd: 0.5, c: 0.46, kg: 0.58}   # TR394 7's tilt gains
     pan: {kp: 1.0, ki: 0.1, kd: 0.5, c: 0.46, kg: 0.58}    # TR394 7's pan gains
+  bumpless_tau_ms: 200       # after a mode switch the command blends into the new mode's
+  restart_gap_ms: 500        # a longer gap between VAL samples restarts history and filter
+  range_margin_deg: 1        # the stabilizer slows to a stop this far inside motors.limits
   predictive:                # the predictive method (docs/config.md "Predictive parameters")
-    alpha: 0.657             # alpha-beta-gamma filter gains: fading memory, theta = 0.7
-    beta: 0.2295
-    gamma: 0.0135
-    feedback_gain_per_s: 2   # rate added per radian of angle error, 1/s
+    position: {alpha: 0.784, beta: 0.384, gamma: 0.032}   # g-h-k filter, fading memory theta 0.6
+    rotation: {alpha: 0.784, beta: 0.384, gamma: 0.032}   # the same on the orientation
+    feedback_gain_per_s: 10  # rate added per radian of angle error, 1/s
+    readback_gain: 1         # share of a read-back's disagreement taken at once, 0..1
+    send_every: 1            # a command every n samples
 
 watchdog:
   stream_timeout_ms: 250     # no VAL sample for this long: every axis is stopped

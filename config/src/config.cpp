@@ -78,6 +78,14 @@ std::string_view to_string(Scenario v) {
   return "?";
 }
 
+std::string_view to_string(PidInput v) {
+  switch (v) {
+    case PidInput::desired_velocity: return "desired_velocity";
+    case PidInput::velocity_error: return "velocity_error";
+  }
+  return "?";
+}
+
 bool is_head_file_path(std::string_view profile) {
   return profile.find('/') != std::string_view::npos || profile.ends_with(".yaml") ||
          profile.ends_with(".yml");

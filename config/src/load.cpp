@@ -138,7 +138,9 @@ class Rules {
     distinct_lines();
     in_flight();
     watchdog();
-    filter_stability();
+    filter_stability("stabilization.predictive.position", c_.stabilization.predictive.position);
+    filter_stability("stabilization.predictive.rotation", c_.stabilization.predictive.rotation);
+    range_margin();
   }
 
  private:
@@ -230,25 +232,39 @@ class Rules {
     }
   }
 
-  // The g-h-k form of docs/config.md is stable iff 0 < alpha < 2, 0 < beta < 4 - 2 alpha and
-  // 0 <= gamma < alpha beta / (2 - alpha) (Jury's test on its characteristic polynomial;
-  // gamma = 0 is the alpha-beta filter).
-  void filter_stability() {
-    const std::string a = "stabilization.predictive.alpha", b = "stabilization.predictive.beta",
-                      g = "stabilization.predictive.gamma";
+  // The g-h-k form of config.hpp (FilterGains) is stable iff 0 < alpha < 2,
+  // 0 < beta < 4 - 2 alpha and 0 <= gamma < alpha beta / (2 - alpha) (Jury's test on the
+  // characteristic polynomial of its error dynamics; gamma = 0 is the alpha-beta filter).
+  void filter_stability(const std::string& s, const FilterGains& f) {
+    const std::string a = s + ".alpha", b = s + ".beta", g = s + ".gamma";
     if (!usable({a, b, g})) return;
-    const PredictiveConfig& p = c_.stabilization.predictive;
-    if (!(p.beta < 4 - 2 * p.alpha)) {
-      error(given({b, a}), "alpha " + number(p.alpha) + " and beta " + number(p.beta) +
+    if (!(f.beta < 4 - 2 * f.alpha)) {
+      error(given({b, a}), "alpha " + number(f.alpha) + " and beta " + number(f.beta) +
                                " make the filter unstable: beta must be below 4 - 2 alpha = " +
-                               number(4 - 2 * p.alpha));
+                               number(4 - 2 * f.alpha));
       return;
     }
-    const double gamma_max = p.alpha * p.beta / (2 - p.alpha);
-    if (!(p.gamma < gamma_max)) {
-      error(given({g, a, b}), "gamma " + number(p.gamma) +
+    const double gamma_max = f.alpha * f.beta / (2 - f.alpha);
+    if (!(f.gamma < gamma_max)) {
+      error(given({g, a, b}), "gamma " + number(f.gamma) +
                                   " makes the filter unstable: it must be below alpha beta / (2 - alpha) = " +
                                   number(gamma_max));
+    }
+  }
+
+  // The stabilizer's ranges are motors.limits shrunk by the margin at both ends.
+  void range_margin() {
+    const std::string m = "stabilization.range_margin_deg";
+    const double margin = c_.stabilization.range_margin_deg;
+    const std::pair<std::string, const Interval<double>*> ranges[] = {
+        {"motors.limits.tilt_deg", &c_.motors.limits.tilt_deg},
+        {"motors.limits.pan_deg", &c_.motors.limits.pan_deg}};
+    for (const auto& [key, range] : ranges) {
+      if (!usable({m, key})) continue;
+      if (!(range->max - range->min > 2 * margin)) {
+        error(given({m, key}), number(margin) + " deg at both ends leaves nothing of " + key + " [" +
+                                   number(range->min) + ", " + number(range->max) + "]");
+      }
     }
   }
 

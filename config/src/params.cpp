@@ -112,11 +112,13 @@ struct Bounds {
   T min;
   T max;
   bool min_exclusive = false;
+  bool max_exclusive = false;
 };
 
 template <class T>
 std::string bounds_text(const Bounds<T>& b) {
-  return (b.min_exclusive ? "(" : "[") + number_text(b.min) + ", " + number_text(b.max) + "]";
+  return (b.min_exclusive ? "(" : "[") + number_text(b.min) + ", " + number_text(b.max) +
+         (b.max_exclusive ? ")" : "]");
 }
 
 template <class T>
@@ -129,8 +131,10 @@ bool check_bounds(T v, const Bounds<T>& b, const YAML::Mark& mark, Reporter& r,
                 number_text(b.min));
     return false;
   }
-  if (v > b.max) {
-    r.error(mark, key, what + number_text(v) + " is above the maximum " + number_text(b.max));
+  if (b.max_exclusive ? !(v < b.max) : v > b.max) {
+    r.error(mark, key,
+            what + number_text(v) + (b.max_exclusive ? " must be less than " : " is above the maximum ") +
+                number_text(b.max));
     return false;
   }
   return true;
@@ -383,7 +387,8 @@ Decl interval(std::string path, Interval<double> def, Bounds<double> b, bool str
     }
     // Read wide (int64 or double), check the bounds, then narrow: no value wraps.
     using Wide = std::conditional_t<std::is_integral_v<T>, std::int64_t, double>;
-    const Bounds<Wide> bw{static_cast<Wide>(b.min), static_cast<Wide>(b.max), b.min_exclusive};
+    const Bounds<Wide> bw{static_cast<Wide>(b.min), static_cast<Wide>(b.max), b.min_exclusive,
+                          b.max_exclusive};
     std::array<T, 2> v{};
     bool ok = true;
     for (std::size_t i = 0; i < 2; ++i) {
@@ -544,6 +549,7 @@ constexpr std::array kProtocols{Protocol::robotalk, Protocol::probocom};
 constexpr std::array kParities{Parity::none, Parity::even, Parity::odd};
 constexpr std::array kFlowControls{FlowControl::none, FlowControl::rtscts, FlowControl::xonxoff};
 constexpr std::array kModes{Mode::predictive, Mode::differencing, Mode::jacobian};
+constexpr std::array kPidInputs{PidInput::desired_velocity, PidInput::velocity_error};
 constexpr std::array kLogLevels{LogLevel::trace, LogLevel::debug,    LogLevel::info, LogLevel::warn,
                                 LogLevel::error, LogLevel::critical, LogLevel::off};
 constexpr std::array kScenarios{Scenario::circle, Scenario::sweep_y, Scenario::sweep_o,
@@ -584,11 +590,26 @@ void add_pid(std::vector<Decl>& t, const std::string& s, const std::string& axis
   t.push_back(real(s + ".kd", def.kd, {0, 100}, "s", kReload,
                    axis + " differential gain Kd, on (e_n - e_(n-1)) / dt (TR394 5)",
                    [gains](auto& c) -> auto& { return gains(c).kd; }));
-  t.push_back(real(s + ".c", def.c, {0, 1}, "", kReload,
+  t.push_back(real(s + ".c", def.c, {0, 1, false, true}, "", kReload,
                    axis + " integral decay c: the sum is sum_k c^(n-k) e_k (TR394 5)",
                    [gains](auto& c) -> auto& { return gains(c).c; }));
   t.push_back(real(s + ".kg", def.kg, {0, 10}, "", kReload, axis + " global gain Kg (TR394 5)",
                    [gains](auto& c) -> auto& { return gains(c).kg; }));
+}
+
+// The three gains of one g-h-k filter (config.hpp FilterGains).
+template <class Gains>
+void add_filter(std::vector<Decl>& t, const std::string& s, const std::string& what, FilterGains def,
+                Gains gains) {
+  t.push_back(real(s + ".alpha", def.alpha, {0, 1, true}, "", kReload,
+                   "predictive: " + what + " filter gain on the residual",
+                   [gains](auto& c) -> auto& { return gains(c).alpha; }));
+  t.push_back(real(s + ".beta", def.beta, {0, 4, true, true}, "", kReload,
+                   "predictive: " + what + " filter rate gain, on residual / dt",
+                   [gains](auto& c) -> auto& { return gains(c).beta; }));
+  t.push_back(real(s + ".gamma", def.gamma, {0, 4, false, true}, "", kReload,
+                   "predictive: " + what + " filter acceleration gain, on 2 residual / dt^2 (0: alpha-beta)",
+                   [gains](auto& c) -> auto& { return gains(c).gamma; }));
 }
 
 std::vector<Decl> build_table() {
@@ -650,7 +671,7 @@ std::vector<Decl> build_table() {
                    "|change of commanded velocity| per second, any axis",
                    [](auto& c) -> auto& { return c.motors.limits.acceleration_dps2; }));
   t.push_back(real("motors.delay_ms", 20, {0, 500}, "ms", kReload,
-                   "motor delay (TR394 8): command sent to velocity reached; part of the prediction horizon",
+                   "motor delay (TR394 8): the axes' first-order velocity-lag time constant that prediction compensates",
                    [](auto& c) -> auto& { return c.motors.delay_ms; }));
 
   // --- head: geometry and TOOL
@@ -671,31 +692,43 @@ std::vector<Decl> build_table() {
                            {-10000, 10000}, "mm/s", kReload,
                            "the target's LAB velocity (a moving target)",
                            [](auto& c) -> auto& { return c.stabilization.target_velocity_lab_mm_s; }));
-  t.push_back(integer("stabilization.window", 10, {2, 256}, "samples", kReload,
-                      "distance in samples between the two differenced locations (TR394 6.2: 10)",
+  t.push_back(integer("stabilization.window", 10, {2, 255}, "samples", kReload,
+                      "distance in samples between the two differenced locations (TR394 6.2: 10; the history holds 256)",
                       [](auto& c) -> auto& { return c.stabilization.window; }));
   t.push_back(integer("stabilization.send_every", 4, {1, 100}, "samples", kReload,
                       "differencing/jacobian: a velocity command every n samples (TR394 6.2 \"threshold\": 4)",
                       [](auto& c) -> auto& { return c.stabilization.send_every; }));
+  t.push_back(choice("stabilization.pid_input", PidInput::desired_velocity, kPidInputs, kReload,
+                     "differencing/jacobian: the PID is fed the desired rate, or desired minus commanded rate",
+                     [](auto& c) -> auto& { return c.stabilization.pid_input; }));
   add_pid(t, "stabilization.pid.tilt", "tilt", {1.5, 0.1, 0.5, 0.46, 0.58},
           [](auto& c) -> auto& { return c.stabilization.pid.tilt; });
   add_pid(t, "stabilization.pid.pan", "pan", {1.0, 0.1, 0.5, 0.46, 0.58},
           [](auto& c) -> auto& { return c.stabilization.pid.pan; });
-  // Predictive method: alpha-beta-gamma filter in the g-h-k form of docs/config.md, defaults
-  // the fading-memory gains for theta = 0.7: 1 - theta^3, 1.5 (1 - theta)^2 (1 + theta),
-  // (1 - theta)^3 / 2.
-  t.push_back(real("stabilization.predictive.alpha", 0.657, {0, 2, true}, "", kReload,
-                   "predictive: alpha-beta-gamma filter position gain (docs/config.md)",
-                   [](auto& c) -> auto& { return c.stabilization.predictive.alpha; }));
-  t.push_back(real("stabilization.predictive.beta", 0.2295, {0, 4, true}, "", kReload,
-                   "predictive: filter rate gain, on residual / T",
-                   [](auto& c) -> auto& { return c.stabilization.predictive.beta; }));
-  t.push_back(real("stabilization.predictive.gamma", 0.0135, {0, 4}, "", kReload,
-                   "predictive: filter acceleration gain, on 2 residual / T^2 (0: alpha-beta filter)",
-                   [](auto& c) -> auto& { return c.stabilization.predictive.gamma; }));
-  t.push_back(real("stabilization.predictive.feedback_gain_per_s", 2, {0, 100}, "1/s", kReload,
-                   "predictive: rate added per unit of angle error (aim at predicted pose - motor angle)",
+  t.push_back(real("stabilization.bumpless_tau_ms", 200, {0, 10000}, "ms", kReload,
+                   "after a mode switch the command moves to the new mode's with this time constant",
+                   [](auto& c) -> auto& { return c.stabilization.bumpless_tau_ms; }));
+  t.push_back(real("stabilization.restart_gap_ms", 500, {0, 60000, true}, "ms", kReload,
+                   "a gap this long between VAL samples restarts the history and the filter",
+                   [](auto& c) -> auto& { return c.stabilization.restart_gap_ms; }));
+  t.push_back(real("stabilization.range_margin_deg", 1, {0, 20}, "deg", kReload,
+                   "the stabilizer slows to a stop this far inside motors.limits' angle ranges",
+                   [](auto& c) -> auto& { return c.stabilization.range_margin_deg; }));
+  // The predictive method (control/tuning.hpp): g-h-k filters of docs/config.md, defaults the
+  // fading-memory gains of theta = 0.6: 1 - theta^3, 1.5 (1 - theta)^2 (1 + theta), (1 - theta)^3 / 2.
+  add_filter(t, "stabilization.predictive.position", "position", {0.784, 0.384, 0.032},
+             [](auto& c) -> auto& { return c.stabilization.predictive.position; });
+  add_filter(t, "stabilization.predictive.rotation", "orientation", {0.784, 0.384, 0.032},
+             [](auto& c) -> auto& { return c.stabilization.predictive.rotation; });
+  t.push_back(real("stabilization.predictive.feedback_gain_per_s", 10, {0, 1000}, "1/s", kReload,
+                   "predictive: rate added per radian of angle error (aim at predicted pose - motor angle)",
                    [](auto& c) -> auto& { return c.stabilization.predictive.feedback_gain_per_s; }));
+  t.push_back(real("stabilization.predictive.readback_gain", 1, {0, 1}, "", kReload,
+                   "predictive: share of a read-back's disagreement with the dead-reckoned angle taken at once",
+                   [](auto& c) -> auto& { return c.stabilization.predictive.readback_gain; }));
+  t.push_back(integer("stabilization.predictive.send_every", 1, {1, 100}, "samples", kReload,
+                      "predictive: a velocity command every n samples",
+                      [](auto& c) -> auto& { return c.stabilization.predictive.send_every; }));
 
   // --- watchdog
   t.push_back(integer("watchdog.stream_timeout_ms", 250, {20, 60000}, "ms", kReload,

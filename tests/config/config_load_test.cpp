@@ -81,11 +81,15 @@ TEST(ConfigDefaults, AreTheReportsAndProtocolsNumbers) {
   // TR394 7: tilt (1.5, 0.1, 0.5, 0.46, 0.58), pan (1.0, 0.1, 0.5, 0.46, 0.58).
   EXPECT_EQ(c.stabilization.pid.tilt, (PidGains{1.5, 0.1, 0.5, 0.46, 0.58}));
   EXPECT_EQ(c.stabilization.pid.pan, (PidGains{1.0, 0.1, 0.5, 0.46, 0.58}));
-  // Fading-memory g-h-k gains for theta = 0.7 (docs/config.md).
-  const double theta = 0.7;
-  EXPECT_NEAR(c.stabilization.predictive.alpha, 1 - std::pow(theta, 3), 1e-12);
-  EXPECT_NEAR(c.stabilization.predictive.beta, 1.5 * std::pow(1 - theta, 2) * (1 + theta), 1e-12);
-  EXPECT_NEAR(c.stabilization.predictive.gamma, std::pow(1 - theta, 3) / 2, 1e-12);
+  EXPECT_EQ(c.stabilization.pid_input, PidInput::desired_velocity);
+  // Fading-memory g-h-k gains for theta = 0.6 (docs/config.md, control/tuning.hpp).
+  const double theta = 0.6;
+  for (const FilterGains& f : {c.stabilization.predictive.position, c.stabilization.predictive.rotation}) {
+    EXPECT_NEAR(f.alpha, 1 - std::pow(theta, 3), 1e-12);
+    EXPECT_NEAR(f.beta, 1.5 * std::pow(1 - theta, 2) * (1 + theta), 1e-12);
+    EXPECT_NEAR(f.gamma, std::pow(1 - theta, 3) / 2, 1e-12);
+  }
+  EXPECT_EQ(c.stabilization.predictive.send_every, 1);
   EXPECT_EQ(c.watchdog.stream_timeout_ms, 250);
   EXPECT_EQ(c.control.socket, "/run/gazed/gazed.sock");
   EXPECT_EQ(c.control.socket_mode, 6 * 64 + 6 * 8);  // 0660
@@ -162,10 +166,19 @@ stabilization:
   target_velocity_lab_mm_s: [1, -2, 3]
   window: 12
   send_every: 3
+  pid_input: velocity_error
   pid:
     tilt: {kp: 1.1, ki: 0.2, kd: 0.3, c: 0.4, kg: 0.5}
     pan: {kp: 2.1, ki: 0.25, kd: 0.35, c: 0.45, kg: 0.55}
-  predictive: {alpha: 0.5, beta: 0.2, gamma: 0.01, feedback_gain_per_s: 3}
+  bumpless_tau_ms: 150
+  restart_gap_ms: 700
+  range_margin_deg: 2
+  predictive:
+    position: {alpha: 0.5, beta: 0.2, gamma: 0.01}
+    rotation: {alpha: 0.6, beta: 0.25, gamma: 0.02}
+    feedback_gain_per_s: 3
+    readback_gain: 0.5
+    send_every: 2
 watchdog: {stream_timeout_ms: 400}
 control:
   socket: /tmp/gazed.sock
@@ -220,10 +233,15 @@ TEST(ConfigLoad, EveryKeyReachesItsOwnField) {
   EXPECT_EQ(c.stabilization.send_every, 3);
   EXPECT_EQ(c.stabilization.pid.tilt, (PidGains{1.1, 0.2, 0.3, 0.4, 0.5}));
   EXPECT_EQ(c.stabilization.pid.pan, (PidGains{2.1, 0.25, 0.35, 0.45, 0.55}));
-  EXPECT_EQ(c.stabilization.predictive.alpha, 0.5);
-  EXPECT_EQ(c.stabilization.predictive.beta, 0.2);
-  EXPECT_EQ(c.stabilization.predictive.gamma, 0.01);
+  EXPECT_EQ(c.stabilization.pid_input, PidInput::velocity_error);
+  EXPECT_EQ(c.stabilization.bumpless_tau_ms, 150.0);
+  EXPECT_EQ(c.stabilization.restart_gap_ms, 700.0);
+  EXPECT_EQ(c.stabilization.range_margin_deg, 2.0);
+  EXPECT_EQ(c.stabilization.predictive.position, (FilterGains{0.5, 0.2, 0.01}));
+  EXPECT_EQ(c.stabilization.predictive.rotation, (FilterGains{0.6, 0.25, 0.02}));
   EXPECT_EQ(c.stabilization.predictive.feedback_gain_per_s, 3.0);
+  EXPECT_EQ(c.stabilization.predictive.readback_gain, 0.5);
+  EXPECT_EQ(c.stabilization.predictive.send_every, 2);
   EXPECT_EQ(c.watchdog.stream_timeout_ms, 400);
   EXPECT_EQ(c.control.socket, "/tmp/gazed.sock");
   EXPECT_EQ(c.control.socket_mode, 6 * 64);  // 0600
@@ -305,16 +323,16 @@ TEST(ConfigErrors, WrongTypes) {
 TEST(ConfigErrors, BelowAndAboveTheBounds) {
   const Error below = only_error(parse("stabilization: {window: 0}\n"), "stabilization.window");
   EXPECT_EQ(below.message, "0 is below the minimum 2");
-  const Error above = only_error(parse("stabilization: {window: 257}\n"), "stabilization.window");
-  EXPECT_EQ(above.message, "257 is above the maximum 256");
+  const Error above = only_error(parse("stabilization: {window: 256}\n"), "stabilization.window");
+  EXPECT_EQ(above.message, "256 is above the maximum 255");
   EXPECT_EQ(only_error(parse("val: {poll_hz: 0.5}\n"), "val.poll_hz").message,
             "0.5 is below the minimum 1");
   EXPECT_EQ(only_error(parse("motors: {limits: {velocity_dps: 0}}\n"), "motors.limits.velocity_dps").message,
             "0 must be greater than 0");
   EXPECT_EQ(only_error(parse("motors: {limits: {velocity_dps: 361}}\n"), "motors.limits.velocity_dps").message,
             "361 is above the maximum 360");
-  EXPECT_EQ(only_error(parse("stabilization: {pid: {pan: {c: 1.5}}}\n"), "stabilization.pid.pan.c").message,
-            "1.5 is above the maximum 1");
+  EXPECT_EQ(only_error(parse("stabilization: {pid: {pan: {c: 1}}}\n"), "stabilization.pid.pan.c").message,
+            "1 must be less than 1");  // c = 1 would integrate without decay (TR394 5's c < 1)
   EXPECT_EQ(only_error(parse("stabilization: {pid: {tilt: {kp: -1}}}\n"), "stabilization.pid.tilt.kp").message,
             "-1 is below the minimum 0");
   // An integer beyond int64 does not wrap into the range.

@@ -88,33 +88,44 @@ double filter_spectral_radius(double alpha, double beta, double gamma) {
 
 TEST(ConfigRules, PredictiveFilterGainsAreAcceptedExactlyWhenTheFilterIsStable) {
   int accepted = 0, refused = 0;
-  for (double alpha = 0.05; alpha < 2; alpha += 0.15) {
+  for (double alpha = 0.05; alpha <= 1; alpha += 0.1) {
     for (double beta = 0.05; beta < 4; beta += 0.2) {
       for (double gamma : {0.0, 0.001, 0.01, 0.05, 0.1, 0.3, 0.6, 1.0, 2.0}) {
         const double rho = filter_spectral_radius(alpha, beta, gamma);
         if (std::abs(rho - 1) < 1e-3) continue;  // too close to the edge to call
-        const std::string text = "stabilization: {predictive: {alpha: " + std::to_string(alpha) +
-                                 ", beta: " + std::to_string(beta) + ", gamma: " + std::to_string(gamma) + "}}\n";
-        const LoadResult r = parse(text);
-        EXPECT_EQ(r.ok(), rho < 1) << text << " spectral radius " << rho << " "
-                                   << ::testing::PrintToString(r.messages());
-        (r.ok() ? accepted : refused)++;
+        const std::string gains = "{alpha: " + std::to_string(alpha) + ", beta: " +
+                                  std::to_string(beta) + ", gamma: " + std::to_string(gamma) + "}";
+        for (const char* filter : {"position", "rotation"}) {
+          const std::string text = std::string("stabilization: {predictive: {") + filter + ": " + gains + "}}\n";
+          const LoadResult r = parse(text);
+          EXPECT_EQ(r.ok(), rho < 1) << text << " spectral radius " << rho << " "
+                                     << ::testing::PrintToString(r.messages());
+          (r.ok() ? accepted : refused)++;
+        }
       }
     }
   }
   EXPECT_GT(accepted, 100);  // the grid covers both sides of the boundary
   EXPECT_GT(refused, 100);
-  EXPECT_LT(filter_spectral_radius(0.657, 0.2295, 0.0135), 1);  // the defaults
+  EXPECT_LT(filter_spectral_radius(0.784, 0.384, 0.032), 1);  // the defaults
 }
 
 TEST(ConfigRules, UnstableFilterIsReportedOnTheKeyTheFileGives) {
-  const LoadResult r = parse("stabilization:\n  predictive:\n    gamma: 0.5\n");
+  const LoadResult r = parse("stabilization:\n  predictive:\n    rotation:\n      gamma: 0.5\n");
   ASSERT_EQ(r.errors.size(), 1u);
-  EXPECT_EQ(r.errors[0].key, "stabilization.predictive.gamma");
-  EXPECT_EQ(r.errors[0].line, 3);
+  EXPECT_EQ(r.errors[0].key, "stabilization.predictive.rotation.gamma");
+  EXPECT_EQ(r.errors[0].line, 4);
   EXPECT_THAT(r.errors[0].message, HasSubstr("unstable"));
-  EXPECT_TRUE(has_error_on(parse("stabilization: {predictive: {alpha: 1.5, beta: 1.5}}\n"),
-                           "stabilization.predictive.beta"));
+  EXPECT_TRUE(has_error_on(parse("stabilization: {predictive: {position: {alpha: 1, beta: 2.5}}}\n"),
+                           "stabilization.predictive.position.beta"));
+}
+
+TEST(ConfigRules, TheRangeMarginLeavesSomeRange) {
+  EXPECT_TRUE(parse("stabilization: {range_margin_deg: 5}\nmotors: {limits: {tilt_deg: [-6, 6]}}\n").ok());
+  const LoadResult r = parse("stabilization: {range_margin_deg: 5}\nmotors: {limits: {tilt_deg: [-5, 5]}}\n");
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].key, "stabilization.range_margin_deg");
+  EXPECT_THAT(r.errors[0].message, HasSubstr("leaves nothing of motors.limits.tilt_deg [-5, 5]"));
 }
 
 }  // namespace

@@ -131,17 +131,36 @@ struct PidConfig {
   PidGains pan;  ///< both pans
 };
 
-/// `stabilization.predictive:` the predictive method's estimator and feedback. These are the
-/// parameters of the method described in docs/config.md "Predictive parameters".
-struct PredictiveConfig {
-  /// Alpha-beta-gamma filter gains on the pose (Bar-Shalom and Fortmann, cited in TR394 8).
+/// Gains of one alpha-beta-gamma filter in the g-h-k form (Bar-Shalom and Fortmann, cited in
+/// TR394 8), with dt the interval between samples:
+///   predict  x- = x + v dt + a dt^2/2,  v- = v + a dt,  a- = a
+///   correct  r = z - x-;  x = x- + alpha r;  v = v- + beta r / dt;  a = a- + 2 gamma r / dt^2
+struct FilterGains {
   double alpha;
   double beta;
-  double gamma;
+  double gamma;  ///< 0: an alpha-beta filter
+  bool operator==(const FilterGains&) const = default;
+};
+
+/// `stabilization.predictive:` the predictive method's parameters (control/'s
+/// PredictiveTuning; docs/config.md "Predictive parameters").
+struct PredictiveConfig {
+  FilterGains position;  ///< the filter on the LAB position of TOOL, per axis
+  FilterGains rotation;  ///< the filter on the orientation (residual as a rotation vector)
   /// Feedback on the angle error (aim at the predicted pose minus the motors' angles): commanded
   /// rate = feed-forward rate + feedback_gain_per_s * angle error.
   double feedback_gain_per_s;
+  /// Share of a read-back's disagreement with the dead-reckoned motor angle taken at once.
+  double readback_gain;
+  int send_every;  ///< a velocity command every n samples
 };
+
+/// What the PID of differencing and jacobian is fed (TR394 leaves it open; docs/stabilization.md).
+enum class PidInput : std::uint8_t {
+  desired_velocity,  ///< e_n = the desired aim rate; the command is the PID output
+  velocity_error,    ///< e_n = desired - current commanded rate; the command is that rate + output
+};
+std::string_view to_string(PidInput v);
 
 /// `stabilization:` method and target (TR394 5-7).
 struct StabilizationConfig {
@@ -149,9 +168,13 @@ struct StabilizationConfig {
   std::array<double, 3> target_lab_mm;
   std::array<double, 3> target_velocity_lab_mm_s;
   int window;       ///< samples between the two differenced locations (TR394 6.2: 10)
-  int send_every;   ///< a velocity command every n samples (TR394 6.2 "threshold": 4)
+  int send_every;   ///< differencing/jacobian: a command every n samples (TR394 6.2 "threshold": 4)
+  PidInput pid_input;
   PidConfig pid;
   PredictiveConfig predictive;
+  double bumpless_tau_ms;   ///< after a mode switch, the command blends into the new one's
+  double restart_gap_ms;    ///< a gap this long between samples restarts history and filter
+  double range_margin_deg;  ///< the stabilizer keeps this far inside motors.limits' ranges
 };
 
 /// `watchdog:`
