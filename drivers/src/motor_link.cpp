@@ -367,6 +367,11 @@ std::optional<MotorLinkReport> MotorLink::handle_reply(const MotorReply& reply, 
     case K::error_syntax:
       events_.add(MotorLinkEvent::error_syntax);
       if (is_motion(answered.kind)) velocity_[i].known = false;
+      if (answered.kind == MotorCommand::Kind::stop && state_ == MotorLinkState::stopping) {
+        // The S did not arrive intact: send it again (never wait for a K that cannot come).
+        stop_pending_ = true;
+        state_ = MotorLinkState::fault;
+      }
       report.kind = MotorLinkReport::Kind::syntax_error;
       return report;
     case K::error_range:
