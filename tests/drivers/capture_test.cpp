@@ -1,0 +1,271 @@
+// Captures (shared/PROTOCOLS.md "Captures (gazecap 1)"): the exact escaping, the writer, the
+// strict parser and its errors, round trips, and a real `socat -v -x` transcript.
+#include "gazed/drivers/capture.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace gazed::drivers {
+namespace {
+
+using namespace std::string_literals;
+
+TEST(CaptureEscaping, FollowsPROTOCOLSExactly) {
+  EXPECT_EQ(capture_escaped("C 1.0\r\n"), "C 1.0\\r\\n");
+  EXPECT_EQ(capture_escaped("\t\\\""), "\\t\\\\\\\"");
+  EXPECT_EQ(capture_escaped("\x00\x01\x1f\x7f\x80\xff"s), "\\x00\\x01\\x1f\\x7f\\x80\\xff");
+  EXPECT_EQ(capture_escaped(" ~AZaz09#'"), " ~AZaz09#'");  // 0x20 .. 0x7e as themselves
+  // Every byte: each escapes to itself or to one of the six forms.
+  for (int b = 0; b < 256; ++b) {
+    const std::string e = capture_escaped(std::string(1, static_cast<char>(b)));
+    if (b >= 0x20 && b <= 0x7e && b != '\\' && b != '"') {
+      EXPECT_EQ(e.size(), 1U) << b;
+    } else if (b == '\r' || b == '\n' || b == '\t' || b == '\\' || b == '"') {
+      EXPECT_EQ(e.size(), 2U) << b;
+    } else {
+      EXPECT_EQ(e.size(), 4U) << b;
+      EXPECT_EQ(e.substr(0, 2), "\\x");
+    }
+  }
+}
+
+TEST(CaptureWriter, WritesHeaderAndRecordsWithSixFractionDigits) {
+  std::ostringstream out;
+  CaptureWriter w(out);
+  const std::vector<CaptureHeader> header{{"robot", "puma-560"}, {"serial", "9600 8N1"}};
+  ASSERT_FALSE(w.begin(header, 100.0).has_value());
+  EXPECT_FALSE(w.record(100.0, CapturePort::val, CaptureDirection::tx, "L\r").has_value());
+  EXPECT_FALSE(w.record(100.0702504, CapturePort::val, CaptureDirection::rx, "L 1300 -98").has_value());
+  EXPECT_FALSE(w.comment("reply split over two reads").has_value());
+  EXPECT_FALSE(w.record(101.5, CapturePort::motor, CaptureDirection::rx, "K\r\n").has_value());
+  EXPECT_EQ(out.str(),
+            "# gazecap 1\n"
+            "# robot: puma-560\n"
+            "# serial: 9600 8N1\n"
+            "0.000000 val tx \"L\\r\"\n"
+            "0.070250 val rx \"L 1300 -98\"\n"
+            "# reply split over two reads\n"
+            "1.500000 motor rx \"K\\r\\n\"\n");
+}
+
+TEST(CaptureWriter, RefusesWhatWouldMakeABadCapture) {
+  std::ostringstream out;
+  CaptureWriter w(out);
+  EXPECT_TRUE(w.record(0, CapturePort::val, CaptureDirection::rx, "x").has_value());  // before begin
+  const std::vector<CaptureHeader> bad_key{{"a key", "v"}};
+  EXPECT_TRUE(w.begin(bad_key, 0).has_value());
+  const std::vector<CaptureHeader> bad_value{{"k", "line\nbreak"}};
+  EXPECT_TRUE(w.begin(bad_value, 0).has_value());
+  EXPECT_EQ(out.str(), "");  // nothing written by a refused call
+  ASSERT_FALSE(w.begin({}, 10.0).has_value());
+  EXPECT_TRUE(w.record(9.0, CapturePort::val, CaptureDirection::rx, "x").has_value());   // before the start
+  EXPECT_TRUE(w.record(NAN, CapturePort::val, CaptureDirection::rx, "x").has_value());
+  EXPECT_FALSE(w.record(11.0, CapturePort::val, CaptureDirection::rx, "x").has_value());
+  const auto e = w.record(10.5, CapturePort::val, CaptureDirection::rx, "x");  // out of order
+  ASSERT_TRUE(e.has_value());
+  EXPECT_NE(e->find("earlier"), std::string::npos);
+  EXPECT_FALSE(w.record(11.0, CapturePort::val, CaptureDirection::rx, "").has_value());  // nothing
+  EXPECT_TRUE(w.comment("bad\x01").has_value());
+  EXPECT_EQ(out.str(), "# gazecap 1\n1.000000 val rx \"x\"\n");
+}
+
+TEST(CaptureParser, ReadsHeaderCommentsAndRecords) {
+  const std::string text =
+      "# gazecap 1\n"
+      "# robot: puma-560\n"
+      "# a comment that is not a header line\n"
+      "# date: 2026-12-13\n"
+      "\n"
+      "0.000000 val tx \"L\\r\"\n"
+      "# comments may come anywhere\n"
+      "0.070250 val rx \"L 1300\\t\\\"\\\\\\x00\\xFF\\xab\"\n"
+      "0.070250 motor tx \"VL -5.730\\r\"\n"
+      "# late: not a header any more\n";
+  const auto p = parse_capture(text);
+  ASSERT_TRUE(p.ok()) << p.error->line << ": " << p.error->message;
+  EXPECT_EQ(p.capture.header, (std::vector<CaptureHeader>{{"robot", "puma-560"}, {"date", "2026-12-13"}}));
+  ASSERT_EQ(p.capture.records.size(), 3U);
+  EXPECT_EQ(p.capture.records[0], (CaptureRecord{0.0, CapturePort::val, CaptureDirection::tx, "L\r"}));
+  EXPECT_EQ(p.capture.records[1].t_s, 0.07025);
+  EXPECT_EQ(p.capture.records[1].bytes, "L 1300\t\"\\\x00\xff\xab"s);
+  EXPECT_EQ(p.capture.records[2].port, CapturePort::motor);
+}
+
+struct BadCase {
+  std::string text;
+  std::size_t line;
+  const char* words;  // part of the message
+};
+
+TEST(CaptureParser, EveryErrorNamesItsLineAndWhatWasWrong) {
+  const std::string ok = "# gazecap 1\n0.000000 val rx \"a\"\n";
+  const std::vector<BadCase> cases = {
+      {"", 1, "first line"},
+      {"# gazecap 2\n", 1, "first line"},
+      {"0.000000 val rx \"a\"\n", 1, "first line"},
+      {"# gazecap 1\r\n", 1, "carriage return"},
+      {ok + "0.00000 val rx \"a\"\n", 3, "six fraction digits"},
+      {ok + "1 val rx \"a\"\n", 3, "six fraction digits"},
+      {ok + "-1.000000 val rx \"a\"\n", 3, "six fraction digits"},
+      {ok + "1.000000 VAL rx \"a\"\n", 3, "'val' or 'motor'"},
+      {ok + "1.000000  val rx \"a\"\n", 3, "'val' or 'motor'"},
+      {ok + "1.000000 val in \"a\"\n", 3, "'rx' or 'tx'"},
+      {ok + "1.000000 val rx\n", 3, "missing bytes"},
+      {ok + "1.000000 val rx a\n", 3, "expected '\"'"},
+      {ok + "1.000000 val rx \"a\n", 3, "no closing"},
+      {ok + "1.000000 val rx \"a\" \n", 3, "after the closing"},
+      {ok + "1.000000 val rx \"\\q\"\n", 3, "unknown escape"},
+      {ok + "1.000000 val rx \"\\x4\"\n", 3, "two hex digits"},
+      {ok + "1.000000 val rx \"\\xg0\"\n", 3, "two hex digits"},
+      {ok + "1.000000 val rx \"a\tb\"\n", 3, "0x09"},
+      {ok + "1.000000 val rx \"\xc3\xa9\"\n", 3, "0xc3"},
+      {ok + "1.000000 val rx \"\"\n", 3, "empty chunk"},
+      {ok + "1.000000 val rx \"a\\\"\n", 3, "no closing"},
+      {ok + "2.000000 val rx \"a\"\n1.999999 motor tx \"b\"\n", 4, "time order"},
+      {ok + "1.000000 val rx \"a\"\r\n", 3, "carriage return"},
+  };
+  for (const auto& c : cases) {
+    const auto p = parse_capture(c.text);
+    ASSERT_FALSE(p.ok()) << c.text;
+    EXPECT_EQ(p.error->line, c.line) << c.text;
+    EXPECT_NE(p.error->message.find(c.words), std::string::npos) << c.text << " -> " << p.error->message;
+  }
+}
+
+TEST(CaptureRoundTrip, ArbitraryBytesComeBackExactly) {
+  std::mt19937 rng(1);
+  std::uniform_int_distribution<int> byte(0, 255), length(1, 64), port(0, 1), dir(0, 1);
+  std::uniform_real_distribution<double> gap(0.0, 0.05);
+  for (int round = 0; round < 50; ++round) {
+    Capture c;
+    c.header = {{"robot", "sim"}, {"round", std::to_string(round)}};
+    double t = 0;
+    for (int i = 0; i < 200; ++i) {
+      CaptureRecord r;
+      t += gap(rng);
+      r.t_s = std::round(t * 1e6) / 1e6;  // what a capture can hold: whole microseconds
+      r.port = port(rng) != 0 ? CapturePort::motor : CapturePort::val;
+      r.dir = dir(rng) != 0 ? CaptureDirection::tx : CaptureDirection::rx;
+      const int n = length(rng);
+      for (int k = 0; k < n; ++k) r.bytes += static_cast<char>(byte(rng));
+      c.records.push_back(r);
+    }
+    std::ostringstream out;
+    ASSERT_FALSE(write_capture(out, c).has_value());
+    const auto p = parse_capture(out.str());
+    ASSERT_TRUE(p.ok()) << p.error->line << ": " << p.error->message;
+    EXPECT_EQ(p.capture.header, c.header);
+    ASSERT_EQ(p.capture.records.size(), c.records.size());
+    for (std::size_t i = 0; i < c.records.size(); ++i) {
+      EXPECT_EQ(p.capture.records[i].bytes, c.records[i].bytes);
+      EXPECT_EQ(p.capture.records[i].port, c.records[i].port);
+      EXPECT_EQ(p.capture.records[i].dir, c.records[i].dir);
+      EXPECT_NEAR(p.capture.records[i].t_s, c.records[i].t_s, 1e-9);
+    }
+    // Writing what was read gives the same text.
+    std::ostringstream again;
+    ASSERT_FALSE(write_capture(again, p.capture).has_value());
+    EXPECT_EQ(again.str(), out.str());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// socat -v -x
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(CaptureSocat, ReadsARealTranscript) {
+  const std::string text = read_file(GAZED_SOURCE_DIR "/tests/drivers/data/socat_val_1.7.4.txt");
+  ASSERT_FALSE(text.empty());
+  const auto p = parse_socat_transcript(text);
+  ASSERT_TRUE(p.ok()) << p.error->line << ": " << p.error->message;
+  const auto& r = p.capture.records;
+  ASSERT_EQ(r.size(), 4U);
+  // The bytes make_socat_fixture.sh wrote (tests/drivers/data/README.md).
+  EXPECT_EQ(r[0].bytes, "C 1300.0 -98.0 780.0 -6.4 -90.0 0.0\r\n");
+  EXPECT_EQ(r[1].bytes, "L\r");
+  EXPECT_EQ(r[2].bytes, "C 1300.0 -97.9 780.0 -6.4 -90.0 0.0\r\nP 0.0 -90.0 90.0 0.0 0.0 0.0\r\n");
+  EXPECT_EQ(r[3].bytes, "\x00\xff\"\\\t\x7f"s);
+  EXPECT_EQ(r[0].dir, CaptureDirection::rx);
+  EXPECT_EQ(r[1].dir, CaptureDirection::tx);
+  EXPECT_EQ(r[2].dir, CaptureDirection::rx);
+  EXPECT_EQ(r[0].port, CapturePort::val);
+  // Header times 08:57:21.000802234, 21.000882719, 21.000961881, 22.000038717: microseconds
+  // padded to nine digits, so 21.802234, 21.882719, 21.961881, 22.038717 s.
+  EXPECT_DOUBLE_EQ(r[0].t_s, 0.0);
+  EXPECT_NEAR(r[1].t_s, 0.080485, 1e-9);
+  EXPECT_NEAR(r[2].t_s, 0.159647, 1e-9);
+  EXPECT_NEAR(r[3].t_s, 0.236483, 1e-9);
+
+  // '<' as rx instead (host first on socat's command line), and the motor port.
+  SocatOptions o;
+  o.rx_marker = '<';
+  o.port = CapturePort::motor;
+  const auto q = parse_socat_transcript(text, o);
+  ASSERT_TRUE(q.ok());
+  EXPECT_EQ(q.capture.records[0].dir, CaptureDirection::tx);
+  EXPECT_EQ(q.capture.records[1].dir, CaptureDirection::rx);
+  EXPECT_EQ(q.capture.records[1].port, CapturePort::motor);
+
+  // And into gazecap 1 and back.
+  std::ostringstream out;
+  ASSERT_FALSE(write_capture(out, p.capture).has_value());
+  const auto back = parse_capture(out.str());
+  ASSERT_TRUE(back.ok());
+  ASSERT_EQ(back.capture.records.size(), 4U);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(back.capture.records[i], r[i]);
+}
+
+TEST(CaptureSocat, ReadsAMidnightCrossingAndRealNanoseconds) {
+  const std::string text =
+      "> 2026/12/31 23:59:59.000999999  length=1 from=0 to=0\n 41                                               A\n--\n"
+      "> 2027/01/01 00:00:00.000000001  length=1 from=1 to=1\n 42                                               B\n--\n";
+  const auto p = parse_socat_transcript(text);
+  ASSERT_TRUE(p.ok()) << p.error->message;
+  EXPECT_NEAR(p.capture.records[1].t_s, 1.0 - 0.999999 + 0.000001, 1e-9);
+  SocatOptions ns;
+  ns.microseconds_in_nine_digits = false;
+  const auto q = parse_socat_transcript(text, ns);
+  ASSERT_TRUE(q.ok());
+  EXPECT_NEAR(q.capture.records[1].t_s, 1.0 - 0.000999, 1e-9);  // .000999999 ns -> 999 us
+}
+
+TEST(CaptureSocat, RejectsBrokenTranscriptsWithTheLine) {
+  const std::string head = "> 2026/12/13 08:57:21.000802234  length=2 from=0 to=1\n";
+  const std::vector<BadCase> cases = {
+      {"hello\n", 1, "block header"},
+      {"> 2026/12/13 08:57:21.000802234 length=2\n", 1, "block header"},
+      {"> 2026/13/13 08:57:21.000802234  length=2 from=0 to=1\n", 1, "bad date"},
+      {"> 2026/12/13 08:57:21.123456789  length=2 from=0 to=1\n", 1, "nanoseconds"},
+      {"> 2026/12/13 08:57:21.000802234  length=2 from=0 to=5\n", 1, "inconsistent"},
+      {head + " 41 42                                            AB\n", 2, "not closed"},
+      {head + " 41                                               A\n--\n", 3, "length=2"},
+      {head + " 41 42 43                                         ABC\n--\n", 2, "more bytes"},
+      {head + "41 42\n--\n", 2, "hex-dump"},
+      {head + " 41 42                                            AB\n--\n"
+              "> 2026/12/13 08:57:21.000902234  length=1 from=5 to=5\n 41                                               A\n--\n",
+       4, "bytes missing"},
+      {head + " 41 42                                            AB\n--\n"
+              "< 2026/12/13 08:57:20.000902234  length=1 from=0 to=0\n 41                                               A\n--\n",
+       4, "backwards"},
+  };
+  for (const auto& c : cases) {
+    const auto p = parse_socat_transcript(c.text);
+    ASSERT_FALSE(p.ok()) << c.text;
+    EXPECT_EQ(p.error->line, c.line) << c.text << " -> " << p.error->message;
+    EXPECT_NE(p.error->message.find(c.words), std::string::npos) << c.text << " -> " << p.error->message;
+  }
+}
+
+}  // namespace
+}  // namespace gazed::drivers
