@@ -217,7 +217,7 @@ bool Stabilizer::predictive(const Timing& tm, AxisArray& desired) {
   return true;
 }
 
-bool Stabilizer::differencing(AxisArray& desired) {
+bool Stabilizer::differencing(AxisArray& desired, bool iterate) {
   // TR394 5 eq. 6: v = (phi_(i+j) - phi_i) / dt, for the tilt and both pans.
   const std::size_t span = std::min(config_.window, history_.size() - 1);
   const StampedPose& now = history_.back(0);
@@ -239,11 +239,11 @@ bool Stabilizer::differencing(AxisArray& desired) {
   AxisArray rate{};
   for (std::size_t i = 0; i < 3; ++i) rate[i] = (aim_now[i] - aim_then[i]) / dt;
   result_.aim_rad = aim_now;
-  run_pids(rate, desired);
+  run_pids(rate, desired, iterate);
   return true;
 }
 
-bool Stabilizer::jacobian(AxisArray& desired) {
+bool Stabilizer::jacobian(AxisArray& desired, bool iterate) {
   // TR394 6.1: the pose rate over the window, through the Jacobian at the newest pose.
   const PoseRate r = history_.rate(config_.window);
   const StampedPose& now = history_.back(0);
@@ -262,14 +262,25 @@ bool Stabilizer::jacobian(AxisArray& desired) {
   const AxisArray rate = aim_rate(aj.jacobian, now.position_lab, r.velocity_lab_mm_s,
                                   r.angular_velocity_lab, target, target_velocity_);
   result_.aim_rad = aim;
-  run_pids(rate, desired);
+  run_pids(rate, desired, iterate);
   return true;
 }
 
-void Stabilizer::run_pids(const AxisArray& rate, AxisArray& desired) {
-  // TR394 5: dt is the sampling interval, between this sample and the previous one.
-  const double dt = history_.size() >= 2 ? history_.back(0).t_s - history_.back(1).t_s : 0.0;
+void Stabilizer::run_pids(const AxisArray& rate, AxisArray& desired, bool iterate) {
+  // The PID iterates where a command is sent (every send_every samples, TR394 6.2's threshold):
+  // m_n is what goes to the motors, and dt is the interval between its iterations. Iterating on
+  // samples whose outputs are never sent would let the derivative terms of the sent ones stop
+  // cancelling, which shows as drift.
+  if (!iterate) {
+    desired = pid_output_;
+    return;
+  }
+  const double t = history_.back(0).t_s;
+  const double dt = pid_has_time_ ? t - pid_t_s_ : 0.0;
+  pid_t_s_ = t;
+  pid_has_time_ = true;
   if (prime_pids_) prime_pids(rate);
+  prime_pids_ = false;
   for (std::size_t i = 0; i < 3; ++i) {
     if (config_.pid_input == PidInput::desired_velocity) {
       desired[i] = pids_[i].update(rate[i], dt);
@@ -277,6 +288,13 @@ void Stabilizer::run_pids(const AxisArray& rate, AxisArray& desired) {
       desired[i] = last_command_[i] + pids_[i].update(rate[i] - last_command_[i], dt);
     }
   }
+  pid_output_ = desired;
+}
+
+void Stabilizer::reset_pids() {
+  for (Pid& p : pids_) p.reset();
+  pid_output_ = {};
+  pid_has_time_ = false;
 }
 
 void Stabilizer::prime_pids(const AxisArray& rate) {
@@ -348,7 +366,9 @@ const StepResult& Stabilizer::step(const PoseSample& sample, double t_now, doubl
   ++method_samples_;
   // Entering a PID method: its PIDs start from the steady state of their present input, so
   // that no stale error or derivative kick reaches the command (bumpless transfer).
-  prime_pids_ = switched && method_ != Method::predictive;
+  if (switched) prime_pids_ = method_ != Method::predictive;
+  const int every = method_ == Method::predictive ? config_.predictive_send_every : config_.send_every;
+  const bool send_sample = (method_samples_ - 1) % static_cast<std::uint64_t>(every) == 0;
 
   const Timing tm = timing(t_now, backlog);
   AxisArray desired{};
@@ -367,8 +387,8 @@ const StepResult& Stabilizer::step(const PoseSample& sample, double t_now, doubl
   } else {
     switch (method_) {
       case Method::predictive: active = predictive(tm, desired); break;
-      case Method::differencing: active = differencing(desired); break;
-      case Method::jacobian: active = jacobian(desired); break;
+      case Method::differencing: active = differencing(desired, send_sample); break;
+      case Method::jacobian: active = jacobian(desired, send_sample); break;
     }
   }
   if (active) {
@@ -382,7 +402,7 @@ const StepResult& Stabilizer::step(const PoseSample& sample, double t_now, doubl
   if (!active) {
     desired = {};
     // Stopped: a PID method starts afresh when it resumes (TR394 5, from n = 0).
-    for (Pid& p : pids_) p.reset();
+    reset_pids();
   }
   if (active && switched) {
     // Bumpless transfer: keep the last command now, converge to the new method's.
@@ -394,9 +414,7 @@ const StepResult& Stabilizer::step(const PoseSample& sample, double t_now, doubl
     for (std::size_t i = 0; i < 3; ++i) desired[i] += bump_offset_[i] * w;
   }
   result_.desired_rad_s = desired;
-  const int every = method_ == Method::predictive ? config_.predictive_send_every : config_.send_every;
-  const bool send_now = (method_samples_ - 1) % static_cast<std::uint64_t>(every) == 0 || !active;
-  finish(tm, desired, t_now, send_now);
+  finish(tm, desired, t_now, send_sample || !active);
   return result_;
 }
 
@@ -408,7 +426,7 @@ const StepResult& Stabilizer::tick(double t_now, double backlog) {
   stale_ = true;
   result_.status = Status::no_data;
   result_.desired_rad_s = {};
-  for (Pid& p : pids_) p.reset();
+  reset_pids();
   finish(timing(t_now, backlog), AxisArray{}, t_now, true);
   return result_;
 }

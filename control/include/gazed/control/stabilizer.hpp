@@ -193,10 +193,11 @@ class Stabilizer {
   bool in_range(const AxisArray& aim) const;
   /// The method's desired velocities; false with result_.status set when there are none.
   bool predictive(const Timing& tm, AxisArray& desired);
-  bool differencing(AxisArray& desired);
-  bool jacobian(AxisArray& desired);
-  void run_pids(const AxisArray& rate, AxisArray& desired);
+  bool differencing(AxisArray& desired, bool iterate_pid);
+  bool jacobian(AxisArray& desired, bool iterate_pid);
+  void run_pids(const AxisArray& rate, AxisArray& desired, bool iterate);
   void prime_pids(const AxisArray& rate);
+  void reset_pids();
   /// Limits, rounding and the send decision for `desired` (zeros when holding or stopping).
   void finish(const Timing& tm, const AxisArray& desired, double t_now, bool send_now);
   double sample_interval_s() const;
@@ -228,6 +229,9 @@ class Stabilizer {
   double last_stamp_s_ = 0;
   bool stale_ = false;
   bool prime_pids_ = false;
+  AxisArray pid_output_{};   // the PIDs' last outputs
+  double pid_t_s_ = 0;       // the sample time of their last iteration
+  bool pid_has_time_ = false;
   StepResult result_;
 };
 

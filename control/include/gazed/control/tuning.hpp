@@ -8,8 +8,8 @@ namespace gazed::control {
 
 struct PredictiveTuning {
   /// Alpha-beta-gamma gains of the pose filter, position and orientation (estimator.hpp).
-  AbgGains position{AbgGains::fading_memory(0.6)};
-  AbgGains rotation{AbgGains::fading_memory(0.6)};
+  AbgGains position{AbgGains::fading_memory(0.3)};
+  AbgGains rotation{AbgGains::fading_memory(0.3)};
   /// Feedback on the angle error (aim at the predicted pose minus the motor's angle), 1/s: the
   /// commanded rate is the feed-forward rate plus this times the error.
   double feedback_gain_per_s = 10.0;

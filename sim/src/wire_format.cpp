@@ -1,0 +1,66 @@
+#include "gazed/sim/wire_format.hpp"
+
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+
+namespace gazed::sim {
+
+using drivers::MotorCommand;
+using drivers::MotorReply;
+
+namespace {
+
+__attribute__((format(printf, 1, 2))) std::string printed(const char* format, ...) {
+  char buffer[128];
+  std::va_list args;
+  va_start(args, format);
+  const int n = std::vsnprintf(buffer, sizeof buffer, format, args);
+  va_end(args);
+  return std::string(buffer, n > 0 ? static_cast<std::size_t>(n) : 0U);
+}
+
+}  // namespace
+
+std::string format_command(const MotorCommand& c) {
+  const char axis = drivers::axis_letter(c.axis);
+  switch (c.kind) {
+    case MotorCommand::Kind::velocity: return printed("V%c %.3f\r", axis, c.value);
+    case MotorCommand::Kind::slew: return printed("A%c %.3f\r", axis, c.value);
+    case MotorCommand::Kind::position: return printed("P%c\r", axis);
+    case MotorCommand::Kind::stop: return "S\r";
+    case MotorCommand::Kind::query: return "Q\r";
+  }
+  return "?\r";
+}
+
+std::string format_reply(const MotorReply& r) {
+  switch (r.kind) {
+    case MotorReply::Kind::ack: return "K\r\n";
+    case MotorReply::Kind::position: return printed("P%c %.3f\r\n", drivers::axis_letter(r.axis), r.value);
+    case MotorReply::Kind::state: return printed("Q %s %d\r\n", r.fault ? "FAULT" : "OK", r.free_slots);
+    case MotorReply::Kind::error_syntax: return "E1\r\n";
+    case MotorReply::Kind::error_range: return "E2\r\n";
+    case MotorReply::Kind::error_fault: return "E3\r\n";
+  }
+  return "E1\r\n";
+}
+
+std::string format_val_location(ValProtocol protocol, const std::array<double, 6>& v) {
+  if (protocol == ValProtocol::robotalk)
+    return printed("C %.1f %.1f %.1f %.1f %.1f %.1f\r\n", v[0], v[1], v[2], v[3], v[4], v[5]);
+  return printed("L %.0f %.0f %.0f %.0f %.0f %.0f\r\n", v[0], v[1], v[2], v[3], v[4], v[5]);
+}
+
+std::array<double, 6> parse_val_location(const std::string& frame) {
+  std::array<double, 6> v{};
+  const char* p = frame.c_str() + 1;  // past the tag
+  for (double& x : v) {
+    char* end = nullptr;
+    x = std::strtod(p, &end);
+    p = end;
+  }
+  return v;
+}
+
+}  // namespace gazed::sim
