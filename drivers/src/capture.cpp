@@ -235,7 +235,7 @@ std::optional<std::string> CaptureWriter::record(double now_s, CapturePort port,
                                                  std::string_view bytes) {
   if (!begun_) return std::string("capture: record() before begin()");
   const double t = now_s - start_s_;
-  if (!std::isfinite(t) || t < 0 || t > 1e12) return "capture: time " + std::to_string(t) + " s is out of range";
+  if (!std::isfinite(t) || t < 0 || t >= 1e9) return "capture: time " + std::to_string(t) + " s is out of range";
   const std::int64_t us = std::llround(t * 1e6);
   if (us < last_us_) {
     return "capture: time " + format_micros(us) + " s is earlier than the previous record's " + format_micros(last_us_);
@@ -299,9 +299,11 @@ CaptureParse parse_capture(std::string_view text) {
       const std::size_t colon = line.find(": ", 2);
       if (colon == std::string_view::npos || colon == 2) continue;
       const std::string_view key = line.substr(2, colon - 2);
-      bool is_key = true;
-      for (char c : key) is_key = is_key && key_char(c);
-      if (is_key) p.capture.header.push_back({std::string(key), std::string(line.substr(colon + 2))});
+      const std::string_view value = line.substr(colon + 2);
+      bool is_header = true;
+      for (char c : key) is_header = is_header && key_char(c);
+      for (char c : value) is_header = is_header && printable(c);
+      if (is_header) p.capture.header.push_back({std::string(key), std::string(value)});
       continue;
     }
 
@@ -311,10 +313,12 @@ CaptureParse parse_capture(std::string_view text) {
     if (sp1 == std::string_view::npos) return fail(p, n, "a record is '<t> <port> <dir> \"<bytes>\"'");
     const std::string_view t = line.substr(0, sp1);
     const std::size_t point = t.find('.');
-    const auto whole = point == std::string_view::npos ? std::nullopt : parse_digits(t.substr(0, point), 12);
+    // At most nine digits of seconds (31 years): microseconds then stay exact in a double.
+    const auto whole = point == std::string_view::npos ? std::nullopt : parse_digits(t.substr(0, point), 9);
     const auto frac = point == std::string_view::npos ? std::nullopt : parse_digits(t.substr(point + 1), 6);
     if (!whole || !frac || t.size() - point - 1 != 6) {
-      return fail(p, n, "time '" + std::string(t.substr(0, 40)) + "' must be seconds with six fraction digits (12.345678)");
+      return fail(p, n, "time '" + std::string(t.substr(0, 40)) +
+                            "' must be seconds (at most nine digits) with six fraction digits (12.345678)");
     }
     const std::int64_t us = *whole * 1'000'000 + *frac;
     if (us < last_us) {
@@ -398,6 +402,7 @@ CaptureParse parse_socat_transcript(std::string_view text, const SocatOptions& o
       last_us = us;
     }
     if (us < last_us) return fail(p, n, "time goes backwards (the wall clock was set back?)");
+    if (us - first_us >= 1'000'000'000'000'000) return fail(p, n, "the transcript spans more than 1e9 s");
     last_us = us;
     r.t_s = static_cast<double>(us - first_us) / 1e6;
 

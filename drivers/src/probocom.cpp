@@ -89,10 +89,7 @@ std::optional<std::string_view> ProbocomPoller::poll(double now_s) {
     started_ = true;
     next_send_s_ = now_s;
   }
-  if (outstanding_ && now_s - sent_s_ >= config_.reply_timeout_s) {
-    events_.add(ProbocomEvent::timeout);
-    outstanding_ = false;
-  }
+  expire(now_s);
   if (outstanding_ || now_s < next_send_s_) return std::nullopt;
 
   outstanding_ = true;
@@ -111,9 +108,17 @@ double ProbocomPoller::next_deadline_s() const {
   return next_send_s_;
 }
 
+void ProbocomPoller::expire(double now_s) {
+  if (outstanding_ && now_s - sent_s_ >= config_.reply_timeout_s) {
+    events_.add(ProbocomEvent::timeout);
+    outstanding_ = false;
+  }
+}
+
 bool ProbocomPoller::line_answers_request() const { return outstanding_ && line_start_s_ >= sent_s_; }
 
 std::optional<ProbocomSample> ProbocomPoller::push(char byte, double now_s) {
+  expire(now_s);  // a reply 250 ms late answers nothing, even if poll() was not called since
   if (decoder_.at_line_start()) line_start_s_ = now_s;
   const auto reply = decoder_.push(byte);
   if (decoder_.last_was_too_long()) {

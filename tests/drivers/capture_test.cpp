@@ -80,6 +80,7 @@ TEST(CaptureParser, ReadsHeaderCommentsAndRecords) {
       "# robot: puma-560\n"
       "# a comment that is not a header line\n"
       "# date: 2026-12-13\n"
+      "# bytes: \x01\xff are not a header value: a comment\n"
       "\n"
       "0.000000 val tx \"L\\r\"\n"
       "# comments may come anywhere\n"
@@ -111,6 +112,7 @@ TEST(CaptureParser, EveryErrorNamesItsLineAndWhatWasWrong) {
       {"# gazecap 1\r\n", 1, "carriage return"},
       {ok + "0.00000 val rx \"a\"\n", 3, "six fraction digits"},
       {ok + "1 val rx \"a\"\n", 3, "six fraction digits"},
+      {ok + "1000000000.000000 val rx \"a\"\n", 3, "nine digits"},
       {ok + "-1.000000 val rx \"a\"\n", 3, "six fraction digits"},
       {ok + "1.000000 VAL rx \"a\"\n", 3, "'val' or 'motor'"},
       {ok + "1.000000  val rx \"a\"\n", 3, "'val' or 'motor'"},
@@ -258,6 +260,9 @@ TEST(CaptureSocat, RejectsBrokenTranscriptsWithTheLine) {
       {head + " 41 42                                            AB\n--\n"
               "< 2026/12/13 08:57:20.000902234  length=1 from=0 to=0\n 41                                               A\n--\n",
        4, "backwards"},
+      {head + " 41 42                                            AB\n--\n"
+              "< 9026/12/13 08:57:20.000902234  length=1 from=0 to=0\n 41                                               A\n--\n",
+       4, "spans"},
   };
   for (const auto& c : cases) {
     const auto p = parse_socat_transcript(c.text);

@@ -158,6 +158,15 @@ TEST(ProbocomPoller, AStaleReplyToATimedOutRequestIsDroppedNotStampedWrong) {
   EXPECT_DOUBLE_EQ(got[0].t_s, 0.5 * (0.25 + 0.31));
 }
 
+TEST(ProbocomPoller, AReplyLaterThanTheTimeoutAnswersNothingEvenWithoutAPollBetween) {
+  ProbocomPoller p(ProbocomPollerConfig{});
+  ASSERT_TRUE(p.poll(0.0).has_value());
+  EXPECT_TRUE(deliver(p, "L 1 2 3 4 5 6\r\n", 0.30).empty());
+  EXPECT_EQ(p.events()[ProbocomEvent::timeout], 1U);
+  EXPECT_EQ(p.events()[ProbocomEvent::unsolicited], 1U);
+  EXPECT_FALSE(p.outstanding());
+}
+
 TEST(ProbocomPoller, UnsolicitedRefusedWrongKindAndInvalidRepliesAreCounted) {
   ProbocomPoller p(ProbocomPollerConfig{});
   EXPECT_TRUE(deliver(p, "L 1 2 3 4 5 6\r\n", 0.0).empty());  // before any request

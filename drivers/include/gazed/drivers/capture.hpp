@@ -73,7 +73,7 @@ class CaptureWriter {
   std::optional<std::string> begin(std::span<const CaptureHeader> header, double start_s);
 
   /// One record: `<t> <port> <dir> "<bytes>"`, t = now_s - start_s with six fraction digits.
-  /// Errors: begin() not called, non-finite or negative t, t earlier than the previous
+  /// Errors: begin() not called, t non-finite, negative or >= 1e9 s, t earlier than the previous
   /// record's (to the microsecond), a failed stream. An empty chunk writes nothing.
   std::optional<std::string> record(double now_s, CapturePort port, CaptureDirection dir,
                                     std::string_view bytes);
@@ -92,8 +92,9 @@ class CaptureWriter {
 std::optional<std::string> write_capture(std::ostream& out, const Capture& capture);
 
 /// Parses gazecap 1, strictly: the first line is "# gazecap 1"; other lines starting with '#'
-/// are comments anywhere ("# key: value" before the first record are the header); empty lines
-/// are skipped; a record is `<t> <port> <dir> "<bytes>"` with t = digits '.' six digits,
+/// are comments anywhere ("# key: value" before the first record, with a key as above and a
+/// printable value, are the header); empty lines
+/// are skipped; a record is `<t> <port> <dir> "<bytes>"` with t = 1 to 9 digits '.' six digits,
 /// single spaces between fields, nothing after the closing quote, only the escapes above,
 /// no empty chunk, and records in time order (equal times allowed). A CR anywhere is an
 /// error (the file was given CR LF line ends). The error names the line and what was wrong.

@@ -166,6 +166,7 @@ class ProbocomPoller {
 
  private:
   bool line_answers_request() const;
+  void expire(double now_s);
 
   ProbocomPollerConfig config_;
   double period_s_;
