@@ -498,16 +498,17 @@ TEST_P(MotorLinkLatency, ANewVelocityReachesTheMotorBehindAtMostTheWindowAndTheQ
   MotorLinkConfig c;  // read-backs on
   c.window = GetParam();
   Bench bench(c, AxisSet::all());
-  double worst_s = 0;
+  double worst_s = 0, sum_s = 0;
   double t = 0;
-  for (int trial = 0; trial < 20; ++trial) {
-    const double busy_until = t + 0.3 + 0.0137 * trial;  // T and L keep the line full
+  const int kTrials = 100;
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const double busy_until = t + 0.3 + 0.00137 * trial;  // T and L keep the line full
     for (; t < busy_until; t += kDt) {
       bench.link.set_velocity(Axis::tilt, 10.0 + std::sin(40 * t));
       bench.link.set_velocity(Axis::left, -20.0 + std::cos(40 * t));
       bench.step(t, kDt);
     }
-    const double want = 30.0 + trial;
+    const double want = 30.0 + 0.5 * trial;  // within the 90 deg/s limit
     bench.link.set_velocity(Axis::right, want);
     const double set_at = t;
     while (bench.controller.velocity[axis_index(Axis::right)] != want && t < set_at + 1.0) {
@@ -517,6 +518,7 @@ TEST_P(MotorLinkLatency, ANewVelocityReachesTheMotorBehindAtMostTheWindowAndTheQ
       t += kDt;
     }
     worst_s = std::max(worst_s, t - set_at);
+    sum_s += t - set_at;
   }
   // Ahead of the new R velocity: at most the window's unanswered commands, the queued T and L
   // and three P read-backs (newest-per-axis keeps the queue at one entry per axis). None takes
@@ -526,6 +528,7 @@ TEST_P(MotorLinkLatency, ANewVelocityReachesTheMotorBehindAtMostTheWindowAndTheQ
   EXPECT_LT(worst_s, bound_s);
   EXPECT_EQ(bench.controller.overflows, 0);
   RecordProperty("worst_latency_us", static_cast<int>(std::lround(worst_s * 1e6)));
+  RecordProperty("mean_latency_us", static_cast<int>(std::lround(sum_s / kTrials * 1e6)));
 }
 
 INSTANTIATE_TEST_SUITE_P(Windows, MotorLinkLatency, ::testing::Values(1, 2, 3, 8));
