@@ -14,7 +14,6 @@
 #include <memory>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace gazed::serial {
@@ -59,12 +58,8 @@ class CaptureOverPty : public ::testing::Test {
   }
   // Waits (from the test's thread) until the line has counted `n` completed writes.
   bool wait_written(SerialLine& line, std::uint64_t n) {
-    const auto deadline = std::chrono::steady_clock::now() + testing::kPatience;
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (loop.call([&] { return line.counters().chunks_written; }) >= n) return true;
-      std::this_thread::sleep_for(1ms);
-    }
-    return false;
+    return testing::eventually(
+        [&] { return loop.call([&] { return line.counters().chunks_written; }) >= n; });
   }
 
   TempDir dir;

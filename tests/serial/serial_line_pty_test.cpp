@@ -29,7 +29,6 @@ namespace gazed::serial {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::kPatience;
 using testing::LoopThread;
 using testing::read_exactly;
 using testing::StreamProbe;
@@ -200,7 +199,9 @@ TEST_F(PtyLine, SettingsTheDeviceDoesNotTakeAreReported) {
   } else {
     EXPECT_EQ(ec, std::make_error_code(std::errc::invalid_argument));
     const auto s = probe.snapshot();
-    ASSERT_EQ(s.count(Kind::open_failed), 1U);
+    // The first attempt, and any retry made before the snapshot, fail the same way.
+    ASSERT_GE(s.count(Kind::open_failed), 1U);
+    EXPECT_EQ(s.count(Kind::opened), 0U);
     const auto& m = s.events.at(0).message;
     EXPECT_NE(m.find("device did not take the settings"), std::string::npos) << m;
     EXPECT_NE(m.find("data_bits: asked 7, device has 8"), std::string::npos) << m;
@@ -391,7 +392,9 @@ TEST_F(PtyLine, AFloodOfInputIsDeliveredInBoundedChunks) {
   ASSERT_TRUE(probe.wait_for_events(Kind::opened, 1));
 
   std::string flood(1 << 20, '\0');  // 1 MiB, a pattern that shows reordering or loss
-  for (std::size_t i = 0; i < flood.size(); ++i) flood[i] = static_cast<char>((i * 7 + i / 251) & 0xff);
+  for (std::size_t i = 0; i < flood.size(); ++i) {
+    flood[i] = static_cast<char>((i * 7 + i / 251) & 0xff);
+  }
   ASSERT_TRUE(write_all(device.master_fd(), flood, 20s));
   ASSERT_TRUE(probe.wait_for_bytes(flood.size(), 20s));
   const auto s = probe.snapshot();
@@ -439,9 +442,8 @@ TEST_F(PtyLine, TheWriteQueueBoundIsHonoured) {
   const std::string drained = read_exactly(device.master_fd(), accepted.size(), 20s);
   EXPECT_EQ(drained.size(), accepted.size());
   EXPECT_TRUE(drained == accepted);
-  ASSERT_TRUE(probe.wait([&](const StreamProbe::State&) { return true; }));
-  // Wait for the last completions to be counted.
-  for (int i = 0; i < 500 && counters().write_queue_bytes != 0; ++i) std::this_thread::sleep_for(2ms);
+  // The last completion is counted once the loop has run it.
+  EXPECT_TRUE(testing::eventually([&] { return counters().write_queue_bytes == 0; }));
   c = counters();
   EXPECT_EQ(c.write_queue_bytes, 0U);
   EXPECT_EQ(c.bytes_written, accepted.size());
@@ -471,9 +473,7 @@ TEST_F(PtyLine, AStallBlocksNothing) {
   });
 
   // The stall: nothing on the line while the timer ticks 20 times (about 100 ms).
-  const auto deadline = std::chrono::steady_clock::now() + kPatience;
-  while (ticks < 20 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(1ms);
-  EXPECT_GE(ticks.load(), 20);
+  EXPECT_TRUE(testing::eventually([&] { return ticks >= 20; }));
   EXPECT_EQ(probe.snapshot().bytes, "");
   EXPECT_EQ(write("Q\r"), WriteResult::queued);
   EXPECT_EQ(read_exactly(device.master_fd(), 2), "Q\r");
@@ -510,7 +510,8 @@ TEST_F(PtyLine, StopIsFinalAndSilent) {
 TEST_F(PtyLine, AHandlerMayStopTheLineFromInsideARead) {
   loop.call([&] {
     line = std::make_unique<SerialLine>(loop.io(), options(), steady);
-    line->set_handlers(probe.handlers([this](Clock::time_point, std::string_view) { line->stop(); }));
+    line->set_handlers(
+        probe.handlers([this](Clock::time_point, std::string_view) { line->stop(); }));
   });
   ASSERT_EQ(start(), std::error_code());
   ASSERT_TRUE(write_all(device.master_fd(), "first"));

@@ -76,7 +76,9 @@ TEST(SettingsValidation, NamesEveryBadField) {
   EXPECT_TRUE(mentions(errors, "flow_control"));
   EXPECT_TRUE(mentions(validate(SerialSettings{.data_bits = 4}), "data_bits: 4"));
   EXPECT_TRUE(mentions(validate(SerialSettings{.stop_bits = 0}), "stop_bits: 0"));
-  for (int bits = 5; bits <= 8; ++bits) EXPECT_TRUE(validate(SerialSettings{.data_bits = bits}).empty());
+  for (int bits = 5; bits <= 8; ++bits) {
+    EXPECT_TRUE(validate(SerialSettings{.data_bits = bits}).empty());
+  }
 }
 
 TEST(SettingsToTermios, DefaultIsRaw8N1WithoutFlowControl) {
@@ -158,7 +160,8 @@ TEST(CompareTermios, ReportsEachFieldTheDeviceDidNotTake) {
   EXPECT_TRUE(mentions(diffs, "flow_control: asked rtscts, device has none"));
   EXPECT_EQ(diffs.size(), 6U);
   tio.c_lflag |= ECHO;
-  EXPECT_TRUE(mentions(compare_termios(SerialSettings{}, tio), "raw mode: asked yes, device has no"));
+  EXPECT_TRUE(
+      mentions(compare_termios(SerialSettings{}, tio), "raw mode: asked yes, device has no"));
 }
 
 TEST(SettingsText, ParseAndDescribe) {
@@ -203,7 +206,8 @@ TEST(SerialLineOptionsValidation, NamesEveryBadOption) {
   SerialLineOptions inverted = ok;
   inverted.reopen_initial = std::chrono::milliseconds(500);
   inverted.reopen_max = std::chrono::milliseconds(100);
-  EXPECT_TRUE(mentions(validate(inverted), "reopen_max: 100 ms is less than reopen_initial (500 ms)"));
+  EXPECT_TRUE(
+      mentions(validate(inverted), "reopen_max: 100 ms is less than reopen_initial (500 ms)"));
 }
 
 }  // namespace

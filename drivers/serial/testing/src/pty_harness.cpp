@@ -18,7 +18,8 @@ namespace {
 using steady = std::chrono::steady_clock;
 
 int remaining_ms(steady::time_point deadline) {
-  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - steady::now());
+  const auto left =
+      std::chrono::duration_cast<std::chrono::milliseconds>(deadline - steady::now());
   return left.count() < 0 ? 0 : static_cast<int>(left.count());
 }
 
@@ -96,6 +97,15 @@ std::string read_for(int fd, std::chrono::milliseconds window) {
     ::poll(&p, 1, std::min(remaining_ms(deadline), 50));
   }
   return out;
+}
+
+bool eventually(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
+  const auto deadline = steady::now() + timeout;
+  while (!pred()) {
+    if (steady::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
 }
 
 bool read_termios(const std::string& path, termios& tio, std::error_code& error) {

@@ -59,6 +59,10 @@ std::string read_exactly(int fd, std::size_t n, std::chrono::milliseconds timeou
 /// Reads whatever comes on `fd` during `window`.
 std::string read_for(int fd, std::chrono::milliseconds window);
 
+/// Polls `pred` from the test's thread (every millisecond or so) until it holds; false if
+/// `timeout` passed first. For conditions no callback signals, e.g. a counter read via call().
+bool eventually(const std::function<bool()>& pred, std::chrono::milliseconds timeout = kPatience);
+
 /// termios of the tty at `path`, read by opening it (O_NOCTTY | O_NONBLOCK) and tcgetattr().
 /// False with `error` set if it cannot be opened or read.
 bool read_termios(const std::string& path, termios& tio, std::error_code& error);
