@@ -6,5 +6,11 @@ add_library(gazed_daemon ${gazed_daemon_sources})
 add_library(gazed::daemon ALIAS gazed_daemon)
 target_include_directories(gazed_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gazed_daemon
-  PUBLIC Boost::headers nlohmann_json::nlohmann_json
+  PUBLIC gazed::control gazed::drivers gazed::config gazed::kinematics Boost::headers
+         nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::SYSTEMD gazed_warnings)
+target_link_libraries(gazed_daemon PUBLIC gazed::serial yaml-cpp)
+
+add_executable(gazed src/main.cpp)
+target_link_libraries(gazed PRIVATE gazed::daemon spdlog::spdlog CLI11::CLI11 gazed_warnings)
+install(TARGETS gazed RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,96 @@
+#pragma once
+// The Asio shell around the Engine: one event loop for the control path (the lines, the
+// engine's deadline timer, signals, the control socket, sd_notify). No blocking call on it.
+
+#include "gazed/config/config.hpp"
+#include "gazed/daemon/control_server.hpp"
+#include "gazed/daemon/engine.hpp"
+#include "gazed/daemon/notify.hpp"
+#include "gazed/serial/byte_stream.hpp"
+#include "gazed/serial/clock.hpp"
+
+#include <utility>  // before Asio (Boost 1.74 with g++ 12 in C++20)
+#include <boost/asio.hpp>
+
+#include <array>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gazed::daemon {
+
+/// Calibration offsets (`gazectl zero`), kept in calibration.path as YAML:
+/// `offsets_deg: {tilt: ., pan_left: ., pan_right: .}`. A missing file is all zeros.
+struct CalibrationFile {
+  std::array<double, 3> offsets_deg{};
+  std::string error;  ///< why the file could not be read (empty: fine or absent)
+};
+CalibrationFile load_calibration(const std::string& path);
+/// Writes the file atomically (temporary + rename). Returns an error message or empty.
+std::string save_calibration(const std::string& path, const std::array<double, 3>& offsets_deg);
+
+struct AppOptions {
+  std::string config_path;  ///< re-read on SIGHUP and `reload`
+  config::Config config;
+  kin::HeadGeometry geometry;
+  /// Device paths to use instead of the config's (the embedded simulator's ptys).
+  std::optional<std::string> val_device;
+  std::optional<std::array<std::string, 3>> motor_devices;  ///< [0] for a shared line
+};
+
+/// A callback the shell invokes with every log event (the engine's and its own).
+using LogSink = std::function<void(LogEvent::Level, const std::string&)>;
+
+class App {
+ public:
+  App(boost::asio::io_context& io, AppOptions options, LogSink log);
+  ~App();
+  App(const App&) = delete;
+  App& operator=(const App&) = delete;
+
+  /// Opens the lines and the control socket; returns an error message if the socket failed.
+  std::string start();
+  /// The exit status once the loop has ended: 0 after a clean stop, 1 when the engine failed.
+  int exit_code() const { return exit_code_; }
+  /// Status as the control socket shows it.
+  nlohmann::json status() const;
+  /// SIGHUP: re-read the file; a valid, reloadable one is swapped in, otherwise refused.
+  nlohmann::json reload();
+  void shutdown();
+
+ private:
+  double now_s() const;
+  void flush();
+  void schedule();
+  void on_timer(const boost::system::error_code& ec);
+  void on_stream_event(Port port, const serial::StreamEvent& e);
+  void watch_signals();
+  void log(LogEvent::Level level, const std::string& message) const;
+  void finish();
+
+  boost::asio::io_context& io_;
+  AppOptions options_;
+  LogSink log_;
+  serial::SteadyClock clock_;
+  double start_s_ = 0;
+  std::unique_ptr<Engine> engine_;
+  std::vector<std::unique_ptr<serial::ByteStream>> lines_;  ///< index = engine port
+  std::unique_ptr<ControlServer> control_;
+  Notifier notifier_;
+  boost::asio::steady_timer timer_;
+  boost::asio::steady_timer watchdog_timer_;
+  boost::asio::steady_timer status_timer_;
+  boost::asio::steady_timer exit_timer_;
+  boost::asio::signal_set signals_;
+  std::shared_ptr<serial::ChunkRecorder> recorder_;
+  std::unique_ptr<std::ofstream> capture_file_;
+  bool ready_notified_ = false;
+  bool finishing_ = false;
+  int exit_code_ = 0;
+  std::uint64_t generation_ = 1;
+  std::string last_reload_ = "none";
+};
+
+}  // namespace gazed::daemon

@@ -1,0 +1,422 @@
+#include "gazed/daemon/app.hpp"
+
+#include "gazed/config/load.hpp"
+#include "gazed/config/reload.hpp"
+#include "gazed/drivers/capture.hpp"
+#include "gazed/serial/serial_line.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+namespace gazed::daemon {
+
+namespace asio = boost::asio;
+using Level = LogEvent::Level;
+
+// --- Calibration file ------------------------------------------------------------------------
+
+CalibrationFile load_calibration(const std::string& path) {
+  CalibrationFile c;
+  if (path.empty() || !std::filesystem::exists(path)) return c;
+  try {
+    const YAML::Node root = YAML::LoadFile(path);
+    const YAML::Node o = root["offsets_deg"];
+    const char* names[3] = {"tilt", "pan_left", "pan_right"};
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!o || !o[names[i]]) throw std::runtime_error(std::string("offsets_deg.") + names[i] + " is missing");
+      const double v = o[names[i]].as<double>();
+      if (!std::isfinite(v) || std::abs(v) > 30.0)
+        throw std::runtime_error(std::string("offsets_deg.") + names[i] + " must be finite and within ±30°");
+      c.offsets_deg[i] = v;
+    }
+  } catch (const std::exception& e) {
+    c.offsets_deg = {};
+    c.error = path + ": " + e.what() + " (calibration ignored: offsets 0)";
+  }
+  return c;
+}
+
+std::string save_calibration(const std::string& path, const std::array<double, 3>& o) {
+  if (path.empty()) return "calibration.path is empty: calibration not saved";
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) return "cannot write " + tmp;
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "# gazed calibration (gazectl zero): motor angle minus kinematic angle, degrees\n"
+                  "offsets_deg: {tilt: %.6f, pan_left: %.6f, pan_right: %.6f}\n",
+                  o[0], o[1], o[2]);
+    out << buf;
+    if (!out.flush()) return "cannot write " + tmp;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return "cannot rename " + tmp + " to " + path + ": " + ec.message();
+  return {};
+}
+
+// --- Helpers ---------------------------------------------------------------------------------
+
+namespace {
+
+double seconds(serial::Clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+
+serial::SerialSettings serial_settings(const config::SerialSettings& s) {
+  serial::SerialSettings out;
+  out.baud = static_cast<unsigned>(s.baud);
+  out.data_bits = s.data_bits;
+  out.parity = s.parity == config::Parity::none  ? serial::Parity::none
+               : s.parity == config::Parity::even ? serial::Parity::even
+                                                   : serial::Parity::odd;
+  out.stop_bits = s.stop_bits;
+  out.flow_control = s.flow_control == config::FlowControl::none     ? serial::FlowControl::none
+                     : s.flow_control == config::FlowControl::rtscts ? serial::FlowControl::rtscts
+                                                                     : serial::FlowControl::xonxoff;
+  return out;
+}
+
+/// Writes every chunk of every line into one gazecap file, and tells the engine when a write
+/// to a motor line completed (the loop's latency figure).
+class Recorder final : public serial::ChunkRecorder {
+ public:
+  Recorder(std::ostream* out, double start_s, std::function<void(std::string_view, double)> on_tx)
+      : writer_(out ? std::make_unique<drivers::CaptureWriter>(*out) : nullptr), on_tx_(std::move(on_tx)) {
+    if (writer_) {
+      const std::vector<drivers::CaptureHeader> header{
+          {"tool", "gazed"}, {"note", "recorded by gazed record.path; t = seconds since gazed opened the capture"}};
+      writer_->begin(header, start_s);
+    }
+  }
+  void on_chunk(serial::Clock::time_point t, std::string_view port, serial::Direction dir,
+                std::string_view bytes) override {
+    const double ts = seconds(t);
+    if (dir == serial::Direction::tx) on_tx_(port, ts);
+    if (!writer_) return;
+    const auto p = port == "val" ? drivers::CapturePort::val : drivers::CapturePort::motor;
+    const auto d = dir == serial::Direction::rx ? drivers::CaptureDirection::rx : drivers::CaptureDirection::tx;
+    if (auto err = writer_->record(ts, p, d, bytes); err && !failed_) {
+      failed_ = true;
+      std::fprintf(stderr, "gazed: capture stopped: %s\n", err->c_str());
+    }
+  }
+
+ private:
+  std::unique_ptr<drivers::CaptureWriter> writer_;
+  std::function<void(std::string_view, double)> on_tx_;
+  bool failed_ = false;
+};
+
+}  // namespace
+
+// --- App -------------------------------------------------------------------------------------
+
+App::App(asio::io_context& io, AppOptions options, LogSink log)
+    : io_(io),
+      options_(std::move(options)),
+      log_(std::move(log)),
+      timer_(io),
+      watchdog_timer_(io),
+      status_timer_(io),
+      exit_timer_(io),
+      signals_(io, SIGINT, SIGTERM, SIGHUP) {
+  start_s_ = now_s();
+  const CalibrationFile cal = load_calibration(options_.config.calibration.path);
+  if (!cal.error.empty()) log(Level::warn, cal.error);
+  engine_ = std::make_unique<Engine>(EngineSetup{options_.config, options_.geometry, cal.offsets_deg}, start_s_);
+}
+
+App::~App() {
+  for (auto& l : lines_)
+    if (l) l->stop();
+}
+
+double App::now_s() const { return seconds(clock_.now()); }
+
+void App::log(Level level, const std::string& message) const {
+  if (log_) log_(level, message);
+}
+
+std::string App::start() {
+  const config::Config& c = options_.config;
+  if (c.record.enabled()) {
+    capture_file_ = std::make_unique<std::ofstream>(c.record.path, std::ios::trunc);
+    if (!*capture_file_) {
+      log(Level::error, "record.path " + c.record.path + " cannot be written: recording off");
+      capture_file_.reset();
+    }
+  }
+  recorder_ = std::make_shared<Recorder>(capture_file_.get(), start_s_, [this](std::string_view port, double t) {
+    for (Port p = 0; p < lines_.size(); ++p)
+      if (lines_[p] && lines_[p]->name() == port) engine_->on_written(p, t);
+  });
+
+  // Port 0: VAL; ports 1..n: the motor line(s), named as the engine names them.
+  std::vector<std::string> paths{options_.val_device.value_or(c.val.device)};
+  if (options_.motor_devices) {
+    const auto& m = *options_.motor_devices;
+    paths.push_back(m[0]);
+    if (engine_->motor_ports() == 3) {
+      paths.push_back(m[1]);
+      paths.push_back(m[2]);
+    }
+  } else if (engine_->motor_ports() == 1) {
+    paths.push_back(c.motors.device);
+  } else {
+    paths.insert(paths.end(), {c.motors.tilt, c.motors.left, c.motors.right});
+  }
+  for (Port p = 0; p < paths.size(); ++p) {
+    serial::SerialLineOptions o;
+    o.name = engine_->port_name(p);
+    o.path = paths[p];
+    const config::SerialSettings& s = p == kValPort ? static_cast<const config::SerialSettings&>(c.val)
+                                                    : static_cast<const config::SerialSettings&>(c.motors);
+    o.settings = serial_settings(s);
+    o.reopen_initial = std::chrono::milliseconds(s.reopen_backoff_ms.min);
+    o.reopen_max = std::chrono::milliseconds(s.reopen_backoff_ms.max);
+    auto line = std::make_unique<serial::SerialLine>(io_, o, clock_);
+    line->set_recorder(recorder_);
+    line->set_handlers(serial::StreamHandlers{
+        [this, p](serial::Clock::time_point t, std::string_view bytes) {
+          if (p == kValPort)
+            engine_->on_val_bytes(seconds(t), bytes);
+          else
+            engine_->on_motor_bytes(p, seconds(t), bytes);
+          flush();
+        },
+        [this, p](const serial::StreamEvent& e) { on_stream_event(p, e); }});
+    lines_.push_back(std::move(line));
+  }
+
+  ControlServer::Settings cs;
+  cs.path = c.control.socket;
+  cs.mode = static_cast<unsigned>(c.control.socket_mode);
+  cs.max_line_bytes = static_cast<std::size_t>(c.control.max_line_bytes);
+  cs.max_clients = static_cast<std::size_t>(c.control.max_clients);
+  cs.max_watch_hz = c.control.max_watch_hz;
+  control_ = std::make_unique<ControlServer>(
+      io_, cs,
+      [this](const nlohmann::json& req) {
+        nlohmann::json reply = req.value("cmd", std::string()) == "reload" ? reload() : engine_->command(req, now_s());
+        flush();
+        return reply;
+      },
+      [this] { return status(); });
+  if (auto ec = control_->start())
+    return "control.socket " + c.control.socket + ": " + ec.message();
+
+  for (Port p = 0; p < lines_.size(); ++p)
+    if (auto ec = lines_[p]->start())
+      log(Level::warn, lines_[p]->name() + " line " + paths[p] + " not open yet (" + ec.message() +
+                           "): retrying in the background");
+  watch_signals();
+  if (auto wd = notifier_.watchdog_interval()) {
+    const auto half = *wd / 2;
+    watchdog_timer_.expires_after(half);
+    struct Kicker {
+      App* app;
+      std::chrono::microseconds half;
+      void operator()(const boost::system::error_code& ec) const {
+        if (ec || app->finishing_) return;
+        app->notifier_.watchdog();
+        app->watchdog_timer_.expires_at(app->watchdog_timer_.expiry() + half);
+        app->watchdog_timer_.async_wait(*this);
+      }
+    };
+    watchdog_timer_.async_wait(Kicker{this, half});
+  }
+  if (c.log.status_interval_s > 0) {
+    struct Ticker {
+      App* app;
+      std::chrono::nanoseconds period;
+      void operator()(const boost::system::error_code& ec) const {
+        if (ec || app->finishing_) return;
+        const nlohmann::json s = app->engine_->status(app->now_s());
+        std::ostringstream line;
+        line << "status: " << s["state"].get<std::string>() << " (" << s["mode"].get<std::string>()
+             << "), samples " << app->engine_->samples() << ", latency p99 " << s["latency_us"]["p99"] << " us";
+        app->log(Level::info, line.str());
+        app->status_timer_.expires_at(app->status_timer_.expiry() + period);
+        app->status_timer_.async_wait(*this);
+      }
+    };
+    const auto period = std::chrono::nanoseconds(static_cast<long long>(c.log.status_interval_s * 1e9));
+    status_timer_.expires_after(period);
+    status_timer_.async_wait(Ticker{this, period});
+  }
+  notifier_.status("starting: waiting for VAL samples and the motor controller");
+  flush();
+  return {};
+}
+
+void App::watch_signals() {
+  signals_.async_wait([this](const boost::system::error_code& ec, int signo) {
+    if (ec || finishing_) return;
+    if (signo == SIGHUP) {
+      reload();
+    } else {
+      log(Level::info, std::string("signal ") + (signo == SIGTERM ? "SIGTERM" : "SIGINT") + ": stopping the motors");
+      shutdown();
+    }
+    flush();
+    watch_signals();
+  });
+}
+
+void App::shutdown() {
+  notifier_.stopping("stopping: S to the motors");
+  engine_->request_shutdown(now_s());
+  // Bounded: whatever the motors answer, the process ends within a second.
+  exit_timer_.expires_after(std::chrono::seconds(1));
+  exit_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (ec || finishing_) return;
+    log(Level::warn, "motors did not confirm the stop in time: exiting anyway");
+    finish();
+  });
+  flush();
+}
+
+void App::on_stream_event(Port p, const serial::StreamEvent& e) {
+  const double t = now_s();
+  switch (e.kind) {
+    case serial::StreamEvent::Kind::opened:
+      log(Level::info, e.message.empty() ? lines_[p]->name() + " line open" : e.message);
+      engine_->on_line_up(p, t);
+      break;
+    case serial::StreamEvent::Kind::closed:
+      if (e.reason != serial::CloseReason::stopped) {
+        log(Level::error, e.message);
+        engine_->on_line_down(p, t, std::string(serial::to_string(e.reason)));
+      }
+      break;
+    case serial::StreamEvent::Kind::open_failed:
+      if (e.attempt == 1 || e.attempt % 20 == 0) log(Level::warn, e.message);
+      break;
+  }
+  flush();
+}
+
+void App::flush() {
+  if (!engine_) return;
+  for (auto& w : engine_->take_writes()) {
+    if (w.port >= lines_.size()) continue;
+    const auto r = lines_[w.port]->write(w.bytes);
+    if (r != serial::WriteResult::queued)
+      log(Level::warn, lines_[w.port]->name() + ": write " + std::string(serial::to_string(r)));
+  }
+  for (auto& e : engine_->take_events()) log(e.level, e.message);
+  if (auto cal = engine_->take_calibration_change()) {
+    const std::string err = save_calibration(options_.config.calibration.path, *cal);
+    log(err.empty() ? Level::info : Level::error,
+        err.empty() ? "calibration saved to " + options_.config.calibration.path : err);
+  }
+  if (engine_->ready() && !ready_notified_) {
+    ready_notified_ = true;
+    notifier_.ready(std::string("stabilizing (") + control::to_string(engine_->stabilizer().method()) + ")");
+  }
+  if (engine_->finished() && !finishing_) {
+    if (engine_->phase() == Phase::failed) {
+      log(Level::error, "cannot start: " + engine_->fatal_error());
+      exit_code_ = 1;
+    }
+    // Let the last writes (S) reach the device before the lines close.
+    exit_timer_.expires_after(std::chrono::milliseconds(50));
+    exit_timer_.async_wait([this](const boost::system::error_code&) { finish(); });
+    finishing_ = true;
+    return;
+  }
+  schedule();
+}
+
+void App::schedule() {
+  const double deadline = engine_->next_deadline_s();
+  if (!std::isfinite(deadline)) {
+    timer_.cancel();
+    return;
+  }
+  const double wait = std::max(0.0, deadline - now_s());
+  timer_.expires_after(std::chrono::nanoseconds(static_cast<long long>(wait * 1e9) + 1000));
+  timer_.async_wait([this](const boost::system::error_code& ec) { on_timer(ec); });
+}
+
+void App::on_timer(const boost::system::error_code& ec) {
+  if (ec || finishing_) return;
+  engine_->on_tick(now_s());
+  flush();
+}
+
+void App::finish() {
+  finishing_ = true;
+  timer_.cancel();
+  watchdog_timer_.cancel();
+  status_timer_.cancel();
+  exit_timer_.cancel();
+  boost::system::error_code ignored;
+  signals_.cancel(ignored);
+  if (control_) control_->stop();
+  for (auto& l : lines_) l->stop();
+  if (capture_file_) capture_file_->flush();
+}
+
+nlohmann::json App::reload() {
+  notifier_.reloading();
+  const double t = now_s();
+  nlohmann::json reply;
+  const config::LoadResult loaded = config::load_config_file(options_.config_path);
+  if (!loaded.ok()) {
+    std::string all;
+    for (const auto& m : loaded.messages()) {
+      log(Level::error, "reload refused: " + m);
+      all += (all.empty() ? "" : "; ") + m;
+    }
+    last_reload_ = "refused: " + all;
+    reply = {{"ok", false}, {"error", "reload refused, old configuration kept: " + all}};
+  } else {
+    const config::ReloadDecision d = config::check_reload(engine_->config(), *loaded.config);
+    if (!d.accepted) {
+      std::string all;
+      for (const auto& r : d.refusals) {
+        log(Level::error, "reload refused: " + r);
+        all += (all.empty() ? "" : "; ") + r;
+      }
+      last_reload_ = "refused: " + all;
+      reply = {{"ok", false}, {"error", "reload refused, old configuration kept: " + all}};
+    } else {
+      const auto applied = engine_->reload(*loaded.config, t);
+      options_.config = *loaded.config;
+      ++generation_;
+      last_reload_ = "ok (" + std::to_string(d.changes.size()) + " changes)";
+      log(Level::info, "reload: generation " + std::to_string(generation_) + ", " +
+                           std::to_string(d.changes.size()) + " field(s) changed");
+      for (const auto& ch : d.changes) log(Level::info, "  " + ch.path + ": " + ch.old_value + " -> " + ch.new_value);
+      reply = {{"ok", true}, {"message", last_reload_}, {"generation", generation_}, {"applied", applied}};
+    }
+  }
+  notifier_.ready(std::string(to_string(engine_->phase())) + " (reloaded: " + last_reload_ + ")");
+  flush();
+  return reply;
+}
+
+nlohmann::json App::status() const {
+  const double t = now_s();
+  nlohmann::json s = engine_->status(t);
+  s["config"] = {{"generation", generation_}, {"path", options_.config_path}, {"last_reload", last_reload_}};
+  s["uptime_s"] = t - start_s_;
+  nlohmann::json lines;
+  for (const auto& l : lines_) {
+    const auto c = l->counters();
+    lines[l->name()] = {{"open", l->is_open()},        {"bytes_read", c.bytes_read},
+                        {"bytes_written", c.bytes_written}, {"device_losses", c.device_losses},
+                        {"opens", c.opens},            {"writes_refused", c.writes_refused_closed + c.writes_refused_full}};
+  }
+  s["lines"] = lines;
+  return s;
+}
+
+}  // namespace gazed::daemon
