@@ -18,20 +18,26 @@ double stopping_speed(double distance_rad, double deceleration_rad_s2, double re
   return a * (std::sqrt(r * r + 2.0 * distance_rad / a) - r);
 }
 
-LimitedVelocity limit_velocity(double desired, const AxisLimits& lim, double angle,
-                               double reaction_s, double previous, double since_previous_s) {
+LimitedVelocity limit_velocity(double desired, const AxisLimits& lim, const AxisMotion& motion,
+                               double lag_s, double reaction_s, double previous, double since_previous_s) {
   LimitedVelocity out;
   double v = std::isfinite(desired) ? desired : 0.0;
   if (!std::isfinite(desired)) out.limited = true;
-  // Range approach: only motion towards a limit is restricted.
+  const double angle = std::isfinite(motion.angle_rad) ? motion.angle_rad : 0.0;
+  const double moving = std::isfinite(motion.velocity_rad_s) ? motion.velocity_rad_s : 0.0;
+  const double lag = std::max(0.0, lag_s);
+  // Range approach: only motion towards a limit is restricted. The lag still carries the axis
+  // velocity * lag further whatever is commanded now.
   if (v > 0) {
-    const double cap = stopping_speed(lim.max_rad - angle, lim.max_acceleration_rad_s2, reaction_s);
+    const double distance = lim.max_rad - angle - std::max(0.0, moving) * lag;
+    const double cap = stopping_speed(distance, lim.max_acceleration_rad_s2, reaction_s);
     if (v > cap) {
       v = cap;
       out.limited = true;
     }
   } else if (v < 0) {
-    const double cap = stopping_speed(angle - lim.min_rad, lim.max_acceleration_rad_s2, reaction_s);
+    const double distance = angle - lim.min_rad - std::max(0.0, -moving) * lag;
+    const double cap = stopping_speed(distance, lim.max_acceleration_rad_s2, reaction_s);
     if (-v > cap) {
       v = -cap;
       out.limited = true;

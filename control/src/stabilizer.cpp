@@ -305,14 +305,14 @@ void Stabilizer::prime_pids(const AxisArray& rate) {
 }
 
 void Stabilizer::finish(const Timing& tm, const AxisArray& desired, double t_now, bool send_now) {
-  result_.t_effect_s = tm.t_effect[0];
+  result_.t_effect_s = tm.t_effect;
   for (std::size_t i = 0; i < 3; ++i) {
     AxisCommand& cmd = result_.axes[i];
-    const double angle = models_[i].angle_at(tm.t_effect[i]);
-    result_.motor_rad[i] = angle;
+    const AxisMotion motion{models_[i].angle_at(tm.t_effect[i]), models_[i].velocity_at(tm.t_effect[i])};
+    result_.motor_rad[i] = motion.angle_rad;
     const double since = ever_sent_[i] ? t_now - last_sent_t_[i] : tm.hold_s;
-    const LimitedVelocity lv =
-        limit_velocity(desired[i], limits(i), angle, tm.reaction_s, last_command_[i], since);
+    const LimitedVelocity lv = limit_velocity(desired[i], limits(i), motion, config_.motor_lag_s,
+                                              tm.reaction_s, last_command_[i], since);
     // As the wire carries it: degrees per second to three fraction digits, then back, so that
     // the dead-reckoned model integrates exactly what the controller will.
     double dps = round_velocity_dps(kin::rad_to_deg(lv.velocity_rad_s));

@@ -24,11 +24,19 @@ struct LimitedVelocity {
   bool limited = false;  ///< some bound changed the desired velocity
 };
 
-/// Applies, in order: the range approach (at `angle_rad`, reaction time `reaction_s`), the
-/// acceleration bound against `previous_rad_s` commanded `since_previous_s` ago, and the
-/// velocity bound. A desired velocity that is not finite is taken as zero. The result is finite
-/// and within +-max_velocity.
-LimitedVelocity limit_velocity(double desired_rad_s, const AxisLimits& limits, double angle_rad,
-                               double reaction_s, double previous_rad_s, double since_previous_s);
+/// Where the axis is and how it moves at the moment the command takes effect.
+struct AxisMotion {
+  double angle_rad = 0;
+  double velocity_rad_s = 0;  ///< the actual velocity (it lags the command)
+};
+
+/// Applies, in order: the range approach, the acceleration bound against `previous_rad_s`
+/// commanded `since_previous_s` ago, and the velocity bound. The range approach allows for the
+/// travel the lag still owes (velocity * lag_s) and for `reaction_s` of motion before a slower
+/// command takes hold. A desired velocity that is not finite is taken as zero. The result is
+/// finite and within +-max_velocity.
+LimitedVelocity limit_velocity(double desired_rad_s, const AxisLimits& limits, const AxisMotion& motion,
+                               double lag_s, double reaction_s, double previous_rad_s,
+                               double since_previous_s);
 
 }  // namespace gazed::control

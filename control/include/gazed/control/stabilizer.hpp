@@ -88,7 +88,7 @@ struct StabilizerConfig {
   double restart_gap_s = 0.5;
   /// After a method switch the command moves from the old method's towards the new method's
   /// with this time constant (bumpless transfer).
-  double bumpless_tau_s = 0.2;
+  double bumpless_tau_s = 0.3;
 };
 
 /// A configuration problem: the field and what is wrong with it; ok() when there is none.
@@ -136,7 +136,7 @@ struct StepResult {
   AxisArray aim_rad{};                ///< the aim the commands are for
   AxisArray desired_rad_s{};          ///< the method's velocity, before the limits
   AxisArray motor_rad{};              ///< the model's angle where the commands take effect
-  double t_effect_s = 0;              ///< when the first command is expected to take effect
+  AxisArray t_effect_s{};             ///< when each axis's command is expected to take effect
   bool any_send() const { return axes[0].send || axes[1].send || axes[2].send; }
 };
 
