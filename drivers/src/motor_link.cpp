@@ -77,45 +77,33 @@ MotorLink::MotorLink(const MotorLinkConfig& config)
 // Requests
 
 MotorRequest MotorLink::set_velocity(Axis axis, double velocity_dps) {
-  if (!config_.axes.contains(axis)) {
-    events_.add(MotorLinkEvent::refused_axis);
-    return MotorRequest::refused;
-  }
-  if (!std::isfinite(velocity_dps)) {
-    events_.add(MotorLinkEvent::refused_non_finite);
-    return MotorRequest::refused;
-  }
-  const std::int64_t limit = velocity_limit_thousandths_;
-  std::int64_t t = 0;
-  if (std::fabs(velocity_dps) * 1000.0 > static_cast<double>(limit)) {
-    events_.add(MotorLinkEvent::velocity_clamped);
-    t = velocity_dps > 0 ? limit : -limit;
-  } else {
-    t = std::llround(velocity_dps * 1000.0);  // the rounding rule of to_thousandths
-    if (t > limit || t < -limit) t = t > 0 ? limit : -limit;
-  }
-  return queue_motion(axis, MotorCommand::Kind::velocity, t);
+  return request_motion(axis, MotorCommand::Kind::velocity, velocity_dps);
 }
 
 MotorRequest MotorLink::slew_to(Axis axis, double angle_deg) {
+  return request_motion(axis, MotorCommand::Kind::slew, angle_deg);
+}
+
+MotorRequest MotorLink::request_motion(Axis axis, MotorCommand::Kind kind, double value) {
   if (!config_.axes.contains(axis)) {
     events_.add(MotorLinkEvent::refused_axis);
     return MotorRequest::refused;
   }
-  if (!std::isfinite(angle_deg)) {
+  if (!std::isfinite(value)) {
     events_.add(MotorLinkEvent::refused_non_finite);
     return MotorRequest::refused;
   }
-  const std::int64_t limit = angle_limit_thousandths_[axis_index(axis)];
+  const bool velocity = kind == MotorCommand::Kind::velocity;
+  const std::int64_t limit = velocity ? velocity_limit_thousandths_ : angle_limit_thousandths_[axis_index(axis)];
   std::int64_t t = 0;
-  if (std::fabs(angle_deg) * 1000.0 > static_cast<double>(limit)) {
-    events_.add(MotorLinkEvent::angle_clamped);
-    t = angle_deg > 0 ? limit : -limit;
+  if (std::fabs(value) * 1000.0 > static_cast<double>(limit)) {
+    events_.add(velocity ? MotorLinkEvent::velocity_clamped : MotorLinkEvent::angle_clamped);
+    t = value > 0 ? limit : -limit;
   } else {
-    t = std::llround(angle_deg * 1000.0);
+    t = std::llround(value * 1000.0);  // the rounding rule of to_thousandths
     if (t > limit || t < -limit) t = t > 0 ? limit : -limit;
   }
-  return queue_motion(axis, MotorCommand::Kind::slew, t);
+  return queue_motion(axis, kind, t);
 }
 
 MotorRequest MotorLink::queue_motion(Axis axis, MotorCommand::Kind kind, std::int64_t thousandths) {

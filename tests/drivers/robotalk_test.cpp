@@ -4,11 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <clocale>
 #include <cmath>
 #include <cstdlib>
 #include <random>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -190,20 +190,33 @@ ValSample random_sample(std::mt19937& rng) {
   return s;
 }
 
-/// An independent reading of one line (no terminator) by the rules of PROTOCOLS.md: a regular
-/// expression for the grammar, strtod in the "C" locale for the values, ranges by hand.
+/// An independent reading of one line (no terminator) by the rules of PROTOCOLS.md, written
+/// with other tools than the decoder's: std::string searches for the grammar, strtod in the
+/// "C" locale for the values, ranges by hand.
 std::optional<ValSample> reference_parse(const std::string& line) {
-  static const std::regex grammar(
-      R"(^[ \t]*(?:([CP])[ \t]+)?([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+))[ \t]+([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+))[ \t]+)"
-      R"(([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+))[ \t]+([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+))[ \t]+)"
-      R"(([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+))[ \t]+([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+))[ \t]*$)");
   if (line.size() > 96) return std::nullopt;
-  std::smatch m;
-  if (!std::regex_match(line, m, grammar)) return std::nullopt;
+  std::vector<std::string> fields;
+  for (std::size_t pos = line.find_first_not_of(" \t"); pos != std::string::npos;) {
+    const std::size_t end = line.find_first_of(" \t", pos);
+    fields.push_back(line.substr(pos, end == std::string::npos ? std::string::npos : end - pos));
+    pos = end == std::string::npos ? end : line.find_first_not_of(" \t", end);
+  }
   ValSample s;
-  s.kind = m[1].matched && m[1].str() == "P" ? ValSample::Kind::precision : ValSample::Kind::compound;
+  std::size_t first = 0;
+  if (!fields.empty() && (fields[0] == "C" || fields[0] == "P")) {
+    s.kind = fields[0] == "P" ? ValSample::Kind::precision : ValSample::Kind::compound;
+    first = 1;
+  }
+  if (fields.size() != first + 6) return std::nullopt;
   for (std::size_t i = 0; i < 6; ++i) {
-    s.values[i] = std::strtod(m[i + 2].str().c_str(), nullptr);
+    const std::string& f = fields[first + i];
+    const std::string body = (!f.empty() && (f[0] == '+' || f[0] == '-')) ? f.substr(1) : f;
+    if (body.find_first_not_of("0123456789.") != std::string::npos) return std::nullopt;
+    if (std::count(body.begin(), body.end(), '.') > 1) return std::nullopt;
+    if (body.find_first_of("0123456789") == std::string::npos) return std::nullopt;
+    char* end = nullptr;
+    s.values[i] = std::strtod(f.c_str(), &end);
+    if (end != f.c_str() + f.size() || !std::isfinite(s.values[i])) return std::nullopt;
     const bool position = s.kind == ValSample::Kind::compound && i < 3;
     if (std::fabs(s.values[i]) > (position ? 3000.0 : 360.0)) return std::nullopt;
   }

@@ -80,46 +80,46 @@ OpenResult fail(std::string what, std::error_code error) {
   return {-1, error, std::move(what)};
 }
 
+/// The system call `call` has just failed: its errno, named.
+OpenResult fail_errno(const char* call) {
+  const int e = errno;
+  return fail(std::string(call) + ": " + std::strerror(e), errno_code(e));
+}
+
 /// Opens and configures the tty at `options.path` (docs/serial.md "Opening").
 OpenResult open_tty(const SerialLineOptions& options) {
   FdGuard guard{::open(options.path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC)};
   if (guard.fd < 0) {
-    const int e = errno;
-    return fail("open: " + std::string(std::strerror(e)), errno_code(e));
+    return fail_errno("open");
   }
   if (::isatty(guard.fd) == 0) {
     return fail("not a terminal", errno_code(ENOTTY));
   }
   if (options.exclusive && ::ioctl(guard.fd, TIOCEXCL) != 0) {
-    const int e = errno;
-    return fail("ioctl(TIOCEXCL): " + std::string(std::strerror(e)), errno_code(e));
+    return fail_errno("ioctl(TIOCEXCL)");
   }
   termios tio{};
   if (::tcgetattr(guard.fd, &tio) != 0) {
-    const int e = errno;
-    return fail("tcgetattr: " + std::string(std::strerror(e)), errno_code(e));
+    return fail_errno("tcgetattr");
   }
   if (!to_termios(options.settings, tio)) {
     return fail("settings refused: " + join(validate(options.settings)),
                 std::make_error_code(std::errc::invalid_argument));
   }
   if (::tcsetattr(guard.fd, TCSANOW, &tio) != 0) {
-    const int e = errno;
-    return fail("tcsetattr: " + std::string(std::strerror(e)), errno_code(e));
+    return fail_errno("tcsetattr");
   }
   // tcsetattr succeeds when any one change took: read the settings back.
   termios applied{};
   if (::tcgetattr(guard.fd, &applied) != 0) {
-    const int e = errno;
-    return fail("tcgetattr: " + std::string(std::strerror(e)), errno_code(e));
+    return fail_errno("tcgetattr");
   }
   if (const auto diffs = compare_termios(options.settings, applied); !diffs.empty()) {
     return fail("device did not take the settings: " + join(diffs),
                 std::make_error_code(std::errc::invalid_argument));
   }
   if (options.flush_input_on_open && ::tcflush(guard.fd, TCIFLUSH) != 0) {
-    const int e = errno;
-    return fail("tcflush: " + std::string(std::strerror(e)), errno_code(e));
+    return fail_errno("tcflush");
   }
   return {guard.release(), {}, {}};
 }

@@ -193,6 +193,7 @@ class MotorLink {
   const Sent& oldest() const { return in_flight_[in_flight_head_]; }
   void pop_oldest();
   void clear_in_flight();
+  MotorRequest request_motion(Axis axis, MotorCommand::Kind kind, double value);
   MotorRequest queue_motion(Axis axis, MotorCommand::Kind kind, std::int64_t thousandths);
 
   MotorLinkConfig config_;

@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <system_error>
 
@@ -56,8 +57,10 @@ bool write_all(int fd, std::string_view bytes, std::chrono::milliseconds timeout
   return true;
 }
 
-std::string read_exactly(int fd, std::size_t n, std::chrono::milliseconds timeout) {
-  const auto deadline = steady::now() + timeout;
+namespace {
+
+// Reads from `fd` until `n` bytes have come or `deadline` has passed.
+std::string read_until(int fd, std::size_t n, steady::time_point deadline) {
   std::string out;
   char buf[4096];
   while (out.size() < n) {
@@ -79,24 +82,14 @@ std::string read_exactly(int fd, std::size_t n, std::chrono::milliseconds timeou
   return out;
 }
 
+}  // namespace
+
+std::string read_exactly(int fd, std::size_t n, std::chrono::milliseconds timeout) {
+  return read_until(fd, n, steady::now() + timeout);
+}
+
 std::string read_for(int fd, std::chrono::milliseconds window) {
-  const auto deadline = steady::now() + window;
-  std::string out;
-  char buf[4096];
-  while (steady::now() < deadline) {
-    const ssize_t got = ::read(fd, buf, sizeof buf);
-    if (got > 0) {
-      out.append(buf, static_cast<std::size_t>(got));
-      continue;
-    }
-    if (got < 0 && errno == EIO) {
-      ::usleep(1000);
-      continue;
-    }
-    pollfd p{fd, POLLIN, 0};
-    ::poll(&p, 1, std::min(remaining_ms(deadline), 50));
-  }
-  return out;
+  return read_until(fd, std::numeric_limits<std::size_t>::max(), steady::now() + window);
 }
 
 bool eventually(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
