@@ -170,6 +170,59 @@ std::string not_one_of(const std::string& value, const std::vector<std::string>&
   return msg;
 }
 
+template <std::size_t N>
+std::string shape_text(const std::array<const char*, N>& names) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < N; ++i) s += (i ? ", " : "") + std::string(names[i]);
+  return s + "]";
+}
+
+template <class T, std::size_t N>
+std::string list_text(const std::array<T, N>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < N; ++i) s += (i ? ", " : "") + number_text(v[i]);
+  return s + "]";
+}
+
+// A flow list of exactly N numbers of type T: a wrong shape is "expected <expected>, got ...";
+// each element is read wide (int64 or double, so nothing wraps), checked against its bounds and
+// reported at its own column, then narrowed.
+template <class T, std::size_t N>
+std::optional<std::array<T, N>> read_list(const Place& p, Reporter& r, const std::string& key,
+                                          const std::string& expected,
+                                          const std::array<const char*, N>& names,
+                                          const std::array<Bounds<double>, N>& bounds) {
+  if (!p.value.IsSequence() || p.value.size() != N) {
+    r.error(p.mark(), key, "expected " + expected + ", got " +
+                               (p.value.IsSequence() ? count_text(p.value.size()) : describe(p.value)));
+    return std::nullopt;
+  }
+  using Wide = std::conditional_t<std::is_integral_v<T>, std::int64_t, double>;
+  std::array<T, N> v{};
+  bool ok = true;
+  for (std::size_t i = 0; i < N; ++i) {
+    const YAML::Node e = p.value[i];
+    const std::string what = std::string(names[i]) + ": ";
+    const Bounds<Wide> b{static_cast<Wide>(bounds[i].min), static_cast<Wide>(bounds[i].max),
+                         bounds[i].min_exclusive, bounds[i].max_exclusive};
+    const auto x = read_number<Wide>(e, e.Mark(), r, key, what);
+    if (x && check_bounds(*x, b, e.Mark(), r, key, what)) {
+      v[i] = static_cast<T>(*x);
+    } else {
+      ok = false;
+    }
+  }
+  if (!ok) return std::nullopt;
+  return v;
+}
+
+template <std::size_t N>
+std::array<Bounds<double>, N> same_bounds(const Bounds<double>& b) {
+  std::array<Bounds<double>, N> a;
+  a.fill(b);
+  return a;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Builders, one per kind of value. `at` is a generic lambda giving the field of a Config.
 
@@ -329,37 +382,17 @@ template <std::size_t N, class Access>
 Decl real_list(std::string path, std::array<double, N> def, std::array<const char*, N> names,
                Bounds<double> b, std::string unit, bool reloadable, std::string description,
                Access at) {
-  std::string shape = "[";
-  for (std::size_t i = 0; i < N; ++i) shape += (i ? ", " : "") + std::string(names[i]);
-  shape += "]";
+  const std::string shape = shape_text(names);
   Decl d = info(path, "list " + shape, "each in " + bounds_text(b), std::move(unit), reloadable,
                 std::move(description));
   d.set_default = [at, def](Config& c) { at(c) = def; };
   d.parse = [at, b, names, shape, path](const Place& p, Config& c, Reporter& r) {
-    if (!p.value.IsSequence() || p.value.size() != N) {
-      const std::string got = p.value.IsSequence()
-                                  ? count_text(p.value.size())
-                                  : describe(p.value);
-      r.error(p.mark(), path, "expected " + std::to_string(N) + " numbers " + shape + ", got " + got);
-      return false;
-    }
-    std::array<double, N> v{};
-    bool ok = true;
-    for (std::size_t i = 0; i < N; ++i) {
-      const YAML::Node e = p.value[i];
-      const std::string what = std::string(names[i]) + ": ";
-      const auto x = read_number<double>(e, e.Mark(), r, path, what);
-      ok = x && check_bounds(*x, b, e.Mark(), r, path, what) && ok;
-      if (x) v[i] = *x;
-    }
-    if (ok) at(c) = v;
-    return ok;
+    const auto v = read_list<double, N>(p, r, path, std::to_string(N) + " numbers " + shape, names,
+                                        same_bounds<N>(b));
+    if (v) at(c) = *v;
+    return v.has_value();
   };
-  d.format = [at](const Config& c) {
-    std::string s = "[";
-    for (std::size_t i = 0; i < N; ++i) s += (i ? ", " : "") + number_text(at(c)[i]);
-    return s + "]";
-  };
+  d.format = [at](const Config& c) { return list_text(at(c)); };
   return d;
 }
 
@@ -369,7 +402,7 @@ Decl interval(std::string path, Interval<double> def, Bounds<double> b, bool str
               std::array<const char*, 2> names, std::string unit, bool reloadable,
               std::string description, Access at) {
   using T = decltype(FieldOf<Access>::min);
-  const std::string shape = std::string("[") + names[0] + ", " + names[1] + "]";
+  const std::string shape = shape_text(names);
   const std::string type = std::string(std::is_integral_v<T> ? "integer" : "number") + " pair " + shape;
   Decl d = info(path, type,
                 "each in " + bounds_text(b) + ", " + names[0] + (strict ? " < " : " <= ") + names[1],
@@ -378,34 +411,17 @@ Decl interval(std::string path, Interval<double> def, Bounds<double> b, bool str
     at(c) = FieldOf<Access>{static_cast<T>(def.min), static_cast<T>(def.max)};
   };
   d.parse = [at, b, strict, names, shape, path](const Place& p, Config& c, Reporter& r) {
-    if (!p.value.IsSequence() || p.value.size() != 2) {
-      const std::string got = p.value.IsSequence()
-                                  ? count_text(p.value.size())
-                                  : describe(p.value);
-      r.error(p.mark(), path, "expected 2 numbers " + shape + ", got " + got);
-      return false;
-    }
-    // Read wide (int64 or double), check the bounds, then narrow: no value wraps.
-    using Wide = std::conditional_t<std::is_integral_v<T>, std::int64_t, double>;
-    const Bounds<Wide> bw{static_cast<Wide>(b.min), static_cast<Wide>(b.max), b.min_exclusive,
-                          b.max_exclusive};
-    std::array<T, 2> v{};
-    bool ok = true;
-    for (std::size_t i = 0; i < 2; ++i) {
-      const YAML::Node e = p.value[i];
-      const std::string what = std::string(names[i]) + ": ";
-      const auto x = read_number<Wide>(e, e.Mark(), r, path, what);
-      ok = x && check_bounds(*x, bw, e.Mark(), r, path, what) && ok;
-      if (x) v[i] = static_cast<T>(*x);
-    }
-    if (ok && (strict ? !(v[0] < v[1]) : v[0] > v[1])) {
+    const auto read = read_list<T, 2>(p, r, path, "2 numbers " + shape, names, same_bounds<2>(b));
+    if (!read) return false;
+    const std::array<T, 2>& v = *read;
+    if (strict ? !(v[0] < v[1]) : v[0] > v[1]) {
       r.error(p.mark(), path, std::string(names[0]) + " " + number_text(v[0]) + " must be " +
                                   (strict ? "below " : "at most ") + names[1] + " " +
                                   number_text(v[1]));
-      ok = false;
+      return false;
     }
-    if (ok) at(c) = FieldOf<Access>{v[0], v[1]};
-    return ok;
+    at(c) = FieldOf<Access>{v[0], v[1]};
+    return true;
   };
   d.format = [at](const Config& c) {
     return "[" + number_text(at(c).min) + ", " + number_text(at(c).max) + "]";
@@ -503,34 +519,17 @@ Decl head_tool(std::string path, bool reloadable, std::string description) {
       r.error(p.mark(), path, not_one_of(p.value.Scalar(), names) + ", nor a list [X, Y, Z, O, A, T]");
       return false;
     }
-    if (!p.value.IsSequence() || p.value.size() != 6) {
-      const std::string got = p.value.IsSequence() ? count_text(p.value.size())
-                                                   : describe(p.value);
-      r.error(p.mark(), path,
-              "expected nulltool, flange_tool or 6 numbers [X, Y, Z, O, A, T], got " + got);
-      return false;
-    }
-    constexpr std::array<const char*, 6> names{"X", "Y", "Z", "O", "A", "T"};
-    std::array<double, 6> v{};
-    bool ok = true;
-    for (std::size_t i = 0; i < 6; ++i) {
-      const YAML::Node e = p.value[i];
-      const std::string what = std::string(names[i]) + ": ";
-      const Bounds<double> b = i < 3 ? Bounds<double>{-3000, 3000} : Bounds<double>{-360, 360};
-      const auto x = read_number<double>(e, e.Mark(), r, path, what);
-      ok = x && check_bounds(*x, b, e.Mark(), r, path, what) && ok;
-      if (x) v[i] = *x;
-    }
-    if (!ok) return false;
+    const Bounds<double> mm{-3000, 3000}, deg{-360, 360};  // PROTOCOLS.md's ranges of a location
+    const auto v = read_list<double, 6>(p, r, path, "nulltool, flange_tool or 6 numbers [X, Y, Z, O, A, T]",
+                                        {"X", "Y", "Z", "O", "A", "T"}, {mm, mm, mm, deg, deg, deg});
+    if (!v) return false;
     c.head.tool_kind = ToolKind::custom;
-    c.head.tool_val = v;
+    c.head.tool_val = *v;
     return true;
   };
   d.format = [](const Config& c) {
     if (c.head.tool_kind != ToolKind::custom) return std::string(to_string(c.head.tool_kind));
-    std::string s = "[";
-    for (std::size_t i = 0; i < 6; ++i) s += (i ? ", " : "") + number_text(c.head.tool_val[i]);
-    return s + "]";
+    return list_text(c.head.tool_val);
   };
   return d;
 }

@@ -9,7 +9,8 @@
 //
 // Units are in the names (mm, deg, dps, ms, hz) because this is a boundary of the system
 // (STYLE.md "Units in the name where a value crosses a boundary"). Paths are absolute after
-// loading (a relative path in the file is taken relative to the file's folder).
+// loading when the file was given by an absolute path (a relative path in the file is taken
+// relative to the file's folder).
 
 #include "gazed/kinematics/loc.hpp"
 
