@@ -142,7 +142,8 @@ TEST(SerialLineWithoutDevice, MissingDeviceFailsToOpenRetriesAndRefusesWrites) {
   options.reopen_max = 4ms;
   SerialLine line(io, options, clock);
   std::vector<StreamEvent> events;
-  line.set_handlers({.on_read = {}, .on_event = [&](const StreamEvent& e) { events.push_back(e); }});
+  line.set_handlers(
+      {.on_read = {}, .on_event = [&](const StreamEvent& e) { events.push_back(e); }});
 
   const auto ec = line.start();
   EXPECT_EQ(ec, std::error_code(ENOENT, std::system_category()));
@@ -194,7 +195,8 @@ TEST(SerialLineWithoutDevice, AFileThatIsNotATerminalIsRefused) {
   options.path = path;
   SerialLine line(io, options, clock);
   std::vector<StreamEvent> events;
-  line.set_handlers({.on_read = {}, .on_event = [&](const StreamEvent& e) { events.push_back(e); }});
+  line.set_handlers(
+      {.on_read = {}, .on_event = [&](const StreamEvent& e) { events.push_back(e); }});
   EXPECT_EQ(line.start(), std::error_code(ENOTTY, std::system_category()));
   ASSERT_EQ(events.size(), 1U);
   EXPECT_NE(events[0].message.find("not a terminal"), std::string::npos) << events[0].message;

@@ -57,7 +57,7 @@ std::string_view to_string(CloseReason reason);
 struct StreamEvent {
   enum class Kind : std::uint8_t {
     opened,       ///< the device is open and configured; reads have started
-    closed,       ///< the device was closed (`reason`, `error`); `retry_in` says when it is reopened
+    closed,       ///< the device was closed (`reason`, `error`); reopened after `retry_in`
     open_failed,  ///< an attempt to open failed (`error`, `attempt`); retried after `retry_in`
   };
   Kind kind = Kind::opened;
