@@ -164,6 +164,14 @@ struct SerialLine::Impl : std::enable_shared_from_this<SerialLine::Impl> {
     c.write_queue_peak_bytes = std::max(c.write_queue_peak_bytes, c.write_queue_bytes);
   }
 
+  // The delay before the next open attempt; the one after it doubles, up to reopen_max
+  // (docs/serial.md "Losing the device and getting it back").
+  std::chrono::milliseconds take_delay() {
+    const auto delay = next_delay;
+    next_delay = std::min(next_delay * 2, options.reopen_max);
+    return delay;
+  }
+
   // Opens the device; on success starts reading, on failure schedules the next attempt.
   std::error_code try_open() {
     OpenResult r = open_tty(options);
@@ -178,8 +186,7 @@ struct SerialLine::Impl : std::enable_shared_from_this<SerialLine::Impl> {
     if (r.error) {
       ++hooks.counters.open_failures;
       ++failed_attempts;
-      const auto delay = next_delay;
-      next_delay = std::min(next_delay * 2, options.reopen_max);
+      const auto delay = take_delay();
       StreamEvent ev;
       ev.kind = StreamEvent::Kind::open_failed;
       ev.error = r.error;
@@ -295,8 +302,7 @@ struct SerialLine::Impl : std::enable_shared_from_this<SerialLine::Impl> {
     ++hooks.counters.device_losses;
     failed_attempts = 0;
     next_delay = options.reopen_initial;
-    const auto delay = next_delay;
-    next_delay = std::min(next_delay * 2, options.reopen_max);
+    const auto delay = take_delay();
     schedule_open(delay);
     StreamEvent ev;
     ev.kind = StreamEvent::Kind::closed;
