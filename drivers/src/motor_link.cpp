@@ -256,7 +256,7 @@ std::optional<MotorLine> MotorLink::poll(double now_s) {
 }
 
 double MotorLink::next_deadline_s() const {
-  if (!started_) return -std::numeric_limits<double>::infinity();
+  if (!started_) return 0.0;  // due at once, and finite (a timer can be set on it)
   double t = std::numeric_limits<double>::infinity();
   if (in_flight_size_ > 0) t = oldest().sent_s + config_.reply_timeout_s;
   if (config_.position_period_s > 0) {

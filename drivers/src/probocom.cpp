@@ -103,7 +103,7 @@ std::optional<std::string_view> ProbocomPoller::poll(double now_s) {
 }
 
 double ProbocomPoller::next_deadline_s() const {
-  if (!started_) return 0;
+  if (!started_) return 0.0;  // due at once, and finite (a timer can be set on it)
   if (outstanding_) return sent_s_ + config_.reply_timeout_s;
   return next_send_s_;
 }

@@ -225,6 +225,8 @@ TEST(MotorLink, QFaultMeansFaultToo) {
 
 TEST(MotorLink, ATimeoutProbesWithQUntilTheControllerAnswers) {
   MotorLink link(quiet_config());  // reply_timeout_s 0.2
+  drain(link, 0);
+  EXPECT_EQ(link.next_deadline_s(), std::numeric_limits<double>::infinity());  // nothing due
   link.set_velocity(Axis::tilt, 1);
   link.set_velocity(Axis::left, 1);
   drain(link, 0);
@@ -282,6 +284,7 @@ TEST(MotorLink, ReadsTheAnglesBackAtTheConfiguredRate) {
   c.position_period_s = 0.1;
   c.window = 3;
   MotorLink link(c);
+  EXPECT_EQ(link.next_deadline_s(), 0.0);  // before the first poll: due at once
   EXPECT_EQ(drain(link, 0), (Lines{"PT\r", "PL\r", "PR\r"}));
   auto reports = answer(link, "PT 1.5\r\nPL -2.25\r\nPR 3.000\r\n", 0.03);
   ASSERT_EQ(reports.size(), 3U);

@@ -114,6 +114,7 @@ TEST(ProbocomPoller, StampsTheSampleAtArrivalMinusHalfTheRoundTrip) {
 
 TEST(ProbocomPoller, PollsOnAFixedGridWithOneRequestOutstanding) {
   ProbocomPoller p(ProbocomPollerConfig{});
+  EXPECT_EQ(p.next_deadline_s(), 0.0);  // before the first poll: due at once
   ASSERT_TRUE(p.poll(0.0).has_value());
   EXPECT_FALSE(p.poll(0.01).has_value());  // outstanding
   deliver(p, "L 1 2 3 4 5 6\r\n", 0.03);

@@ -129,8 +129,9 @@ class MotorLink {
 
   MotorRequest set_velocity(Axis axis, double velocity_dps);
   MotorRequest slew_to(Axis axis, double angle_deg);
-  /// Discards everything queued and sends S when a slot is free: stops all axes, clears a
-  /// fault. The state is `stopping` from when S is written until its K.
+  /// Discards everything queued and sends S when a slot is free (while unresponsive: once
+  /// the controller answers again): stops all axes, clears a fault. The state is `stopping`
+  /// from when S is written until its K.
   void stop();
   /// Queues a Q (the answer comes as a MotorLinkReport::Kind::state).
   void request_state();
@@ -138,7 +139,8 @@ class MotorLink {
   /// The next line to write now, if the window and the state allow one. Also detects reply
   /// timeouts and schedules P read-backs, so call it at next_deadline_s() at the latest.
   std::optional<MotorLine> poll(double now_s);
-  /// The next time poll() needs calling without new input: a reply deadline or a read-back.
+  /// The next time poll() needs calling without new input: a reply deadline or a read-back
+  /// (0 before the first poll(): due at once; +infinity when nothing is due).
   double next_deadline_s() const;
 
   /// One byte read at now_s; a report when it completes a reply the owner should hear of.

@@ -147,7 +147,8 @@ class ProbocomPoller {
 
   /// The request to write now, if one is due (after counting a timeout, if one expired).
   std::optional<std::string_view> poll(double now_s);
-  /// The next time poll() has something to do: a request due or a timeout.
+  /// The next time poll() has something to do: a request due or a timeout (0 before the
+  /// first poll(): due at once).
   double next_deadline_s() const;
   bool outstanding() const { return outstanding_; }
 
