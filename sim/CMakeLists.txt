@@ -7,3 +7,4 @@ add_library(gazed::sim ALIAS gazed_sim)
 target_include_directories(gazed_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                             ${PROJECT_SOURCE_DIR}/drivers/include)
 target_link_libraries(gazed_sim PUBLIC gazed::control gazed::kinematics PRIVATE gazed_warnings)
+add_subdirectory(devices)

@@ -33,14 +33,14 @@ LimitedVelocity limit_velocity(double desired, const AxisLimits& lim, const Axis
     const double cap = stopping_speed(distance, lim.max_acceleration_rad_s2, reaction_s);
     if (v > cap) {
       v = cap;
-      out.limited = true;
+      out.limited = out.range_limited = true;
     }
   } else if (v < 0) {
     const double distance = angle - lim.min_rad - std::max(0.0, -moving) * lag;
     const double cap = stopping_speed(distance, lim.max_acceleration_rad_s2, reaction_s);
     if (-v > cap) {
       v = -cap;
-      out.limited = true;
+      out.limited = out.range_limited = true;
     }
   }
   // Acceleration: the commanded velocity changes by at most a dt between commands.

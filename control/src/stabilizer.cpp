@@ -64,8 +64,13 @@ ConfigError check_config(const StabilizerConfig& c) {
   if (!(std::isfinite(c.predictive.readback_gain) && c.predictive.readback_gain >= 0 &&
         c.predictive.readback_gain <= 1))
     return {"predictive.readback_gain", "must be within [0, 1]"};
+  if (!(std::isfinite(c.range_margin_rad) && c.range_margin_rad >= 0)) return {"range_margin_rad", "must be finite and >= 0"};
   if (!c.tilt_limits.valid()) return {"tilt_limits", "need min < max and positive finite velocity and acceleration bounds"};
   if (!c.pan_limits.valid()) return {"pan_limits", "need min < max and positive finite velocity and acceleration bounds"};
+  if (!(c.controller_tilt_range.min < c.controller_tilt_range.max))
+    return {"controller_tilt_range", "needs min < max"};
+  if (!(c.controller_pan_range.min < c.controller_pan_range.max))
+    return {"controller_pan_range", "needs min < max"};
   if (!finite_positive(c.motor_baud)) return {"motor_baud", "must be positive"};
   if (!finite_positive(c.motor_bits_per_byte)) return {"motor_bits_per_byte", "must be positive"};
   if (!(std::isfinite(c.motor_delay_s) && c.motor_delay_s >= 0)) return {"motor_delay_s", "must be finite and >= 0"};
@@ -83,9 +88,9 @@ Stabilizer::Stabilizer(const kin::HeadModel& head, const StabilizerConfig& confi
       history_(std::max(config.history_capacity, config.window + 1)),
       filter_(config.predictive.position, config.predictive.rotation),
       pids_{Pid(config.tilt_pid), Pid(config.pan_pid), Pid(config.pan_pid)},
-      models_{AxisModel(config.motor_lag_s, config.tilt_limits.min_rad, config.tilt_limits.max_rad),
-              AxisModel(config.motor_lag_s, config.pan_limits.min_rad, config.pan_limits.max_rad),
-              AxisModel(config.motor_lag_s, config.pan_limits.min_rad, config.pan_limits.max_rad)},
+      models_{AxisModel(config.motor_lag_s, config.controller_tilt_range.min, config.controller_tilt_range.max),
+              AxisModel(config.motor_lag_s, config.controller_pan_range.min, config.controller_pan_range.max),
+              AxisModel(config.motor_lag_s, config.controller_pan_range.min, config.controller_pan_range.max)},
       method_(config.method) {
   result_.method = method_;
   result_.status = config_error_.ok() ? Status::no_data : Status::invalid_config;
@@ -146,8 +151,9 @@ Stabilizer::Timing Stabilizer::timing(double t_now, double backlog) const {
   const int every = method_ == Method::predictive ? config_.predictive_send_every : config_.send_every;
   tm.hold_s = sample_interval_s() * every;
   // The axis keeps the command for a hold interval, then decelerates through the lag: the
-  // range approach allows for both (plus half an interval for the discrete deceleration).
-  tm.reaction_s = 1.5 * tm.hold_s + config_.motor_lag_s;
+  // range approach allows for both, plus half an interval for the discrete deceleration and
+  // the uncertainty of when the controller executes a command (up to twice the mean delay).
+  tm.reaction_s = 1.5 * tm.hold_s + config_.motor_lag_s + 2.0 * config_.motor_delay_s;
   return tm;
 }
 
@@ -311,11 +317,17 @@ void Stabilizer::finish(const Timing& tm, const AxisArray& desired, double t_now
     const AxisMotion motion{models_[i].angle_at(tm.t_effect[i]), models_[i].velocity_at(tm.t_effect[i])};
     result_.motor_rad[i] = motion.angle_rad;
     const double since = ever_sent_[i] ? t_now - last_sent_t_[i] : tm.hold_s;
-    const LimitedVelocity lv = limit_velocity(desired[i], limits(i), motion, config_.motor_lag_s,
+    AxisLimits inner = limits(i);
+    inner.min_rad += config_.range_margin_rad;
+    inner.max_rad -= config_.range_margin_rad;
+    const LimitedVelocity lv = limit_velocity(desired[i], inner, motion, config_.motor_lag_s,
                                               tm.reaction_s, last_command_[i], since);
     // As the wire carries it: degrees per second to three fraction digits, then back, so that
     // the dead-reckoned model integrates exactly what the controller will.
     double dps = round_velocity_dps(kin::rad_to_deg(lv.velocity_rad_s));
+    // Capped by the range approach: never round up past the cap.
+    if (lv.range_limited && std::fabs(dps) > std::fabs(kin::rad_to_deg(lv.velocity_rad_s)))
+      dps = round_velocity_dps(std::trunc(kin::rad_to_deg(lv.velocity_rad_s) * 1000.0) / 1000.0);
     const double max_dps = kin::rad_to_deg(limits(i).max_velocity_rad_s);
     if (std::fabs(dps) > max_dps) dps = std::trunc(std::copysign(max_dps, dps) * 1000.0) / 1000.0;
     cmd.velocity_dps = dps;

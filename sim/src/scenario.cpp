@@ -40,7 +40,7 @@ double minimum_jerk(double s) {
 }
 
 double warped_time(double t, double ramp) {
-  if (t <= 0) return t;
+  if (t <= 0) return 0.0;  // at rest before the start
   if (ramp <= 0 || t >= ramp) return t - 0.5 * std::max(0.0, ramp);
   const double x = t / ramp;  // integral of minimum_jerk from 0 to x, times ramp
   return ramp * x * x * x * x * (2.5 + x * (-3.0 + x));

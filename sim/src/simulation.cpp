@@ -387,7 +387,10 @@ SimResult run_simulation(const SimConfig& cfg, const TruthSink& sink) {
         if (tick + tenth > truth_ticks) ++last_n;
         for (Axis a : drivers::kAxes) {
           const std::size_t i = drivers::axis_index(a);
-          out.max_abs_angle_deg[i] = std::max(out.max_abs_angle_deg[i], std::fabs(motors.angle_deg(a)));
+          const double angle = motors.angle_deg(a);
+          out.max_abs_angle_deg[i] = std::max(out.max_abs_angle_deg[i], std::fabs(angle));
+          out.min_angle_deg[i] = tick == 0 ? angle : std::min(out.min_angle_deg[i], angle);
+          out.max_angle_deg[i] = tick == 0 ? angle : std::max(out.max_angle_deg[i], angle);
         }
         if (sink) {
           TruthRecord rec;

@@ -27,7 +27,7 @@ ValFrame ValSensor::frame_at(double t_pose_s, double t_start_s) {
     if (half_width > 0) val[i] += rng_.uniform(-half_width, half_width);
   }
   ValFrame f;
-  f.text = format_val_location(config_.protocol, val);
+  f.text = format_val_location(config_.protocol, val, config_.field_width);
   f.values = parse_val_location(f.text);
   f.t_pose_s = t_pose_s;
   f.t_start_s = t_start_s;

@@ -46,10 +46,11 @@ std::string format_reply(const MotorReply& r) {
   return "E1\r\n";
 }
 
-std::string format_val_location(ValProtocol protocol, const std::array<double, 6>& v) {
+std::string format_val_location(ValProtocol protocol, const std::array<double, 6>& v, int width) {
+  const int w = width > 0 ? width : 1;
   if (protocol == ValProtocol::robotalk)
-    return printed("C %.1f %.1f %.1f %.1f %.1f %.1f\r\n", v[0], v[1], v[2], v[3], v[4], v[5]);
-  return printed("L %.0f %.0f %.0f %.0f %.0f %.0f\r\n", v[0], v[1], v[2], v[3], v[4], v[5]);
+    return printed("C %*.1f %*.1f %*.1f %*.1f %*.1f %*.1f\r\n", w, v[0], w, v[1], w, v[2], w, v[3], w, v[4], w, v[5]);
+  return printed("L %*.0f %*.0f %*.0f %*.0f %*.0f %*.0f\r\n", w, v[0], w, v[1], w, v[2], w, v[3], w, v[4], w, v[5]);
 }
 
 std::array<double, 6> parse_val_location(const std::string& frame) {

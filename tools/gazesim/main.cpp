@@ -139,6 +139,9 @@ int main(int argc, char** argv) {
   app.add_option("--noise-mm", cfg.val.noise_mm, "uniform noise on X, Y, Z before VAL rounds")->capture_default_str();
   app.add_option("--noise-deg", cfg.val.noise_deg, "uniform noise on O, A, T before VAL rounds")
       ->capture_default_str();
+  app.add_option("--val-field-width", cfg.val.field_width,
+                 "VAL prints each number in N columns (0: as short as it goes)")
+      ->capture_default_str();
   app.add_option("--readback-every", cfg.readback_every, "a P read-back every N samples; 0: none")
       ->capture_default_str();
   app.add_flag("--no-flow-control", no_flow_control, "do not count unanswered commands (may FAULT)");

@@ -21,7 +21,8 @@ double stopping_speed(double distance_rad, double deceleration_rad_s2, double re
 
 struct LimitedVelocity {
   double velocity_rad_s = 0;
-  bool limited = false;  ///< some bound changed the desired velocity
+  bool limited = false;        ///< some bound changed the desired velocity
+  bool range_limited = false;  ///< the range approach did (round such a velocity towards zero)
 };
 
 /// Where the axis is and how it moves at the moment the command takes effect.

@@ -24,6 +24,7 @@
 #include "gazed/control/pid.hpp"
 #include "gazed/control/tuning.hpp"
 #include "gazed/kinematics/head.hpp"
+#include "gazed/kinematics/head_geometry.hpp"
 
 #include <array>
 #include <cstddef>
@@ -73,6 +74,14 @@ struct StabilizerConfig {
                          kin::deg_to_rad(1000.0)};
   AxisLimits pan_limits{kin::deg_to_rad(-59.0), kin::deg_to_rad(59.0), kin::deg_to_rad(90.0),
                         kin::deg_to_rad(1000.0)};
+
+  /// The axes stop this far inside the range: the read-back's resolution (0.001°) and the
+  /// uncertainty of when the controller executes a command leave the model that far off.
+  double range_margin_rad = kin::deg_to_rad(0.002);
+  /// Where the controller itself stops an axis (PROTOCOLS.md defaults): the dead-reckoned
+  /// model stops there too.
+  kin::AngleRange controller_tilt_range{kin::deg_to_rad(-40.0), kin::deg_to_rad(40.0)};
+  kin::AngleRange controller_pan_range{kin::deg_to_rad(-60.0), kin::deg_to_rad(60.0)};
 
   /// The motor line (PROTOCOLS.md: 9600 baud 8N1) and the controller's timing.
   double motor_baud = 9600;

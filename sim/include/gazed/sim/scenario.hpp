@@ -66,8 +66,8 @@ ValueRate smooth_triangle(double t_s, double lo, double hi, double speed, double
 /// Minimum-jerk interpolation 10 s^3 - 15 s^4 + 6 s^5 of s in [0, 1] (clamped).
 double minimum_jerk(double s);
 
-/// The clock of a motion that starts at rest: d(warped)/dt rises from 0 to 1 over ramp_s along
-/// minimum_jerk, then stays 1 (so warped = t - ramp_s / 2 after the ramp). A path followed on
+/// The clock of a motion that starts at rest: 0 until t = 0, then d(warped)/dt rises from 0 to
+/// 1 over ramp_s along minimum_jerk and stays 1 (so warped = t - ramp_s / 2 after the ramp). A path followed on
 /// this clock starts at rest and never goes faster than on the plain clock.
 double warped_time(double t_s, double ramp_s);
 

@@ -91,6 +91,8 @@ struct SimResult {
   int max_unanswered = 0;
   double mean_sample_interval_s = 0;
   std::array<double, 3> max_abs_angle_deg{};   ///< true motor angles, per axis
+  std::array<double, 3> min_angle_deg{};
+  std::array<double, 3> max_angle_deg{};
   std::array<double, 3> max_abs_command_dps{};
   std::array<std::uint64_t, 10> status_counts{};  ///< steps by control::Status
 };

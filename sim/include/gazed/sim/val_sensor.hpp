@@ -25,6 +25,9 @@ struct ValSensorConfig {
   /// Half-widths of uniform noise on X, Y, Z (mm) and O, A, T (deg) before rounding (TR394 8).
   double noise_mm = 0.0;
   double noise_deg = 0.0;
+  /// 0: numbers as short as they print (frame lengths vary with the values); N: each
+  /// right-aligned in N columns (every frame the same length).
+  int field_width = 0;
 };
 
 /// One location frame on the VAL line.

@@ -18,7 +18,10 @@ enum class ValProtocol : unsigned char { robotalk, probocom };
 
 /// What VAL prints for a compound transformation (X, Y, Z mm, O, A, T deg): robotalk
 /// `C <X> <Y> <Z> <O> <A> <T>\r\n` with one decimal; probocom `L ...\r\n` with integers.
-std::string format_val_location(ValProtocol protocol, const std::array<double, 6>& val);
+/// field_width 0 prints each number as short as it goes (VAL's plain output); N > 0 right-aligns
+/// each in N columns (a formatted TYPE), so that every frame has the same length.
+std::string format_val_location(ValProtocol protocol, const std::array<double, 6>& val,
+                                int field_width = 0);
 
 /// The six numbers of a frame formatted above, as the host reads them.
 std::array<double, 6> parse_val_location(const std::string& frame);

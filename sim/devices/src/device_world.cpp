@@ -1,0 +1,282 @@
+#include "gazed/sim/device_world.hpp"
+
+#include "gazed/sim/wire_format.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace gazed::sim {
+
+namespace {
+
+constexpr double kNever = std::numeric_limits<double>::infinity();
+
+std::unique_ptr<Scenario> scenario_or_circle(const std::string& name, std::uint64_t seed) {
+  auto s = make_scenario(name, seed);
+  return s ? std::move(s) : make_scenario("circle", seed);
+}
+
+}  // namespace
+
+DeviceWorld::DeviceWorld(const DeviceWorldConfig& config, double t0_s)
+    : config_(config),
+      scenario_(scenario_or_circle(config.scenario, config.seed)),
+      head_(config.geometry),
+      truth_(head_),
+      sensor_(config.val, *scenario_, config.seed, t0_s),
+      controller_(config.motor, config.initial_motor_deg, t0_s),
+      fault_rng_(Rng::derived(config.seed, 0x6661756c74ULL)),
+      t_(t0_s) {
+  motor_in_free_s_ = motor_out_free_s_ = t0_s;
+  next_truth_s_ = t0_s;
+  if (config_.faults.garbage_per_s > 0)
+    next_garbage_s_ = t0_s - std::log(1.0 - fault_rng_.uniform()) / config_.faults.garbage_per_s;
+  else
+    next_garbage_s_ = kNever;
+}
+
+kin::Loc DeviceWorld::true_loc(double t_s) const {
+  const ArmPose p = scenario_->arm(t_s);
+  kin::Transform lab_from_tool = kin::Transform::Identity();
+  lab_from_tool.linear() = p.lab_from_tool;
+  lab_from_tool.translation() = p.position_lab;
+  return kin::loc_from_lab_from_tool(lab_from_tool);
+}
+
+bool DeviceWorld::motor_silent(double t_s) const {
+  const FaultConfig& f = config_.faults;
+  return f.motor_silent_at_s >= 0 && t_s >= f.motor_silent_at_s && t_s < f.motor_silent_at_s + f.motor_silent_ms / 1000.0;
+}
+
+double DeviceWorld::val_next_close_s() const {
+  const FaultConfig& f = config_.faults;
+  if (f.val_close_every_s <= 0) return kNever;
+  if (f.val_close_count > 0 && val_closes_done_ >= f.val_close_count) return kNever;
+  return f.val_close_every_s * (val_closes_done_ + 1);
+}
+
+void DeviceWorld::host_to_val(double t_s, std::string_view bytes) {
+  if (config_.val.protocol != ValProtocol::probocom || val_closed_) return;
+  const double byte_s = config_.val.bits_per_byte / config_.val.baud;
+  double t = t_s;
+  for (char c : bytes) {
+    t += byte_s;
+    if (auto q = request_decoder_.push(c)) {
+      if (q->understood && q->request == drivers::ProbocomRequest::location) {
+        probocom_answers_.push_back(sensor_.answer(t));
+      } else {
+        // "?" for anything else: the simulated arm has no joint angles to report (no inverse
+        // kinematics of the Puma here), so J is refused as an unknown request would be.
+        ValFrame refusal;
+        refusal.text = std::string(drivers::kProbocomRefusal);
+        refusal.t_start_s = t;
+        refusal.t_end_s = t + static_cast<double>(refusal.text.size()) * byte_s;
+        probocom_answers_.push_back(refusal);
+      }
+    }
+  }
+}
+
+void DeviceWorld::host_to_motor(double t_s, std::string_view bytes) {
+  const double byte_s = config_.motor_bits_per_byte / config_.motor_baud;
+  double t = std::max(t_s, motor_in_free_s_);
+  for (char c : bytes) {
+    t += byte_s;
+    motor_in_.emplace_back(t, c);
+  }
+  motor_in_free_s_ = t;
+}
+
+void DeviceWorld::motor_byte_arrives(char byte, double t_s) {
+  if (motor_silent(t_s)) return;  // a controller that stopped listening loses what it is sent
+  const auto line = command_decoder_.push(byte);
+  if (!line) return;
+  ++stats_.commands_received;
+  if (!line->command) {
+    ++stats_.syntax_errors;
+    drivers::MotorReply e1;
+    e1.kind = drivers::MotorReply::Kind::error_syntax;
+    replies_.push_back(TimedReply{t_s, e1});
+    return;
+  }
+  if (line->command->kind == drivers::MotorCommand::Kind::velocity) ++stats_.velocity_commands;
+  controller_.receive(*line->command, t_s, replies_);
+}
+
+void DeviceWorld::deliver_replies(std::vector<TimedReply>& replies) {
+  const double byte_s = config_.motor_bits_per_byte / config_.motor_baud;
+  for (const TimedReply& r : replies) {
+    if (motor_silent(r.t_s)) continue;
+    const std::string text = format_reply(r.reply);
+    const double start = std::max(r.t_s, motor_out_free_s_);
+    const double end = start + static_cast<double>(text.size()) * byte_s;
+    motor_out_free_s_ = end;
+    motor_out_.push_back(Delivery{end, text});
+    if (r.reply.kind == drivers::MotorReply::Kind::error_range) ++stats_.range_errors;
+  }
+  replies.clear();
+}
+
+void DeviceWorld::emit_val(const ValFrame& frame) {
+  const FaultConfig& f = config_.faults;
+  if (val_closed_) return;
+  if (f.stall_at_s >= 0 && frame.t_start_s >= f.stall_at_s && frame.t_start_s < f.stall_at_s + f.stall_ms / 1000.0)
+    return;
+  if (f.drop_frame_prob > 0 && fault_rng_.uniform() < f.drop_frame_prob) {
+    ++stats_.dropped_frames;
+    return;
+  }
+  std::string text = frame.text;
+  if (f.truncate_frame_prob > 0 && text.size() > 4 && fault_rng_.uniform() < f.truncate_frame_prob) {
+    ++stats_.truncated_frames;
+    text.resize(1 + static_cast<std::size_t>(fault_rng_.uniform() * static_cast<double>(text.size() - 3)));
+  }
+  if (f.bitflip_per_byte > 0)
+    for (char& c : text)
+      if (fault_rng_.uniform() < f.bitflip_per_byte) {
+        ++stats_.injected_bitflips;
+        c = static_cast<char>(static_cast<unsigned char>(c) ^ (1u << static_cast<unsigned>(fault_rng_.uniform() * 8)));
+      }
+  ++stats_.val_frames;
+  val_out_.push_back(Delivery{frame.t_end_s, std::move(text)});
+}
+
+void DeviceWorld::inject_garbage(double t_s) {
+  if (!val_closed_) {
+    const auto n = 1 + static_cast<std::size_t>(fault_rng_.uniform() * 40);
+    std::string junk(n, '\0');
+    for (char& c : junk) c = static_cast<char>(fault_rng_.next() & 0xff);
+    stats_.injected_garbage_bytes += n;
+    val_out_.push_back(Delivery{t_s, std::move(junk)});
+  }
+  next_garbage_s_ = t_s - std::log(1.0 - fault_rng_.uniform()) / config_.faults.garbage_per_s;
+}
+
+void DeviceWorld::truth_at(double t_s) {
+  const ArmPose pose = scenario_->arm(t_s);
+  const kin::HeadAngles motors{kin::deg_to_rad(controller_.angle_deg(drivers::Axis::tilt)),
+                               kin::deg_to_rad(controller_.angle_deg(drivers::Axis::left)),
+                               kin::deg_to_rad(controller_.angle_deg(drivers::Axis::right))};
+  const GazeErrors g = truth_.evaluate(pose, motors, scenario_->target(t_s).position_lab);
+  for (std::size_t side = 0; side < 2; ++side) {
+    const double deg = kin::rad_to_deg(g.angle_rad[side]);
+    last_error_deg_[side] = deg;
+    if (t_s < config_.truth_from_s) continue;
+    errors_deg_.push_back(static_cast<float>(deg));
+    sum_deg_ += deg;
+    sum_sq_deg_ += deg * deg;
+    sum_sq_mm_ += g.distance_mm[side] * g.distance_mm[side];
+    stats_.max_deg = std::max(stats_.max_deg, deg);
+    stats_.max_mm = std::max(stats_.max_mm, g.distance_mm[side]);
+  }
+  if (t_s >= config_.truth_from_s) ++stats_.truth_samples;
+  for (std::size_t i = 0; i < 3; ++i) {
+    stats_.max_abs_angle_deg[i] = std::max(stats_.max_abs_angle_deg[i], std::abs(controller_.angle_deg(drivers::kAxes[i])));
+    stats_.max_abs_velocity_dps[i] =
+        std::max(stats_.max_abs_velocity_dps[i], std::abs(controller_.velocity_dps(drivers::kAxes[i])));
+  }
+}
+
+double DeviceWorld::next_event_s() const {
+  double t = kNever;
+  if (config_.val.protocol == ValProtocol::robotalk) t = std::min(t, sensor_.next_frame().t_end_s);
+  if (!probocom_answers_.empty()) t = std::min(t, probocom_answers_.front().t_end_s);
+  if (!motor_in_.empty()) t = std::min(t, motor_in_.front().first);
+  t = std::min(t, controller_.next_event_s());
+  t = std::min(t, next_truth_s_);
+  t = std::min(t, next_garbage_s_);
+  t = std::min(t, val_closed_ ? val_close_until_s_ : val_next_close_s());
+  return t;
+}
+
+void DeviceWorld::advance(double t_s) {
+  // Events in time order up to t_s; each kind is handled at its own time.
+  for (;;) {
+    const double robotalk_s =
+        config_.val.protocol == ValProtocol::robotalk ? sensor_.next_frame().t_end_s : kNever;
+    const double answer_s = probocom_answers_.empty() ? kNever : probocom_answers_.front().t_end_s;
+    const double byte_s = motor_in_.empty() ? kNever : motor_in_.front().first;
+    const double tick_s = controller_.next_event_s();
+    const double close_s = val_closed_ ? val_close_until_s_ : val_next_close_s();
+    const double next = std::min({robotalk_s, answer_s, byte_s, tick_s, next_truth_s_, next_garbage_s_, close_s});
+    if (!(next <= t_s)) break;
+    if (next == close_s) {
+      if (val_closed_) {
+        val_closed_ = false;
+      } else {
+        val_closed_ = true;
+        ++val_closes_done_;
+        ++stats_.val_closures;
+        val_close_until_s_ = next + config_.faults.val_close_ms / 1000.0;
+      }
+    } else if (next == byte_s) {
+      const char c = motor_in_.front().second;
+      motor_in_.pop_front();
+      motor_byte_arrives(c, next);
+      controller_.advance(next, replies_);
+    } else if (next == tick_s) {
+      controller_.advance(next, replies_);
+    } else if (next == robotalk_s) {
+      emit_val(sensor_.next_frame());
+      sensor_.pop_frame();
+    } else if (next == answer_s) {
+      emit_val(probocom_answers_.front());
+      probocom_answers_.pop_front();
+    } else if (next == next_garbage_s_) {
+      inject_garbage(next);
+    } else {
+      controller_.advance(next, replies_);
+      truth_at(next);
+      next_truth_s_ += config_.truth_period_s;
+    }
+    deliver_replies(replies_);
+    if (motor_silent(next)) {
+      // The silent controller neither executes nor answers: what it had queued is lost with it.
+    }
+  }
+  controller_.advance(std::max(t_s, controller_.time_s()), replies_);
+  deliver_replies(replies_);
+  stats_.faults = controller_.counters().overflows;
+  t_ = std::max(t_, t_s);
+}
+
+std::vector<Delivery> DeviceWorld::take_val() {
+  std::vector<Delivery> out;
+  // Only what has fully arrived by now.
+  auto split = std::stable_partition(val_out_.begin(), val_out_.end(), [&](const Delivery& d) { return d.t_s <= t_; });
+  out.assign(std::make_move_iterator(val_out_.begin()), std::make_move_iterator(split));
+  val_out_.erase(val_out_.begin(), split);
+  return out;
+}
+
+std::vector<Delivery> DeviceWorld::take_motor() {
+  std::vector<Delivery> out;
+  auto split = std::stable_partition(motor_out_.begin(), motor_out_.end(), [&](const Delivery& d) { return d.t_s <= t_; });
+  out.assign(std::make_move_iterator(motor_out_.begin()), std::make_move_iterator(split));
+  motor_out_.erase(motor_out_.begin(), split);
+  return out;
+}
+
+WorldStats DeviceWorld::summary() const {
+  WorldStats s = stats_;
+  const auto n = errors_deg_.size();
+  if (n == 0) return s;
+  s.rms_deg = std::sqrt(sum_sq_deg_ / static_cast<double>(n));
+  s.mean_deg = sum_deg_ / static_cast<double>(n);
+  s.rms_mm = std::sqrt(sum_sq_mm_ / static_cast<double>(n));
+  std::vector<float> sorted = errors_deg_;
+  const auto k = std::min(n - 1, static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(n))) - 1);
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end());
+  s.p95_deg = static_cast<double>(sorted[k]);
+  const std::size_t tenth = std::max<std::size_t>(2, n / 10);
+  double first = 0, last = 0;
+  for (std::size_t i = 0; i < tenth; ++i) {
+    first += static_cast<double>(errors_deg_[i]);
+    last += static_cast<double>(errors_deg_[n - 1 - i]);
+  }
+  s.drift_deg = (last - first) / static_cast<double>(tenth);
+  return s;
+}
+
+}  // namespace gazed::sim
