@@ -70,6 +70,12 @@ double AxisModel::velocity_at(double t_s) const {
   return velocity;
 }
 
+AxisMotion AxisModel::motion_at(double t_s) const {
+  AxisMotion m;
+  evaluate(t_s, m.angle_rad, m.velocity_rad_s);
+  return m;
+}
+
 double AxisModel::commanded() const { return knots_.back().command; }
 double AxisModel::last_knot_s() const { return knots_.back().t_s; }
 

@@ -11,6 +11,18 @@ bool AxisLimits::valid() const {
          std::isfinite(max_acceleration_rad_s2) && max_acceleration_rad_s2 > 0;
 }
 
+namespace {
+
+/// min(v, stopping_speed(...)) for v > 0, computing the root only when it binds.
+double cap_towards(double v, double distance, double a, double reaction, bool& capped) {
+  const double r = std::max(0.0, reaction);
+  if (distance > 0 && v * r + v * v / (2.0 * a) <= distance) return v;
+  capped = true;
+  return stopping_speed(distance, a, r);
+}
+
+}  // namespace
+
 double stopping_speed(double distance_rad, double deceleration_rad_s2, double reaction_s) {
   if (!(distance_rad > 0)) return 0.0;
   const double a = deceleration_rad_s2, r = std::max(0.0, reaction_s);
@@ -30,19 +42,12 @@ LimitedVelocity limit_velocity(double desired, const AxisLimits& lim, const Axis
   // velocity * lag further whatever is commanded now.
   if (v > 0) {
     const double distance = lim.max_rad - angle - std::max(0.0, moving) * lag;
-    const double cap = stopping_speed(distance, lim.max_acceleration_rad_s2, reaction_s);
-    if (v > cap) {
-      v = cap;
-      out.limited = out.range_limited = true;
-    }
+    v = cap_towards(v, distance, lim.max_acceleration_rad_s2, reaction_s, out.range_limited);
   } else if (v < 0) {
     const double distance = angle - lim.min_rad - std::max(0.0, -moving) * lag;
-    const double cap = stopping_speed(distance, lim.max_acceleration_rad_s2, reaction_s);
-    if (-v > cap) {
-      v = -cap;
-      out.limited = out.range_limited = true;
-    }
+    v = -cap_towards(-v, distance, lim.max_acceleration_rad_s2, reaction_s, out.range_limited);
   }
+  if (out.range_limited) out.limited = true;
   // Acceleration: the commanded velocity changes by at most a dt between commands.
   const double prev = std::isfinite(previous) ? previous : 0.0;
   const double dt = std::isfinite(since_previous_s) ? std::max(0.0, since_previous_s) : 0.0;

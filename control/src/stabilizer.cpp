@@ -105,6 +105,7 @@ void Stabilizer::set_target(const kin::Vec3& target, const kin::Vec3& velocity, 
   target_velocity_ = velocity;
   target_t_s_ = t_s;
   has_target_ = true;
+  ++target_generation_;
 }
 
 kin::Vec3 Stabilizer::target_at(double t_s) const {
@@ -175,48 +176,49 @@ bool aim_has_angles(kin::AimStatus s) {
 }  // namespace
 
 bool Stabilizer::predictive(const Timing& tm, AxisArray& desired) {
-  // Pose at the middle axis's effect time and one hold interval later (TR394 8: predict over
-  // the sensory and motor delays).
+  // The pose predicted at the middle axis's effect time and one hold interval later (TR394 8:
+  // predict over the sensory and motor delays): the aim and its rate at the first, the aim at
+  // the second.
   const double t_a = tm.t_effect[1];
-  const double t_b = t_a + tm.hold_s;
-  AxisArray aim_a{}, aim_b{}, rate_a{}, rate_b{};
-  for (int k = 0; k < 2; ++k) {
-    const double t = k == 0 ? t_a : t_b;
-    const PoseEstimate e = filter_.predict(t);
-    const kin::Loc loc = loc_from_pose(e.position_lab, e.lab_from_tool);
-    const kin::Vec3 target = target_at(t);
-    const kin::AimWithJacobian aj = head_.aim_and_jacobian(loc, target);
-    if (k == 0) result_.aim_status = aj.aim.status;
-    if (!aim_has_angles(aj.aim.status)) {
-      result_.aim_status = aj.aim.status;
-      result_.status = Status::target_unreachable;
-      return false;
-    }
-    const AxisArray aim = to_array(aj.aim.angles);
-    const AxisArray rate = aim_rate(aj.jacobian, e.position_lab, e.velocity_lab,
-                                    e.angular_velocity_lab, target, target_velocity_);
-    (k == 0 ? aim_a : aim_b) = aim;
-    (k == 0 ? rate_a : rate_b) = rate;
-  }
-  if (!in_range(aim_a) || !in_range(aim_b)) {
+  const double h = tm.hold_s;
+  const double t_b = t_a + h;
+  const PoseEstimate e_a = filter_.predict(t_a);
+  const AimAndRate a = aim_and_rate_at_pose(head_, e_a.position_lab, e_a.lab_from_tool, e_a.velocity_lab,
+                                            e_a.angular_velocity_lab, target_at(t_a), target_velocity_);
+  result_.aim_status = a.status;
+  if (!aim_has_angles(a.status)) {
     result_.status = Status::target_unreachable;
     return false;
   }
-  const double h = tm.hold_s;
+  const PoseEstimate e_b = filter_.predict(t_b);
+  const kin::AimResult b = aim_at_pose(head_, e_b.position_lab, e_b.lab_from_tool, target_at(t_b));
+  if (!aim_has_angles(b.status)) {
+    result_.aim_status = b.status;
+    result_.status = Status::target_unreachable;
+    return false;
+  }
+  const AxisArray aim_b = to_array(b.angles);
+  if (!in_range(a.aim) || !in_range(aim_b)) {
+    result_.status = Status::target_unreachable;
+    return false;
+  }
   const double tau = config_.motor_lag_s;
   const double k_fb = config_.predictive.feedback_gain_per_s;
   for (std::size_t i = 0; i < 3; ++i) {
+    // Over the hold interval the aim is taken as quadratic in time: its rate at the end is
+    // 2 (aim_b - aim_a) / h - rate_a, and it changes at (rate_b - rate_a) / h.
+    const double rate_b = 2.0 * (aim_b[i] - a.aim[i]) / h - a.rate[i];
+    const double rate_change = (rate_b - a.rate[i]) / h;
+    // The aim where this axis's command takes effect and a hold interval later (the axes'
+    // effect times differ by a command's wire time).
     const double te = tm.t_effect[i];
-    // The aim where this axis's command takes effect and a hold interval later, from the two
-    // predictions and their rates (the axes' effect times differ by a command's wire time).
-    const double aim_start = aim_a[i] + rate_a[i] * (te - t_a);
-    const double aim_end = aim_b[i] + rate_b[i] * (te + h - t_b);
+    const double aim_start = a.aim[i] + (a.rate[i] + 0.5 * rate_change * (te - t_a)) * (te - t_a);
+    const double aim_end = aim_b[i] + (rate_b + 0.5 * rate_change * (te + h - t_b)) * (te + h - t_b);
     const double mean_rate = (aim_end - aim_start) / h;
     // Feed-forward: the input of a first-order lag whose output follows the aim rate is
-    // rate + tau rate'.
-    const double rate_change = (rate_b[i] - rate_a[i]) / h;
+    // rate + tau rate'. Feedback: on the angle error where the command takes effect.
     const double feed_forward = mean_rate + tau * rate_change;
-    const double error = aim_start - models_[i].angle_at(te);
+    const double error = aim_start - motion_[i].angle_rad;
     desired[i] = feed_forward + k_fb * error;
     result_.aim_rad[i] = aim_start;
   }
@@ -226,10 +228,10 @@ bool Stabilizer::predictive(const Timing& tm, AxisArray& desired) {
 bool Stabilizer::differencing(AxisArray& desired, bool iterate) {
   // TR394 5 eq. 6: v = (phi_(i+j) - phi_i) / dt, for the tilt and both pans.
   const std::size_t span = std::min(config_.window, history_.size() - 1);
+  const kin::AimResult a_now = cached_aim(history_.back(0));
+  const kin::AimResult a_then = cached_aim(history_.back(span));
   const StampedPose& now = history_.back(0);
   const StampedPose& then = history_.back(span);
-  const kin::AimResult a_now = head_.aim(now.loc, target_at(now.t_s));
-  const kin::AimResult a_then = head_.aim(then.loc, target_at(then.t_s));
   result_.aim_status = a_now.status;
   if (!aim_has_angles(a_now.status) || !aim_has_angles(a_then.status)) {
     if (!aim_has_angles(a_then.status)) result_.aim_status = a_then.status;
@@ -247,6 +249,17 @@ bool Stabilizer::differencing(AxisArray& desired, bool iterate) {
   result_.aim_rad = aim_now;
   run_pids(rate, desired, iterate);
   return true;
+}
+
+kin::AimResult Stabilizer::cached_aim(StampedPose& pose) const {
+  // Each sample's aim is computed once per target (it is differenced `window` times).
+  if (pose.aim_generation != target_generation_) {
+    const kin::AimResult a = head_.aim(pose.loc, target_at(pose.t_s));
+    pose.aim = to_array(a.angles);
+    pose.aim_status = static_cast<int>(a.status);
+    pose.aim_generation = target_generation_;
+  }
+  return kin::AimResult{to_head_angles(pose.aim), static_cast<kin::AimStatus>(pose.aim_status)};
 }
 
 bool Stabilizer::jacobian(AxisArray& desired, bool iterate) {
@@ -314,7 +327,7 @@ void Stabilizer::finish(const Timing& tm, const AxisArray& desired, double t_now
   result_.t_effect_s = tm.t_effect;
   for (std::size_t i = 0; i < 3; ++i) {
     AxisCommand& cmd = result_.axes[i];
-    const AxisMotion motion{models_[i].angle_at(tm.t_effect[i]), models_[i].velocity_at(tm.t_effect[i])};
+    const AxisMotion& motion = motion_[i];
     result_.motor_rad[i] = motion.angle_rad;
     const double since = ever_sent_[i] ? t_now - last_sent_t_[i] : tm.hold_s;
     AxisLimits inner = limits(i);
@@ -383,6 +396,7 @@ const StepResult& Stabilizer::step(const PoseSample& sample, double t_now, doubl
   const bool send_sample = (method_samples_ - 1) % static_cast<std::uint64_t>(every) == 0;
 
   const Timing tm = timing(t_now, backlog);
+  for (std::size_t i = 0; i < 3; ++i) motion_[i] = models_[i].motion_at(tm.t_effect[i]);
   AxisArray desired{};
   result_.status = Status::ok;
   bool active = false;
@@ -439,7 +453,9 @@ const StepResult& Stabilizer::tick(double t_now, double backlog) {
   result_.status = Status::no_data;
   result_.desired_rad_s = {};
   reset_pids();
-  finish(timing(t_now, backlog), AxisArray{}, t_now, true);
+  const Timing tm = timing(t_now, backlog);
+  for (std::size_t i = 0; i < 3; ++i) motion_[i] = models_[i].motion_at(tm.t_effect[i]);
+  finish(tm, AxisArray{}, t_now, true);
   return result_;
 }
 

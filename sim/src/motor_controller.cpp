@@ -116,12 +116,14 @@ MotorReply MotorController::execute(const MotorCommand& c) {
 void MotorController::move(double t_s) {
   const double dt = t_s - t_;
   if (dt > 0) {
-    for (std::size_t i = 0; i < 3; ++i) move_axis(i, dt);
+    // The lag's decay over dt is the same for every axis.
+    const double decay = config_.lag_s > 0 ? std::exp(-dt / config_.lag_s) : 0.0;
+    for (std::size_t i = 0; i < 3; ++i) move_axis(i, dt, decay);
   }
   t_ = std::max(t_, t_s);
 }
 
-void MotorController::move_axis(std::size_t i, double dt) {
+void MotorController::move_axis(std::size_t i, double dt, double decay) {
   AxisState& a = axes_[i];
   const double lo = config_.min_deg[i], hi = config_.max_deg[i];
   if (a.slewing) {
@@ -151,14 +153,13 @@ void MotorController::move_axis(std::size_t i, double dt) {
     if (tau <= 0) return x0 + vc * s;
     return x0 + vc * s + (v0 - vc) * tau * (1.0 - std::exp(-s / tau));
   };
-  auto velocity_at = [&](double s) { return tau <= 0 ? vc : vc + (v0 - vc) * std::exp(-s / tau); };
   // The angle is monotone on either side of the one instant where the velocity may cross zero.
   double s_turn = dt;
   if (tau > 0 && v0 * vc < 0) s_turn = std::min(dt, -tau * std::log(vc / (vc - v0)));
   // It reaches a limit if the angle at the turn or at the end is beyond it; where it stops
   // then is the limit, whenever it got there, and it holds there for the rest of the interval.
   for (double s_end : {s_turn, dt}) {
-    const double x_end = angle_at(s_end);
+    const double x_end = s_end == dt && tau > 0 ? x0 + vc * dt + (v0 - vc) * tau * (1.0 - decay) : angle_at(s_end);
     if (x_end <= hi && x_end >= lo) continue;
     a.angle = x_end > hi ? hi : lo;
     a.velocity = 0;
@@ -167,8 +168,13 @@ void MotorController::move_axis(std::size_t i, double dt) {
     ++counters_.limit_stops;
     return;
   }
-  a.angle = angle_at(dt);
-  a.velocity = velocity_at(dt);
+  if (tau <= 0) {
+    a.angle = x0 + vc * dt;
+    a.velocity = vc;
+  } else {
+    a.angle = x0 + vc * dt + (v0 - vc) * tau * (1.0 - decay);
+    a.velocity = vc + (v0 - vc) * decay;
+  }
 }
 
 }  // namespace gazed::sim

@@ -56,12 +56,12 @@ ArmPose pose_of(const kin::Loc& loc) {
 /// location (ERRATA: "take the initial location as the centre"), starting at rest at +y and
 /// coming up to the circle's speed (86.5 mm/s) in kStartRampS, anticlockwise seen from +x.
 ArmPose circle_pose(double t_s) {
+  static const kin::Mat3 orientation =
+      kin::lab_from_tool_rotation(kCircleCentre.o, kCircleCentre.a, kCircleCentre.t);  // fixed
   const double w = 2.0 * kin::kPi / kCirclePeriodS;
   const double t = warped_time(t_s, kStartRampS);
-  kin::Loc loc = kCircleCentre;
-  loc.y += kCircleRadiusMm * std::cos(w * t);
-  loc.z += kCircleRadiusMm * std::sin(w * t);
-  return pose_of(loc);
+  const kin::Vec3 centre(kCircleCentre.x, kCircleCentre.y, kCircleCentre.z);
+  return ArmPose{centre + kCircleRadiusMm * kin::Vec3(0.0, std::cos(w * t), std::sin(w * t)), orientation};
 }
 
 class Circle final : public Scenario {

@@ -32,30 +32,34 @@ class HostMotorLine {
 
   /// Queues a command; a velocity replaces an unsent velocity of the same axis.
   bool enqueue(const MotorCommand& c) {
+    const double wire = line_time(command_bytes(c), baud_, bits_);
     if (c.kind == MotorCommand::Kind::velocity) {
-      for (MotorCommand& p : pending_) {
-        if (p.kind == MotorCommand::Kind::velocity && p.axis == c.axis) {
-          p.value = c.value;
+      for (Pending& p : pending_) {
+        if (p.command.kind == MotorCommand::Kind::velocity && p.command.axis == c.axis) {
+          p = Pending{c, wire};
           return true;  // replaced
         }
       }
     }
-    pending_.push_back(c);
+    pending_.push_back(Pending{c, wire});
     return false;
   }
-  void enqueue_front(const MotorCommand& c) { pending_.push_front(c); }
+  void enqueue_front(const MotorCommand& c) {
+    pending_.push_front(Pending{c, line_time(command_bytes(c), baud_, bits_)});
+  }
   void drop_velocities() {
-    std::erase_if(pending_, [](const MotorCommand& c) { return c.kind == MotorCommand::Kind::velocity; });
+    std::erase_if(pending_, [](const Pending& p) { return p.command.kind == MotorCommand::Kind::velocity; });
   }
 
   /// Starts writing the next command if the line is free and the buffer allows it.
   void try_start(double t) {
     if (on_wire_ || pending_.empty()) return;
     if (flow_control_ && static_cast<int>(unanswered_.size()) >= buffer_) return;
-    const MotorCommand c = pending_.front();
+    const Pending p = pending_.front();
+    const MotorCommand c = p.command;
     pending_.pop_front();
     wire_command_ = c;
-    wire_end_ = t + line_time(format_command(c).size(), baud_, bits_);
+    wire_end_ = t + p.wire_s;
     on_wire_ = true;
     unanswered_.push_back(c);
     ++sent_;
@@ -77,7 +81,7 @@ class HostMotorLine {
   /// How long the line is still busy with what is written or queued, s.
   double backlog(double t) const {
     double b = on_wire_ ? std::max(0.0, wire_end_ - t) : 0.0;
-    for (const MotorCommand& c : pending_) b += line_time(format_command(c).size(), baud_, bits_);
+    for (const Pending& p : pending_) b += p.wire_s;
     return b;
   }
   std::uint64_t sent() const { return sent_; }
@@ -87,7 +91,11 @@ class HostMotorLine {
   double baud_, bits_;
   bool flow_control_;
   int buffer_;
-  std::deque<MotorCommand> pending_;
+  struct Pending {
+    MotorCommand command;
+    double wire_s;  // its time on the wire
+  };
+  std::deque<Pending> pending_;
   std::deque<MotorCommand> unanswered_;
   bool on_wire_ = false;
   MotorCommand wire_command_{};
@@ -106,7 +114,7 @@ class ReplyLine {
     MotorReply reply;
   };
   void write(const TimedReply& r) {
-    const double wire = line_time(format_reply(r.reply).size(), baud_, bits_);
+    const double wire = line_time(reply_bytes(r.reply), baud_, bits_);
     const double start = std::max(r.t_s, free_at_);
     free_at_ = start + wire;
     queue_.push_back({free_at_, wire, r.reply});

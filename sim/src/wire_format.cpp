@@ -1,5 +1,7 @@
 #include "gazed/sim/wire_format.hpp"
 
+#include "gazed/control/wire.hpp"
+
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
@@ -44,6 +46,33 @@ std::string format_reply(const MotorReply& r) {
     case MotorReply::Kind::error_fault: return "E3\r\n";
   }
   return "E1\r\n";
+}
+
+std::size_t command_bytes(const MotorCommand& c) {
+  switch (c.kind) {
+    case MotorCommand::Kind::velocity:
+    case MotorCommand::Kind::slew:
+      // "V<axis> <value>\r": the same shape as control's velocity command count.
+      return static_cast<std::size_t>(control::velocity_command_bytes(control::round_velocity_dps(c.value)));
+    case MotorCommand::Kind::position: return 3;
+    case MotorCommand::Kind::stop:
+    case MotorCommand::Kind::query: return 2;
+  }
+  return format_command(c).size();
+}
+
+std::size_t reply_bytes(const MotorReply& r) {
+  switch (r.kind) {
+    case MotorReply::Kind::ack: return 3;
+    case MotorReply::Kind::position:
+      // "P<axis> <value>\r\n" is one byte longer than "V<axis> <value>\r".
+      return static_cast<std::size_t>(control::velocity_command_bytes(control::round_velocity_dps(r.value))) + 1;
+    case MotorReply::Kind::error_syntax:
+    case MotorReply::Kind::error_range:
+    case MotorReply::Kind::error_fault: return 4;
+    case MotorReply::Kind::state: break;
+  }
+  return format_reply(r).size();
 }
 
 std::string format_val_location(ValProtocol protocol, const std::array<double, 6>& v, int width) {

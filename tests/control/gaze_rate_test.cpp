@@ -50,6 +50,29 @@ TEST(AimRate, MatchesCentralDifferencesOfTheAim) {
   }
 }
 
+TEST(AimRate, AtAPoseEqualsAtItsLocation) {
+  // aim_and_rate_at_pose (no O, A, T) against aim_and_jacobian at the pose's VAL location.
+  const kin::HeadModel head;
+  std::mt19937_64 gen(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 300; ++i) {
+    const kin::Vec3 p(1300 + 80 * u(gen), -98 + 80 * u(gen), 780 + 80 * u(gen));
+    const kin::Mat3 r = so3_exp(kin::Vec3(0.3 * u(gen), 0.3 * u(gen), 0.3 * u(gen))) *
+                        kin::lab_from_tool_rotation(kin::deg_to_rad(-6.4), kin::deg_to_rad(-90), 0);
+    const kin::Vec3 v(90 * u(gen), 90 * u(gen), 90 * u(gen)), w(0.1 * u(gen), 0.1 * u(gen), 0.1 * u(gen));
+    const kin::Vec3 l(2140 + 200 * u(gen), -170 + 200 * u(gen), 805 + 200 * u(gen)), ld(20 * u(gen), 0, 0);
+    const AimAndRate at = aim_and_rate_at_pose(head, p, r, v, w, l, ld);
+    const kin::AimWithJacobian ref = head.aim_and_jacobian(loc_from_pose(p, r), l);
+    ASSERT_EQ(at.status, ref.aim.status);
+    const AxisArray ref_rate = aim_rate(ref.jacobian, p, v, w, l, ld);
+    const AxisArray ref_aim = to_array(ref.aim.angles);
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_NEAR(at.aim[k], ref_aim[k], 1e-12);
+      EXPECT_NEAR(at.rate[k], ref_rate[k], 1e-12);
+    }
+  }
+}
+
 TEST(AimRate, AgreesWithTheFullJacobianTimesOatRatesAwayFromTheDegeneracy) {
   // TR394 6.1: J (x', y', z', o', a', t'), with the o, a, t rates of a smooth O, A, T path.
   const kin::HeadModel head;

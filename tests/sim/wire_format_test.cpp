@@ -51,6 +51,22 @@ TEST(WireFormat, TheControllersByteCountAgreesWithTheFormattedCommand) {
   EXPECT_FALSE(std::signbit(control::round_velocity_dps(-0.0004)));
 }
 
+TEST(WireFormat, CountedLengthsAreTheFormattedOnes) {
+  for (double v : {0.0, 1.5, -5.73, 12.346, -40.0, 59.999, 90.0, -0.001}) {
+    for (auto kind : {MotorCommand::Kind::velocity, MotorCommand::Kind::slew, MotorCommand::Kind::position,
+                      MotorCommand::Kind::stop, MotorCommand::Kind::query}) {
+      const MotorCommand c{kind, Axis::right, v};
+      EXPECT_EQ(command_bytes(c), format_command(c).size()) << format_command(c);
+    }
+    for (auto kind : {MotorReply::Kind::ack, MotorReply::Kind::position, MotorReply::Kind::state,
+                      MotorReply::Kind::error_syntax, MotorReply::Kind::error_range, MotorReply::Kind::error_fault}) {
+      MotorReply r{kind, Axis::tilt, v};
+      r.free_slots = 8;
+      EXPECT_EQ(reply_bytes(r), format_reply(r).size()) << format_reply(r);
+    }
+  }
+}
+
 TEST(WireFormat, ValLocationsPrintedAndParsed) {
   const std::array<double, 6> v{1300.0, -98.0, 780.0, -6.4, -90.0, 0.0};
   EXPECT_EQ(format_val_location(ValProtocol::robotalk, v), "C 1300.0 -98.0 780.0 -6.4 -90.0 0.0\r\n");

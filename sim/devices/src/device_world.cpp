@@ -88,6 +88,17 @@ void DeviceWorld::host_to_motor(double t_s, std::string_view bytes) {
   motor_in_free_s_ = t;
 }
 
+void DeviceWorld::flood_controller(double t_s, int n) {
+  advance(t_s);
+  drivers::MotorCommand c;
+  c.kind = drivers::MotorCommand::Kind::velocity;
+  c.axis = drivers::Axis::tilt;
+  c.value = 0;
+  for (int i = 0; i < n; ++i) controller_.receive(c, t_s, replies_);
+  // The replies go to whoever flooded the line, not to the host.
+  replies_.clear();
+}
+
 void DeviceWorld::motor_byte_arrives(char byte, double t_s) {
   if (motor_silent(t_s)) return;  // a controller that stopped listening loses what it is sent
   const auto line = command_decoder_.push(byte);

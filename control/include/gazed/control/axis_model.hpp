@@ -9,6 +9,7 @@
 // Knots are kept in a ring of fixed capacity, so that a read-back stamped in the recent past
 // is compared with what the model said at that moment.
 
+#include "gazed/control/limits.hpp"
 #include "gazed/control/ring_buffer.hpp"
 
 #include <cstddef>
@@ -34,6 +35,8 @@ class AxisModel {
 
   double angle_at(double t_s) const;
   double velocity_at(double t_s) const;
+  /// Both at once.
+  AxisMotion motion_at(double t_s) const;
   /// The velocity most recently commanded.
   double commanded() const;
   /// The time of the newest knot.

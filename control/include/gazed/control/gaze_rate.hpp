@@ -23,6 +23,26 @@ AxisArray aim_rate(const kin::AimJacobian& jacobian, const kin::Vec3& tool_origi
                    const kin::Vec3& velocity_lab_mm_s, const kin::Vec3& angular_velocity_lab,
                    const kin::Vec3& target_lab_mm, const kin::Vec3& target_velocity_lab_mm_s);
 
+struct AimAndRate {
+  kin::AimStatus status = kin::AimStatus::ok;
+  AxisArray aim{};   ///< rad (meaningful when status is ok or *_out_of_range)
+  AxisArray rate{};  ///< rad/s
+};
+
+/// The aim and its rates at a pose given as position and rotation (no O, A, T needed): the aim
+/// depends on the pose only through the target in TOOL, u = R^T (l - p), so it is the
+/// kinematics' aim_and_jacobian at the location (0, 0, 0, 0, 0, 0), whose rotation is
+/// C = Rot_z(-90) Rot_y(90), with the target placed at C u; there J_p0 = -(d aim/du) C^T, so
+/// the rates are J_p0 C R^T (v + w x (l - p) - l').
+AimAndRate aim_and_rate_at_pose(const kin::HeadModel& head, const kin::Vec3& position_lab,
+                                const kin::Mat3& lab_from_tool, const kin::Vec3& velocity_lab_mm_s,
+                                const kin::Vec3& angular_velocity_lab, const kin::Vec3& target_lab_mm,
+                                const kin::Vec3& target_velocity_lab_mm_s);
+
+/// The aim alone at a pose given as position and rotation (as above, without the Jacobian).
+kin::AimResult aim_at_pose(const kin::HeadModel& head, const kin::Vec3& position_lab,
+                           const kin::Mat3& lab_from_tool, const kin::Vec3& target_lab_mm);
+
 inline AxisArray to_array(const kin::HeadAngles& h) { return {h.tilt, h.pan_left, h.pan_right}; }
 inline kin::HeadAngles to_head_angles(const AxisArray& a) { return {a[0], a[1], a[2]}; }
 

@@ -5,7 +5,9 @@
 #include "gazed/control/ring_buffer.hpp"
 #include "gazed/kinematics/loc.hpp"
 
+#include <array>
 #include <cstddef>
+#include <cstdint>
 
 namespace gazed::control {
 
@@ -15,6 +17,11 @@ struct StampedPose {
   kin::Loc loc;    ///< as reported (mm, rad)
   kin::Vec3 position_lab = kin::Vec3::Zero();           ///< (loc.x, loc.y, loc.z), mm
   kin::Mat3 lab_from_tool = kin::Mat3::Identity();      ///< TOOL's orientation, from O, A, T
+  /// The aim (tilt, left pan, right pan, rad) at this pose, cached by its user for the target
+  /// generation it was computed for (0: none).
+  std::array<double, 3> aim{};
+  int aim_status = 0;
+  std::uint64_t aim_generation = 0;
 };
 
 /// Velocity of the head pose between two samples: the LAB velocity of the TOOL origin and the
@@ -41,6 +48,7 @@ class PoseHistory {
   bool empty() const { return ring_.empty(); }
   /// back(0) is the newest.
   const StampedPose& back(std::size_t age = 0) const { return ring_.back(age); }
+  StampedPose& back(std::size_t age = 0) { return ring_.back(age); }
 
   /// TR394 5 eq. 6 / 6.1: the rate between the newest sample and the one `window` samples
   /// before it (fewer when the history is shorter; no rate with fewer than two samples).

@@ -210,6 +210,7 @@ class Stabilizer {
   /// Limits, rounding and the send decision for `desired` (zeros when holding or stopping).
   void finish(const Timing& tm, const AxisArray& desired, double t_now, bool send_now);
   double sample_interval_s() const;
+  kin::AimResult cached_aim(StampedPose& pose) const;
 
   kin::HeadModel head_;
   StabilizerConfig config_;
@@ -226,6 +227,7 @@ class Stabilizer {
   kin::Vec3 target_lab_ = kin::Vec3::Zero();
   kin::Vec3 target_velocity_ = kin::Vec3::Zero();
   double target_t_s_ = 0;
+  std::uint64_t target_generation_ = 0;  // counts set_target calls (history aims cache on it)
   bool holding_ = false;
 
   std::array<double, 3> last_command_{};   // rad/s, as last sent
@@ -238,6 +240,7 @@ class Stabilizer {
   double last_stamp_s_ = 0;
   bool stale_ = false;
   bool prime_pids_ = false;
+  std::array<AxisMotion, 3> motion_{};  // each axis where its command takes effect (this step)
   AxisArray pid_output_{};   // the PIDs' last outputs
   double pid_t_s_ = 0;       // the sample time of their last iteration
   bool pid_has_time_ = false;

@@ -85,7 +85,7 @@ class MotorController {
     bool held = false;    // stopped at a limit
   };
   void move(double t_s);
-  void move_axis(std::size_t i, double dt);
+  void move_axis(std::size_t i, double dt, double decay);
   drivers::MotorReply execute(const drivers::MotorCommand& c);
   void stop_all();
   double first_tick_at_or_after(double t) const;

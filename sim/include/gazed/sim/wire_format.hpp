@@ -5,6 +5,7 @@
 #include "gazed/drivers/protocol_types.hpp"
 
 #include <array>
+#include <cstddef>
 #include <string>
 
 namespace gazed::sim {
@@ -13,6 +14,10 @@ namespace gazed::sim {
 std::string format_command(const drivers::MotorCommand& command);
 /// `K\r\n`, `P<axis> <deg>\r\n`, `Q <OK|FAULT> <free>\r\n`, `E1\r\n`, `E2\r\n`, `E3\r\n`.
 std::string format_reply(const drivers::MotorReply& reply);
+
+/// The lengths of the two above, counted without formatting (the run's hot path).
+std::size_t command_bytes(const drivers::MotorCommand& command);
+std::size_t reply_bytes(const drivers::MotorReply& reply);
 
 enum class ValProtocol : unsigned char { robotalk, probocom };
 

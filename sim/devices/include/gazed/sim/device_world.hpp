@@ -99,6 +99,11 @@ class DeviceWorld {
   /// (behind whatever is still on the wire) and reach the controller's decoder byte by byte.
   void host_to_motor(double t_s, std::string_view bytes);
 
+  /// A burst of `n` velocity commands reaching the controller at once at t_s (another program
+  /// writing on the line at a higher rate, or a host that does not count its commands): with
+  /// n > 8 the buffer overflows and the controller enters FAULT (PROTOCOLS.md).
+  void flood_controller(double t_s, int n);
+
   /// Moves the world to t_s: VAL frames, controller ticks and replies, truth samples, faults.
   void advance(double t_s);
   /// The next time advance() has something to do.
