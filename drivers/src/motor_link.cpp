@@ -278,10 +278,20 @@ std::optional<MotorLinkReport> MotorLink::push(char byte, double now_s) {
   // A garbled line is taken as the answer of the oldest command (whatever it said), so that
   // the count of unanswered commands stays in step with the controller.
   if (in_flight_size_ > 0 && state_ != MotorLinkState::unresponsive) {
-    if (is_motion(oldest().kind)) velocity_[axis_index(oldest().axis)].known = false;
+    const Sent answered = oldest();
     pop_oldest();
+    if (is_motion(answered.kind)) velocity_[axis_index(answered.axis)].known = false;
+    if (answered.kind == MotorCommand::Kind::stop) resend_stop();
   }
   return std::nullopt;
+}
+
+void MotorLink::resend_stop() {
+  // An S answered by anything but K may not have been executed: send it again rather than
+  // wait for a K that cannot come.
+  if (state_ != MotorLinkState::stopping) return;
+  stop_pending_ = true;
+  state_ = MotorLinkState::fault;
 }
 
 std::optional<MotorLinkReport> MotorLink::enter_fault(const Sent& answered, const MotorReply& reply,
@@ -355,11 +365,7 @@ std::optional<MotorLinkReport> MotorLink::handle_reply(const MotorReply& reply, 
     case K::error_syntax:
       events_.add(MotorLinkEvent::error_syntax);
       if (is_motion(answered.kind)) velocity_[i].known = false;
-      if (answered.kind == MotorCommand::Kind::stop && state_ == MotorLinkState::stopping) {
-        // The S did not arrive intact: send it again (never wait for a K that cannot come).
-        stop_pending_ = true;
-        state_ = MotorLinkState::fault;
-      }
+      if (answered.kind == MotorCommand::Kind::stop) resend_stop();
       report.kind = MotorLinkReport::Kind::syntax_error;
       return report;
     case K::error_range:

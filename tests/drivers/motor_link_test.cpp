@@ -211,6 +211,20 @@ TEST(MotorLink, StopWaitsForAFreeSlotWhenTheWindowIsFull) {
   EXPECT_EQ(link.unanswered(), 2);
 }
 
+TEST(MotorLink, AnSAnsweredByAnythingButKIsSentAgain) {
+  MotorLink link(quiet_config());
+  for (const char* answer_to_s : {"E1\r\n", "K?\r\n"}) {  // a syntax error; a garbled line
+    link.stop();
+    ASSERT_EQ(drain(link, 0), (Lines{"S\r"})) << answer_to_s;
+    answer(link, answer_to_s, 0.01);
+    EXPECT_EQ(link.unanswered(), 0);
+    EXPECT_EQ(drain(link, 0.01), (Lines{"S\r"})) << answer_to_s;  // not stuck waiting for a K
+    EXPECT_EQ(link.state(), MotorLinkState::stopping);
+    answer(link, "K\r\n", 0.02);
+    EXPECT_EQ(link.state(), MotorLinkState::ok);
+  }
+}
+
 TEST(MotorLink, QFaultMeansFaultToo) {
   MotorLink link(quiet_config());
   link.request_state();

@@ -192,6 +192,7 @@ class MotorLink {
   std::optional<MotorLinkReport> handle_reply(const MotorReply& reply, double now_s);
   std::optional<MotorLinkReport> enter_fault(const Sent& answered, const MotorReply& reply, double now_s);
   void forget_velocities();
+  void resend_stop();
   const Sent& oldest() const { return in_flight_[in_flight_head_]; }
   void pop_oldest();
   void clear_in_flight();
