@@ -1,6 +1,7 @@
 // The host's motor link driven by arbitrary requests (NaN and infinite values included),
 // arbitrary replies and arbitrary time steps. Never more unanswered commands than the window,
-// and every line written is a well-formed command with a finite value within the limits.
+// every line written is a well-formed command with a finite value within the limits, and the
+// link never waits (stopping, unresponsive) with nothing unanswered.
 #include "fuzz_input.hpp"
 #include "gazed/drivers/motor_link.hpp"
 
@@ -54,6 +55,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
       }
       check(results == 1, "a written line is not exactly one command");
+    }
+    // Liveness: waiting for an answer only with something unanswered (an S, a probe).
+    if (link.state() == MotorLinkState::stopping || link.state() == MotorLinkState::unresponsive) {
+      check(link.unanswered() >= 1, "stuck: waiting with nothing unanswered");
     }
   }
   return 0;
