@@ -20,7 +20,10 @@ void AxisModel::evaluate(double t_s, double& angle, double& velocity) const {
   // The newest knot at or before t_s; the oldest held if t_s is earlier still.
   std::size_t age = 0;
   while (age + 1 < knots_.size() && knots_.back(age).t_s > t_s) ++age;
-  const Knot& k = knots_.back(age);
+  propagate(knots_.back(age), t_s, angle, velocity);
+}
+
+void AxisModel::propagate(const Knot& k, double t_s, double& angle, double& velocity) const {
   const double s = std::max(0.0, t_s - k.t_s);
   if (lag_s_ <= 0) {
     velocity = k.command;
@@ -44,7 +47,30 @@ void AxisModel::command(double t_s, double velocity_rad_s) {
   const double t = std::max(t_s, knots_.back().t_s);
   double angle, velocity;
   evaluate(t, angle, velocity);
-  knots_.push(Knot{t, angle, velocity, velocity_rad_s});
+  knots_.push(Knot{t, angle, velocity, velocity_rad_s, false});
+}
+
+void AxisModel::executed(double t_s, double velocity_rad_s) {
+  const std::size_t n = knots_.size();
+  std::size_t i = 0;
+  while (i < n && (knots_.at(i).confirmed || knots_.at(i).command != velocity_rad_s)) ++i;
+  if (i == n || i == 0) return;  // not a command of ours (or already confirmed)
+  for (std::size_t j = 1; j < i; ++j) {
+    Knot& k = knots_.at(j);
+    if (k.confirmed) continue;
+    k.command = knots_.at(j - 1).command;  // never executed: no change of velocity there
+    k.confirmed = true;
+  }
+  Knot& k = knots_.at(i);
+  const double earliest = knots_.at(i - 1).t_s;
+  const double latest = i + 1 < n ? knots_.at(i + 1).t_s : t_s;
+  k.t_s = std::clamp(t_s, earliest, std::max(earliest, latest));
+  k.confirmed = true;
+  // Recompute this knot and every later one from its predecessor.
+  for (std::size_t j = i; j < n; ++j) {
+    Knot& kj = knots_.at(j);
+    propagate(knots_.at(j - 1), kj.t_s, kj.angle, kj.velocity);
+  }
 }
 
 void AxisModel::observe(double t_s, double measured_rad, double gain) {

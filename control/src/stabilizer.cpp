@@ -117,6 +117,11 @@ void Stabilizer::observe_motor_angle(Axis axis, double angle_rad, double t_s) {
   models_[index(axis)].observe(t_s, angle_rad, config_.predictive.readback_gain);
 }
 
+void Stabilizer::on_command_executed(Axis axis, double velocity_rad_s, double t_s) {
+  if (!std::isfinite(t_s) || !std::isfinite(velocity_rad_s)) return;
+  models_[index(axis)].executed(t_s, velocity_rad_s);
+}
+
 void Stabilizer::set_motor_angles(const kin::HeadAngles& angles, double t_s) {
   const AxisArray a = to_array(angles);
   for (std::size_t i = 0; i < 3; ++i) {

@@ -307,6 +307,10 @@ SimResult run_simulation(const SimConfig& cfg, const TruthSink& sink) {
             break;
           case MotorReply::Kind::error_range: ++out.range_errors; break;
           case MotorReply::Kind::ack:
+            if (answered && answered->kind == MotorCommand::Kind::velocity) {
+              // The reply is written as the command executes: the model learns when it did.
+              stab.on_command_executed(control_axis(answered->axis), kin::deg_to_rad(answered->value), t - f.wire_s);
+            }
             if (answered && answered->kind == MotorCommand::Kind::stop) {
               stop_pending = false;
               stab.on_motors_stopped(t - f.wire_s);

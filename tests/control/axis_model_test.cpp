@@ -62,6 +62,35 @@ TEST(AxisModel, ReadBackCorrectsTheAngleAtItsTime) {
   EXPECT_NEAR(m.angle_at(0.2), before + 0.01 - 0.01, 1e-12);
 }
 
+TEST(AxisModel, AnExecutionReportMovesACommandToItsTrueTime) {
+  // Commands assumed to take effect at 10 and 50 ms were executed at 12 and 53 ms: after the
+  // reports the model is the lag integrated with the true times.
+  AxisModel m(0.020, -1.0, 1.0);
+  m.reset(0.0, 0.0, 0.0);
+  m.command(0.010, 0.2);
+  m.command(0.050, -0.1);
+  m.executed(0.012, 0.2);
+  m.executed(0.053, -0.1);
+  Integrated ref{0.0, 0.0};
+  ref.run(0.0, 0.020, 0.012);
+  ref.run(0.2, 0.020, 0.041);
+  ref.run(-0.1, 0.020, 0.027);
+  EXPECT_NEAR(m.angle_at(0.080), ref.angle, 1e-12);
+  EXPECT_NEAR(m.velocity_at(0.080), ref.velocity, 1e-12);
+}
+
+TEST(AxisModel, ACommandNeverExecutedIsTakenOut) {
+  // 0.3 was replaced on the line by 0.4 before it was sent: only 0.4 is reported executed.
+  AxisModel m(0.0, -1.0, 1.0);
+  m.reset(0.0, 0.0, 0.0);
+  m.command(0.010, 0.3);
+  m.command(0.020, 0.4);
+  m.executed(0.025, 0.4);
+  EXPECT_NEAR(m.angle_at(0.125), 0.4 * 0.100, 1e-15);
+  m.executed(0.030, 0.3);  // not (or no longer) ours: ignored
+  EXPECT_NEAR(m.angle_at(0.125), 0.4 * 0.100, 1e-15);
+}
+
 TEST(AxisModel, UnknownUntilTheFirstReading) {
   AxisModel m(0.020, -1.0, 1.0);
   EXPECT_FALSE(m.known());

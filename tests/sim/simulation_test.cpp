@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 namespace gazed::sim {
@@ -135,6 +136,18 @@ TEST(Simulation, TheMotorsStayInsideTheStabilizersRangeUnderRandomMotion) {
           << "the aim must leave the range for the test to mean something";
     }
   }
+}
+
+TEST(Simulation, DeadReckoningWithoutReadBacksDoesNotDrift) {
+  // No P read-backs after start-up: the model of each axis integrates the commands, timed by
+  // the controller's replies; over two minutes no angle error builds up.
+  SimConfig c = short_run("circle", control::Method::predictive, 120.0);
+  c.readback_every = 0;
+  c.stamp_jitter_s = 0.003;
+  const SimResult r = run_simulation(c);
+  EXPECT_EQ(r.readbacks, 3U);  // the start-up reads only
+  EXPECT_LT(std::fabs(r.drift_deg), 0.01);
+  EXPECT_LT(r.all.rms_deg, 0.05);
 }
 
 TEST(Simulation, MethodSwitchesDuringARun) {

@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
   bool json = false, table = false, no_flow_control = false;
   double motor_lag_ms = 20.0, model_lag_ms = -1.0, jitter_ms = 0.0, baud = 0.0;
   std::vector<std::string> switches;
-  double theta = -1.0;
+  double theta = -1.0, rotation_theta = -1.0;
 
   app.add_option("--scenario", cfg.scenario, "circle, sweep-y, sweep-o, step, random, moving-target")
       ->capture_default_str();
@@ -151,7 +151,9 @@ int main(int argc, char** argv) {
   app.add_option("--pid-input", pid_input, "desired (TR394 5) or error (velocity error, incremental)")
       ->capture_default_str();
   app.add_option("--profile", profile, "head constants: tr394, tr394-text, tr259")->capture_default_str();
-  app.add_option("--filter-theta", theta, "predictive: fading-memory discount of the pose filter (tuning)");
+  app.add_option("--filter-theta", theta, "predictive: fading-memory discount of the position filter (tuning)");
+  app.add_option("--rotation-theta", rotation_theta,
+                 "predictive: fading-memory discount of the orientation filter (tuning)");
   app.add_option("--feedback-gain", cfg.stabilizer.predictive.feedback_gain_per_s,
                  "predictive: angle-error feedback, 1/s (tuning)")
       ->capture_default_str();
@@ -193,10 +195,8 @@ int main(int argc, char** argv) {
   cfg.stabilizer.motor_lag_s = (model_lag_ms >= 0 ? model_lag_ms : motor_lag_ms) / 1000.0;
   cfg.stamp_jitter_s = jitter_ms / 1000.0;
   cfg.flow_control = !no_flow_control;
-  if (theta >= 0) {
-    cfg.stabilizer.predictive.position = gazed::control::AbgGains::fading_memory(theta);
-    cfg.stabilizer.predictive.rotation = gazed::control::AbgGains::fading_memory(theta);
-  }
+  if (theta >= 0) cfg.stabilizer.predictive.position = gazed::control::AbgGains::fading_memory(theta);
+  if (rotation_theta >= 0) cfg.stabilizer.predictive.rotation = gazed::control::AbgGains::fading_memory(rotation_theta);
   for (const std::string& s : switches) {
     const auto colon = s.find(':');
     const auto sm = colon == std::string::npos ? std::nullopt : gazed::control::method_from_string(s.substr(colon + 1));

@@ -32,6 +32,11 @@ class AxisModel {
   /// An angle measured at t_s: the model is shifted by gain * (measured - model(t_s)). The first
   /// measurement of an unknown axis resets it there, at rest.
   void observe(double t_s, double measured_rad, double gain);
+  /// The controller executed the velocity command `velocity_rad_s` at t_s (its reply's arrival
+  /// minus the reply's wire time): the oldest unconfirmed command of that value is moved to
+  /// t_s and what follows it recomputed. Unconfirmed commands before it were never executed
+  /// (a newer velocity replaced them on the line) and are taken out.
+  void executed(double t_s, double velocity_rad_s);
 
   double angle_at(double t_s) const;
   double velocity_at(double t_s) const;
@@ -49,9 +54,12 @@ class AxisModel {
     double angle = 0;
     double velocity = 0;
     double command = 0;
+    bool confirmed = true;  // its time is the controller's (a reply said so), not an estimate
   };
   /// The state (angle, velocity) at t_s propagated from the newest knot not after t_s.
   void evaluate(double t_s, double& angle, double& velocity) const;
+  /// The state at t_s >= k.t_s propagated from knot k.
+  void propagate(const Knot& k, double t_s, double& angle, double& velocity) const;
 
   double lag_s_;
   double min_rad_;

@@ -173,6 +173,9 @@ class Stabilizer {
 
   /// An axis angle the motors reported (P read-back), measured at t_s (host time).
   void observe_motor_angle(Axis axis, double angle_rad, double t_s);
+  /// The controller executed a velocity command of this axis at t_s (host time: the reply's
+  /// arrival minus its wire time): the dead-reckoned model takes the true execution time.
+  void on_command_executed(Axis axis, double velocity_rad_s, double t_s);
   /// Declares all three angles at t_s, at rest (after a slew or at start-up).
   void set_motor_angles(const kin::HeadAngles& angles, double t_s);
   /// The controller stopped every axis at t_s (an S, or a FAULT): velocities go to zero.

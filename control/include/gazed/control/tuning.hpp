@@ -8,8 +8,11 @@ namespace gazed::control {
 
 struct PredictiveTuning {
   /// Alpha-beta-gamma gains of the pose filter, position and orientation (estimator.hpp).
+  /// Positions come rounded to 0.1 mm (0.007° at the TR394 7 target distance): a light filter.
   AbgGains position{AbgGains::fading_memory(0.3)};
-  AbgGains rotation{AbgGains::fading_memory(0.3)};
+  /// O, A, T come rounded to 0.1°, straight into the gaze and amplified by the prediction: a
+  /// heavier one.
+  AbgGains rotation{AbgGains::fading_memory(0.5)};
   /// Feedback on the angle error (aim at the predicted pose minus the motor's angle), 1/s: the
   /// commanded rate is the feed-forward rate plus this times the error.
   double feedback_gain_per_s = 10.0;
