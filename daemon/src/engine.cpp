@@ -47,6 +47,16 @@ const char* to_string(Phase p) {
   return "unknown";
 }
 
+bool implausible_motion(const kin::Loc& a, double t_a, const kin::Loc& b, double t_b) {
+  const double dt = std::abs(t_b - t_a);
+  const double moved_mm = std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z));
+  // The rotation between the two orientations (not the O, A, T differences, which are
+  // meaningless at A = -90°, ERRATA 3).
+  const kin::Mat3 r = kin::lab_from_tool_rotation(a.o, a.a, a.t).transpose() * kin::lab_from_tool_rotation(b.o, b.a, b.t);
+  const double turned_deg = kin::rad_to_deg(std::acos(std::clamp((r.trace() - 1.0) / 2.0, -1.0, 1.0)));
+  return moved_mm > kMaxArmSpeedMmS * dt + kGateSlackMm || turned_deg > kMaxArmRateDegS * dt + kGateSlackDeg;
+}
+
 control::StabilizerConfig stabilizer_config(const config::Config& c) {
   control::StabilizerConfig s;
   const auto& st = c.stabilization;
@@ -214,6 +224,13 @@ void Engine::handle_sample(const drivers::ValSample& raw, double t_stamp_s, doub
     log(LogEvent::Level::warn, "VAL sample gives a non-finite location: ignored");
     return;
   }
+  if (last_sample_ && t_stamp_s - last_sample_->t_s < config_.stabilization.restart_gap_ms / 1000.0 &&
+      implausible_motion(last_sample_->loc, last_sample_->t_s, *loc, t_stamp_s) &&
+      ++consecutive_implausible_ < kImplausibleRun) {
+    ++implausible_;
+    return;
+  }
+  consecutive_implausible_ = 0;
   ++samples_;
   last_sample_ = LastSample{t_stamp_s, *loc, raw};
   last_valid_s_ = t_now_s;
@@ -684,7 +701,7 @@ nlohmann::json Engine::status(double t_s) const {
   s["stabilizer_status"] = control::to_string(stabilizer_.last().status);
 
   json counters;
-  json val{{"frames", samples_}, {"ignored_non_finite", samples_ignored_}};
+  json val{{"frames", samples_}, {"ignored_non_finite", samples_ignored_}, {"implausible_motion", implausible_}};
   json rejects;
   const drivers::ValLineRejectCounters* rej = robotalk_ ? &robotalk_->rejections() : &poller_->rejections();
   for (std::size_t i = 0; i < drivers::kValLineRejectCount; ++i)

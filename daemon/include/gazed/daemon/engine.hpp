@@ -67,6 +67,19 @@ struct EngineSetup {
   std::array<double, 3> calibration_offsets_deg{};
 };
 
+/// The plausibility gate on VAL samples (docs/daemon.md "Line noise"): a frame that passed the
+/// codec's checks but moved the arm faster than this since the previous sample is refused, up
+/// to kImplausibleRun times in a row (then the arm really is elsewhere and the sample is taken).
+/// A digit flipped by line noise in the tens or hundreds of a coordinate is caught; the arm
+/// of TR394's experiments moves at about 100 mm/s and a Puma at most about 1 m/s.
+inline constexpr double kMaxArmSpeedMmS = 1000.0;
+inline constexpr double kMaxArmRateDegS = 180.0;
+inline constexpr double kGateSlackMm = 2.0;
+inline constexpr double kGateSlackDeg = 0.5;
+inline constexpr int kImplausibleRun = 3;
+/// Whether going from `a` (at t_a) to `b` (at t_b) is beyond the gate above.
+bool implausible_motion(const kin::Loc& a, double t_a, const kin::Loc& b, double t_b);
+
 /// The stabilizer's configuration from the daemon's (docs/daemon.md "Config to controller").
 control::StabilizerConfig stabilizer_config(const config::Config& c);
 /// The motor links' configuration from the daemon's.
@@ -172,6 +185,8 @@ class Engine {
   double last_valid_s_ = 0;
   std::uint64_t samples_ = 0;
   std::uint64_t samples_ignored_ = 0;
+  std::uint64_t implausible_ = 0;       ///< samples refused by the plausibility gate
+  int consecutive_implausible_ = 0;
   std::uint64_t motor_faults_ = 0;
   std::uint64_t aims_ = 0;
   std::uint64_t reloads_ = 0;

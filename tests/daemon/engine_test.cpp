@@ -1,0 +1,223 @@
+// The Engine against the simulated devices, byte for byte, on a virtual clock.
+#include "closed_loop.hpp"
+
+#include "gazed/drivers/motor_codec.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace gazed::daemon {
+namespace {
+
+using testing::circle_options;
+using testing::ClosedLoop;
+
+/// Every velocity written to the motors, parsed back with the controller-side codec.
+std::vector<drivers::MotorCommand> commands_in(const std::string& tx) {
+  std::vector<drivers::MotorCommand> out;
+  drivers::MotorCommandDecoder d;
+  for (char c : tx)
+    if (auto l = d.push(c)) {
+      EXPECT_TRUE(l->command.has_value()) << "the daemon wrote a line the controller cannot parse";
+      if (l->command) out.push_back(*l->command);
+    }
+  return out;
+}
+
+TEST(Engine, StartsAimsAndStabilizesOnTheCircle) {
+  auto o = circle_options();
+  o.world.truth_from_s = 5.0;  // after the start-up slew
+  ClosedLoop loop(o);
+  loop.run_until(60.0);
+  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
+  EXPECT_TRUE(loop.engine().ready());
+  const sim::WorldStats s = loop.world().summary();
+  EXPECT_GT(s.truth_samples, 50000u);
+  EXPECT_EQ(s.faults, 0u) << "the daemon never overflows the controller";
+  EXPECT_LT(s.rms_deg, 0.05) << "rms " << s.rms_deg;
+  EXPECT_LT(s.max_deg, 0.15) << "max " << s.max_deg;
+  for (const auto& c : commands_in(loop.motor_tx())) {
+    ASSERT_TRUE(std::isfinite(c.value));
+    if (c.kind == drivers::MotorCommand::Kind::velocity) {
+      EXPECT_LE(std::abs(c.value), 90.0);
+    }
+  }
+}
+
+TEST(Engine, AnUnreachableStartTargetFailsWithAClearMessage) {
+  auto o = circle_options();
+  o.config.stabilization.target_lab_mm = {0, 0, 0};  // behind the head
+  ClosedLoop loop(o);
+  loop.run_until(2.0);
+  EXPECT_EQ(loop.engine().phase(), Phase::failed);
+  EXPECT_NE(loop.engine().fatal_error().find("cannot aim"), std::string::npos) << loop.engine().fatal_error();
+}
+
+TEST(Engine, AStallStopsTheMotorsWithin300msAndStabilizationResumes) {
+  auto o = circle_options();
+  o.world.faults.stall_at_s = 20.0;
+  o.world.faults.stall_ms = 2000;
+  ClosedLoop loop(o);
+  loop.run_until(20.0);
+  ASSERT_EQ(loop.engine().phase(), Phase::stabilizing);
+  double stopped_at = -1;
+  loop.run_until(21.5, [&](double t) {
+    if (stopped_at < 0 && t > 20.0) {
+      const auto& m = loop.world().controller();
+      bool all = true;
+      for (auto a : drivers::kAxes) all &= m.commanded_dps(a) == 0;
+      if (all) stopped_at = t;
+    }
+  });
+  EXPECT_EQ(loop.engine().phase(), Phase::no_data);
+  ASSERT_GT(stopped_at, 0) << "the motors never stopped";
+  // The last frame before the stall ended at most one frame time (~38 ms) before 20.0 s.
+  EXPECT_LT(stopped_at - 20.0, 0.300) << "stopped at " << stopped_at;
+  loop.run_until(30.0);
+  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
+  EXPECT_LT(loop.world().last_error_deg()[0], 0.2);
+}
+
+TEST(Engine, TheValLineClosedAndReopened20TimesRecoversEachTime) {
+  auto o = circle_options();
+  o.world.faults.val_close_every_s = 3.0;
+  o.world.faults.val_close_ms = 400;
+  o.world.faults.val_close_count = 20;
+  ClosedLoop loop(o);
+  int recoveries = 0;
+  bool was_down = false;
+  loop.run_until(66.0, [&](double) {
+    const bool down = loop.engine().phase() == Phase::no_data;
+    if (was_down && loop.engine().phase() == Phase::stabilizing) ++recoveries;
+    was_down = down;
+  });
+  EXPECT_EQ(loop.world().stats().val_closures, 20u);
+  EXPECT_EQ(recoveries, 20);
+  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
+}
+
+TEST(Engine, ShutdownSendsSAndEndsWithTheMotorsStopped) {
+  ClosedLoop loop(circle_options());
+  loop.run_until(15.0);
+  ASSERT_EQ(loop.engine().phase(), Phase::stabilizing);
+  loop.engine().request_shutdown(loop.now());
+  loop.flush(loop.now());
+  loop.run_until(15.5);
+  EXPECT_EQ(loop.engine().phase(), Phase::stopped);
+  const auto& m = loop.world().controller();
+  for (auto a : drivers::kAxes) EXPECT_EQ(m.commanded_dps(a), 0.0);
+  EXPECT_EQ(loop.motor_tx().substr(loop.motor_tx().rfind('\r', loop.motor_tx().size() - 2) + 1), "S\r");
+}
+
+/// The largest change of a commanded velocity between consecutive events over [t0, t1].
+double worst_command_step(ClosedLoop& loop, double t1) {
+  double worst = 0;
+  auto read = [&](double t) {
+    const auto c = loop.engine().status(t)["commanded_dps"];
+    return std::array<double, 3>{c["tilt"], c["pan_left"], c["pan_right"]};
+  };
+  auto prev = read(loop.now());
+  loop.run_until(t1, [&](double t) {
+    const auto now = read(t);
+    for (std::size_t i = 0; i < 3; ++i) worst = std::max(worst, std::abs(now[i] - prev[i]));
+    prev = now;
+  });
+  return worst;
+}
+
+struct SwitchSteps {
+  double first = 0;    ///< the step at the first command after the switch, deg/s
+  double worst = 0;    ///< the largest step in the 2 s after it
+  double steady = 0;   ///< the largest step of differencing in steady operation, 10 s later
+};
+
+/// Switches from predictive to differencing by reload at 20 s on the circle.
+SwitchSteps switch_steps(double bumpless_tau_ms) {
+  auto o = circle_options();
+  o.config.stabilization.bumpless_tau_ms = bumpless_tau_ms;
+  ClosedLoop loop(o);
+  loop.run_until(20.0);
+  config::Config next = loop.engine().config();
+  next.stabilization.mode = config::Mode::differencing;
+  auto read = [&](double t) {
+    const auto c = loop.engine().status(t)["commanded_dps"];
+    return std::array<double, 3>{c["tilt"], c["pan_left"], c["pan_right"]};
+  };
+  const auto before = read(loop.now());
+  loop.engine().reload(next, loop.now());
+  SwitchSteps s;
+  const std::uint64_t samples_at_switch = loop.engine().samples();
+  bool first_done = false;
+  loop.run_until(21.0, [&](double t) {
+    if (!first_done && loop.engine().samples() > samples_at_switch) {
+      const auto now = read(t);
+      for (std::size_t i = 0; i < 3; ++i) s.first = std::max(s.first, std::abs(now[i] - before[i]));
+      first_done = true;
+    }
+  });
+  s.worst = worst_command_step(loop, 22.0);
+  loop.run_until(30.0);
+  s.steady = worst_command_step(loop, 34.0);
+  EXPECT_EQ(loop.engine().stabilizer().method(), control::Method::differencing);
+  return s;
+}
+
+TEST(Engine, AModeSwitchByReloadIsBumpless) {
+  // Without the transfer the commands jump at once by the difference between the methods'
+  // outputs (over 1 deg/s here); with it the first command continues the last one, and the
+  // steps after it stay of the size differencing makes anyway (its PID's derivative term).
+  const SwitchSteps with_transfer = switch_steps(200);
+  const SwitchSteps without = switch_steps(0);
+  EXPECT_GT(without.first, 1.0) << "the test needs a switch that would bump";
+  EXPECT_LT(with_transfer.first, 0.05) << "first step " << with_transfer.first << " deg/s";
+  EXPECT_LT(with_transfer.worst, 2.5 * with_transfer.steady)
+      << "worst " << with_transfer.worst << " deg/s, steady " << with_transfer.steady;
+}
+
+TEST(Engine, CorruptedFramesAreCountedAndStabilizationHolds) {
+  auto o = circle_options();
+  o.world.faults.bitflip_per_byte = 0.003;  // ~10% of 37-byte frames
+  o.world.faults.garbage_per_s = 1.0;
+  o.world.truth_from_s = 5.0;
+  ClosedLoop loop(o);
+  loop.run_until(40.0);
+  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
+  const auto status = loop.engine().status(loop.now());
+  std::uint64_t rejects = 0;
+  for (const auto& [k, v] : status["counters"]["val"]["rejects"].items()) rejects += v.get<std::uint64_t>();
+  EXPECT_GT(rejects, 50u);
+  EXPECT_GT(loop.world().stats().injected_bitflips, 50u);
+  EXPECT_GT(status["counters"]["val"]["implausible_motion"].get<int>(), 0);
+  // On target all along, within a fraction of TR394's own error (about 1.4°) although a
+  // tenth of the frames is corrupted and some corruptions are still valid numbers.
+  const sim::WorldStats w = loop.world().summary();
+  EXPECT_LT(w.rms_deg, 0.25) << "rms " << w.rms_deg;
+  EXPECT_LT(w.p95_deg, 0.5) << "p95 " << w.p95_deg;
+  EXPECT_EQ(loop.world().stats().faults, 0u);
+}
+
+TEST(Engine, AMotorFaultIsClearedWithSAndTheHeadReaimed) {
+  ClosedLoop loop(circle_options());
+  loop.run_until(10.0);
+  ASSERT_EQ(loop.engine().phase(), Phase::stabilizing);
+  // Something floods the controller with nine commands at once: it overflows into FAULT.
+  loop.world().flood_controller(loop.now(), 9);
+  loop.run_until(20.0);
+  EXPECT_GE(loop.world().controller().counters().overflows, 1u);
+  EXPECT_GE(loop.engine().status(loop.now())["motor_faults"].get<int>(), 1);
+  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
+  EXPECT_FALSE(loop.world().controller().fault());
+  EXPECT_LT(loop.world().last_error_deg()[0], 0.2);
+}
+
+TEST(Engine, SameInputsSameBytes) {
+  ClosedLoop a(circle_options()), b(circle_options());
+  a.run_until(8.0);
+  b.run_until(8.0);
+  EXPECT_EQ(a.motor_tx(), b.motor_tx());
+  EXPECT_FALSE(a.motor_tx().empty());
+}
+
+}  // namespace
+}  // namespace gazed::daemon
