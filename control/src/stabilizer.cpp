@@ -383,7 +383,6 @@ const StepResult& Stabilizer::step(const PoseSample& sample, double t_now, doubl
   filter_.update(t_pose, newest.position_lab, newest.lab_from_tool);
   ++samples_;
   last_stamp_s_ = sample.t_s;
-  stale_ = false;
 
   bool switched = false;
   if (pending_method_) {
@@ -454,7 +453,6 @@ const StepResult& Stabilizer::tick(double t_now, double backlog) {
   if (!config_error_.ok() || samples_ == 0 || !std::isfinite(t_now)) return result_;
   if (t_now - last_stamp_s_ < config_.stale_after_s) return result_;
   if (!models_[0].known() || !models_[1].known() || !models_[2].known()) return result_;
-  stale_ = true;
   result_.status = Status::no_data;
   result_.desired_rad_s = {};
   reset_pids();

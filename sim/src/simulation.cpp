@@ -249,10 +249,12 @@ SimResult run_simulation(const SimConfig& cfg, const TruthSink& sink) {
   std::uint64_t tick = 0;
   const std::uint64_t tenth = std::max<std::uint64_t>(1, (truth_ticks + 1) / 10);
   ErrorAccumulator acc_all, acc_cam[2];
+  std::array<double, 3> truth_aim_deg{};
   acc_all.reserve(2 * (truth_ticks + 1));
   acc_cam[0].reserve(truth_ticks + 1);
   acc_cam[1].reserve(truth_ticks + 1);
   std::array<double, 2> first_sum{}, last_sum{};
+  std::array<double, 3> first_axis{}, last_axis{};
   std::uint64_t first_n = 0, last_n = 0;
 
   auto advance_motors = [&](double t) {
@@ -397,6 +399,19 @@ SimResult run_simulation(const SimConfig& cfg, const TruthSink& sink) {
         }
         if (tick < tenth) ++first_n;
         if (tick + tenth > truth_ticks) ++last_n;
+        const bool first = tick < tenth, last = tick + tenth > truth_ticks;
+        if (first || last || sink) {
+          const kin::AimResult aim =
+              head.aim(control::loc_from_pose(pose.position_lab, pose.lab_from_tool), target);
+          const control::AxisArray aim_rad = control::to_array(aim.angles);
+          for (Axis a : drivers::kAxes) {
+            const std::size_t i = drivers::axis_index(a);
+            const double d = kin::rad_to_deg(aim_rad[i]) - motors.angle_deg(a);
+            if (first) first_axis[i] += d;
+            if (last) last_axis[i] += d;
+            truth_aim_deg[i] = kin::rad_to_deg(aim_rad[i]);
+          }
+        }
         for (Axis a : drivers::kAxes) {
           const std::size_t i = drivers::axis_index(a);
           const double angle = motors.angle_deg(a);
@@ -411,13 +426,10 @@ SimResult run_simulation(const SimConfig& cfg, const TruthSink& sink) {
             rec.error_deg[side] = kin::rad_to_deg(g.angle_rad[side]);
             rec.error_mm[side] = g.distance_mm[side];
           }
-          const kin::AimResult aim =
-              head.aim(control::loc_from_pose(pose.position_lab, pose.lab_from_tool), target);
-          const control::AxisArray aim_rad = control::to_array(aim.angles);
           for (Axis a : drivers::kAxes) {
             const std::size_t i = drivers::axis_index(a);
             rec.motor_deg[i] = motors.angle_deg(a);
-            rec.aim_deg[i] = kin::rad_to_deg(aim_rad[i]);
+            rec.aim_deg[i] = truth_aim_deg[i];
           }
           rec.command_dps = last_sent_dps;
           rec.status = last_status;
@@ -436,6 +448,9 @@ SimResult run_simulation(const SimConfig& cfg, const TruthSink& sink) {
                                  (first_n ? first_sum[side] / static_cast<double>(first_n) : 0.0);
   }
   out.drift_deg = 0.5 * (out.camera_drift_deg[0] + out.camera_drift_deg[1]);
+  for (std::size_t i = 0; i < 3; ++i)
+    out.axis_drift_deg[i] = (last_n ? last_axis[i] / static_cast<double>(last_n) : 0.0) -
+                            (first_n ? first_axis[i] / static_cast<double>(first_n) : 0.0);
   out.commands_sent = line.sent();
   out.max_unanswered = line.max_unanswered();
   out.faults = motors.counters().overflows;

@@ -45,6 +45,7 @@ Json result_json(const SimConfig& c, const SimResult& r) {
   j["left"]["drift_deg"] = r.camera_drift_deg[0];
   j["right"] = stats_json(r.camera[1]);
   j["right"]["drift_deg"] = r.camera_drift_deg[1];
+  j["axis_drift_deg"] = {{"tilt", r.axis_drift_deg[0]}, {"left", r.axis_drift_deg[1]}, {"right", r.axis_drift_deg[2]}};
   j["samples"] = r.samples;
   j["mean_sample_interval_s"] = r.mean_sample_interval_s;
   j["velocity_commands"] = r.velocity_commands;
@@ -139,6 +140,8 @@ int main(int argc, char** argv) {
   app.add_option("--noise-mm", cfg.val.noise_mm, "uniform noise on X, Y, Z before VAL rounds")->capture_default_str();
   app.add_option("--noise-deg", cfg.val.noise_deg, "uniform noise on O, A, T before VAL rounds")
       ->capture_default_str();
+  double val_gap_ms = 0.0;
+  app.add_option("--val-gap-ms", val_gap_ms, "robotalk: VAL's pause between frames")->capture_default_str();
   app.add_option("--val-field-width", cfg.val.field_width,
                  "VAL prints each number in N columns (0: as short as it goes)")
       ->capture_default_str();
@@ -194,6 +197,7 @@ int main(int argc, char** argv) {
   cfg.motor.lag_s = motor_lag_ms / 1000.0;
   cfg.stabilizer.motor_lag_s = (model_lag_ms >= 0 ? model_lag_ms : motor_lag_ms) / 1000.0;
   cfg.stamp_jitter_s = jitter_ms / 1000.0;
+  cfg.val.frame_gap_s = val_gap_ms / 1000.0;
   cfg.flow_control = !no_flow_control;
   if (theta >= 0) cfg.stabilizer.predictive.position = gazed::control::AbgGains::fading_memory(theta);
   if (rotation_theta >= 0) cfg.stabilizer.predictive.rotation = gazed::control::AbgGains::fading_memory(rotation_theta);

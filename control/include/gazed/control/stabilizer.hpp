@@ -241,7 +241,6 @@ class Stabilizer {
   std::uint64_t samples_ = 0;              // accepted samples since start
   std::uint64_t method_samples_ = 0;       // samples since the method last changed
   double last_stamp_s_ = 0;
-  bool stale_ = false;
   bool prime_pids_ = false;
   std::array<AxisMotion, 3> motion_{};  // each axis where its command takes effect (this step)
   AxisArray pid_output_{};   // the PIDs' last outputs

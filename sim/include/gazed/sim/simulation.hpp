@@ -77,6 +77,9 @@ struct SimResult {
   /// Mean error over the last 10% of the run minus the mean over the first 10%.
   double drift_deg = 0;
   std::array<double, 2> camera_drift_deg{};
+  /// Per axis (tilt, left, right): the signed mean of (aim at the true pose - true angle) over
+  /// the last 10% minus that over the first 10%: which way each axis wanders.
+  std::array<double, 3> axis_drift_deg{};
 
   std::uint64_t samples = 0;            ///< VAL frames delivered to the stabilizer
   std::uint64_t commands_sent = 0;      ///< every command written to the motor line
