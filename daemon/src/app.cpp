@@ -316,6 +316,16 @@ void App::flush() {
     log(err.empty() ? Level::info : Level::error,
         err.empty() ? "calibration saved to " + options_.config.calibration.path : err);
   }
+  if (const double t = now_s(); t - summary_s_ >= 0.2) {  // for the screen: 5 Hz is plenty
+    summary_s_ = t;
+    const auto& c = engine_->commanded_dps();
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "%s (%s), %llu samples, commanded tilt %.3f left %.3f right %.3f °/s",
+                  to_string(engine_->phase()), control::to_string(engine_->stabilizer().method()),
+                  static_cast<unsigned long long>(engine_->samples()), c[0], c[1], c[2]);
+    std::lock_guard lock(summary_mutex_);
+    summary_line_ = buf;
+  }
   if (engine_->ready() && !ready_notified_) {
     ready_notified_ = true;
     notifier_.ready(std::string("stabilizing (") + control::to_string(engine_->stabilizer().method()) + ")");
@@ -401,6 +411,11 @@ nlohmann::json App::reload() {
   notifier_.ready(std::string(to_string(engine_->phase())) + " (reloaded: " + last_reload_ + ")");
   flush();
   return reply;
+}
+
+std::string App::summary_line() const {
+  std::lock_guard lock(summary_mutex_);
+  return summary_line_;
 }
 
 nlohmann::json App::status() const {

@@ -10,7 +10,13 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include "gazed/sim/pty_server.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
 #include <iostream>
+#include <thread>
 
 namespace {
 
@@ -28,15 +34,21 @@ spdlog::level::level_enum spd_level(gazed::config::LogLevel l) {
   return spdlog::level::info;
 }
 
+/// One line of the daemon's state for the screen, read from the loop's thread-safe summary.
+std::string app_status_line(const gazed::daemon::App& app) { return app.summary_line(); }
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App cli{"gazed: keeps the robot head's cameras fixed on a LAB point while the Puma arm moves"};
   std::string config_path, check_path, val_device, motor_device;
+  double duration_s = 0;
   cli.add_option("--config", config_path, "configuration file (YAML)");
   cli.add_option("--check-config", check_path, "validate a configuration file and exit (0: valid)");
   cli.add_option("--val-device", val_device, "VAL line device, instead of val.device");
   cli.add_option("--motor-device", motor_device, "motor line device (shared line), instead of motors.device");
+  cli.add_option("--duration", duration_s, "stop (as on SIGTERM) after this many seconds; 0: run until stopped")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(cli, argc, argv);
 
   if (!check_path.empty()) {
@@ -73,9 +85,39 @@ int main(int argc, char** argv) {
   options.geometry = *geometry.geometry;
   if (!val_device.empty()) options.val_device = val_device;
   if (!motor_device.empty()) options.motor_devices = std::array<std::string, 3>{motor_device, "", ""};
-  if (options.val_device.value_or(config.val.device).empty()) {
-    std::cerr << "gazed: val.device is empty and no --val-device given: nothing to read the arm from\n";
+  // No hardware configured: the embedded simulator (docs/daemon.md "The simulator"), the
+  // simulated Puma and motor controller on ptys, run on their own thread. gazed opens the ptys
+  // exactly as it would open serial ports.
+  std::unique_ptr<gazed::sim::PtyServer> simulator;
+  const bool simulate_val = options.val_device.value_or(config.val.device).empty();
+  const bool simulate_motors = !options.motor_devices && config.motors.simulated();
+  if (simulate_val != simulate_motors) {
+    std::cerr << "gazed: either both val.device and the motor devices are set, or neither (the embedded "
+                 "simulator plays both)\n";
     return 1;
+  }
+  if (simulate_val) {
+    gazed::sim::PtyServerConfig sc;
+    sc.dir = "/tmp/gazed-sim-" + std::to_string(::getpid());
+    sc.world.scenario = std::string(gazed::config::to_string(config.simulator.scenario));
+    sc.world.seed = static_cast<std::uint64_t>(config.simulator.seed);
+    sc.world.motor.lag_s = config.simulator.motor_lag_ms / 1000.0;
+    sc.world.geometry = *geometry.geometry;
+    sc.world.val.protocol = config.val.protocol == gazed::config::Protocol::probocom
+                                ? gazed::sim::ValProtocol::probocom
+                                : gazed::sim::ValProtocol::robotalk;
+    sc.world.truth_from_s = 5.0;  // the gaze error is counted after the start-up slew
+    try {
+      simulator = std::make_unique<gazed::sim::PtyServer>(sc);
+    } catch (const std::exception& e) {
+      std::cerr << "gazed: embedded simulator: " << e.what() << "\n";
+      return 1;
+    }
+    simulator->start();
+    options.val_device = simulator->val_path();
+    options.motor_devices = std::array<std::string, 3>{simulator->motor_path(), "", ""};
+    logger->info("no devices configured: simulated {} on ptys {} (VAL) and {} (motors)",
+                 sc.world.scenario, simulator->val_path(), simulator->motor_path());
   }
 
   boost::asio::io_context io;
@@ -95,7 +137,47 @@ int main(int argc, char** argv) {
   logger->info("gazed started ({}): target ({}, {}, {}) mm, mode {}", config_path,
                config.stabilization.target_lab_mm[0], config.stabilization.target_lab_mm[1],
                config.stabilization.target_lab_mm[2], gazed::config::to_string(config.stabilization.mode));
+  boost::asio::steady_timer stop_timer(io);
+  if (duration_s > 0) {
+    stop_timer.expires_after(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(duration_s)));
+    stop_timer.async_wait([&](const boost::system::error_code& ec) {
+      if (!ec) {
+        logger->info("--duration {} s reached", duration_s);
+        app.shutdown();
+      }
+    });
+  }
+  // The simulator's ground truth on screen while it runs.
+  std::atomic<bool> done{false};
+  std::thread truth_printer;
+  if (simulator)
+    truth_printer = std::thread([&] {
+      double next = 1.0;
+      while (!done) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (simulator->world_time_s() < next) continue;
+        next += 1.0;
+        const auto e = simulator->last_error_deg();
+        const auto st = app_status_line(app);
+        logger->info("{} | true gaze error L {:.4f}° R {:.4f}°", st, e[0], e[1]);
+      }
+    });
   io.run();
+  done = true;
+  if (truth_printer.joinable()) truth_printer.join();
+  stop_timer.cancel();
+  if (simulator) {
+    simulator->stop();
+    const auto s = simulator->summary();
+    logger->info("ground truth after the start-up slew: gaze error rms {:.4f}°, p95 {:.4f}°, max {:.4f}°, drift {:.4f}° "
+                 "({} ms samples, both cameras); {} motor commands, {} controller faults",
+                 s.rms_deg, s.p95_deg, s.max_deg, s.drift_deg, s.truth_samples, s.commands_received, s.faults);
+    std::cout << nlohmann::json{{"rms_deg", s.rms_deg}, {"p95_deg", s.p95_deg}, {"max_deg", s.max_deg},
+                                {"drift_deg", s.drift_deg}, {"commands_sent", s.commands_received},
+                                {"faults", s.faults}}
+                     .dump()
+              << std::endl;
+  }
   logger->info("gazed stopped");
   return app.exit_code();
 }

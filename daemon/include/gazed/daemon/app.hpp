@@ -15,6 +15,7 @@
 #include <array>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -59,6 +60,9 @@ class App {
   /// SIGHUP: re-read the file; a valid, reloadable one is swapped in, otherwise refused.
   nlohmann::json reload();
   void shutdown();
+  /// "stabilizing (predictive), 1234 samples, commanded tilt ... °/s": refreshed by the loop
+  /// on every flush; safe to read from another thread.
+  std::string summary_line() const;
 
  private:
   double now_s() const;
@@ -91,6 +95,9 @@ class App {
   int exit_code_ = 0;
   std::uint64_t generation_ = 1;
   std::string last_reload_ = "none";
+  mutable std::mutex summary_mutex_;
+  std::string summary_line_ = "starting";
+  double summary_s_ = -1;
 };
 
 }  // namespace gazed::daemon

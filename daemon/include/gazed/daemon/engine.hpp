@@ -134,6 +134,7 @@ class Engine {
   const control::Stabilizer& stabilizer() const { return stabilizer_; }
   const LatencyHistogram& latency() const { return latency_; }
   std::uint64_t samples() const { return samples_; }
+  const std::array<double, 3>& commanded_dps() const { return commanded_dps_; }
 
  private:
   struct LastSample {
