@@ -324,11 +324,25 @@ void Engine::handle_motor_report(const drivers::MotorLinkReport& r) {
 }
 
 void Engine::check_links(double t_s) {
-  bool any_fault = false, any_stopping = false;
+  bool any_fault = false, any_stopping = false, any_silent = false;
   for (std::size_t i = 0; i < links_.line_count(); ++i) {
     const auto s = links_.line(i).state();
     any_fault |= s == drivers::MotorLinkState::fault;
     any_stopping |= s == drivers::MotorLinkState::stopping;
+    any_silent |= s == drivers::MotorLinkState::unresponsive;
+  }
+  if (any_silent && phase_ != Phase::stopping && phase_ != Phase::stopped && phase_ != Phase::motor_fault &&
+      phase_ != Phase::failed) {
+    // A controller that stopped answering may still be moving the axes at their last
+    // velocities: S goes out as soon as it answers the link's probes, then the head is re-aimed.
+    log(LogEvent::Level::error, "motor controller not answering: S when it answers again, then re-aiming");
+    links_.stop();
+    stabilizer_.on_motors_stopped(t_s);
+    commanded_dps_ = {};
+    stop_deadline_s_ = kInf;
+    resume_after_stop_ = true;
+    enter(Phase::motor_fault, "controller not answering", t_s);
+    return;
   }
   if (any_fault && phase_ != Phase::stopping && phase_ != Phase::stopped) {
     ++motor_faults_;
@@ -345,7 +359,8 @@ void Engine::check_links(double t_s) {
     enter(Phase::stopped, "motors stopped", t_s);
     return;
   }
-  if (phase_ == Phase::motor_fault && resume_after_stop_ && !any_stopping && motors_up() && last_sample_) {
+  if (phase_ == Phase::motor_fault && resume_after_stop_ && !any_stopping && !any_silent && motors_up() &&
+      last_sample_) {
     resume_after_stop_ = false;
     begin_aim(t_s, false);
   }

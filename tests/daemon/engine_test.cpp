@@ -211,6 +211,22 @@ TEST(Engine, AMotorFaultIsClearedWithSAndTheHeadReaimed) {
   EXPECT_LT(loop.world().last_error_deg()[0], 0.2);
 }
 
+TEST(Engine, ASilentMotorControllerIsDetectedStoppedAndTheHeadReaimedWhenItAnswers) {
+  auto o = circle_options();
+  o.world.faults.motor_silent_at_s = 12.0;
+  o.world.faults.motor_silent_ms = 1500;
+  ClosedLoop loop(o);
+  loop.run_until(12.0);
+  ASSERT_EQ(loop.engine().phase(), Phase::stabilizing);
+  bool saw_fault_phase = false;
+  loop.run_until(13.4, [&](double) { saw_fault_phase |= loop.engine().phase() == Phase::motor_fault; });
+  EXPECT_TRUE(saw_fault_phase) << "the silence was not noticed";
+  loop.run_until(25.0);
+  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
+  EXPECT_LT(loop.world().last_error_deg()[0], 0.2);
+  EXPECT_EQ(loop.world().stats().faults, 0u) << "no overflow when the controller came back";
+}
+
 TEST(Engine, SameInputsSameBytes) {
   ClosedLoop a(circle_options()), b(circle_options());
   a.run_until(8.0);
