@@ -120,12 +120,7 @@ Engine::Engine(const EngineSetup& setup, double t_s)
                                             : drivers::MotorTopology::shared_line,
              motor_link_config(setup.config)),
       offsets_deg_(setup.calibration_offsets_deg) {
-  const auto& st = config_.stabilization;
-  target_lab_ = kin::Vec3(st.target_lab_mm[0], st.target_lab_mm[1], st.target_lab_mm[2]);
-  target_velocity_ = kin::Vec3(st.target_velocity_lab_mm_s[0], st.target_velocity_lab_mm_s[1],
-                               st.target_velocity_lab_mm_s[2]);
-  target_t_s_ = t_s;
-  stabilizer_.set_target(target_lab_, target_velocity_, t_s);
+  set_target(config_.stabilization, t_s);
   if (config_.val.protocol == config::Protocol::robotalk) {
     robotalk_.emplace();
   } else {
@@ -139,6 +134,14 @@ Engine::Engine(const EngineSetup& setup, double t_s)
     phase_ = Phase::failed;
   }
   phase_reason_ = "waiting for VAL samples and the motor controller";
+}
+
+void Engine::set_target(const config::StabilizationConfig& st, double t_s) {
+  target_lab_ = kin::Vec3(st.target_lab_mm[0], st.target_lab_mm[1], st.target_lab_mm[2]);
+  target_velocity_ = kin::Vec3(st.target_velocity_lab_mm_s[0], st.target_velocity_lab_mm_s[1],
+                               st.target_velocity_lab_mm_s[2]);
+  target_t_s_ = t_s;
+  stabilizer_.set_target(target_lab_, target_velocity_, t_s);
 }
 
 std::string Engine::port_name(Port port) const {
@@ -673,12 +676,7 @@ std::vector<std::string> Engine::reload(const config::Config& next, double t_s) 
   }
   if (old.stabilization.target_lab_mm != next.stabilization.target_lab_mm ||
       old.stabilization.target_velocity_lab_mm_s != next.stabilization.target_velocity_lab_mm_s) {
-    const auto& st = next.stabilization;
-    target_lab_ = kin::Vec3(st.target_lab_mm[0], st.target_lab_mm[1], st.target_lab_mm[2]);
-    target_velocity_ = kin::Vec3(st.target_velocity_lab_mm_s[0], st.target_velocity_lab_mm_s[1],
-                                 st.target_velocity_lab_mm_s[2]);
-    target_t_s_ = t_s;
-    stabilizer_.set_target(target_lab_, target_velocity_, t_s);
+    set_target(next.stabilization, t_s);
     applied.push_back("stabilization.target");
     if (phase_ == Phase::stabilizing || phase_ == Phase::unreachable) begin_aim(t_s, false);
   }

@@ -143,6 +143,8 @@ class Engine {
     drivers::ValSample raw;
   };
 
+  /// The target (and its velocity) of a configuration, from t_s on.
+  void set_target(const config::StabilizationConfig& st, double t_s);
   void handle_sample(const drivers::ValSample& raw, double t_stamp_s, double age_s, double t_now_s);
   void step_stabilizer(const control::PoseSample& sample, double t_now_s);
   void apply(const control::StepResult& result, double t_now_s);
