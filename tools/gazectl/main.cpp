@@ -117,8 +117,12 @@ std::string counters_line(const json& c) {
     out << ", " << total << " rejected";
     if (total > 0) out << " (" << why.str() << ")";
   }
-  for (const auto& [name, n] : c.items())
-    if (name != "frames" && name != "rejects" && n.is_primitive()) out << ", " << name << " " << n;
+  // Non-zero counters only: a healthy line prints a short row (--json shows them all).
+  for (const auto& [name, n] : c.items()) {
+    if (name == "frames" || name == "rejects" || !n.is_primitive()) continue;
+    if (n.is_number() && n.get<double>() == 0) continue;
+    out << ", " << name << " " << (n.is_string() ? n.get<std::string>() : n.dump());
+  }
   return out.str();
 }
 
