@@ -49,7 +49,6 @@ class ClosedLoop {
 
   void flush(double t) {
     for (auto& w : engine_->take_writes()) {
-      for (char c : w.bytes) max_value_check(w.port, c);
       if (w.port == kValPort)
         world_->host_to_val(t, w.bytes);
       else
@@ -67,7 +66,6 @@ class ClosedLoop {
   const std::vector<LogEvent>& events() const { return events_; }
 
  private:
-  void max_value_check(Port, char) {}
   LoopOptions options_;
   std::unique_ptr<sim::DeviceWorld> world_;
   std::unique_ptr<Engine> engine_;
