@@ -1,0 +1,107 @@
+// gazesim serve: plays VAL and the head's motor controller on two ptys for a daemon to open,
+// drives the arm along a scenario, executes the motor commands it receives as PROTOCOLS.md
+// describes the controller (overflow to FAULT included), injects faults on request, and
+// reports the ground-truth gaze error as it runs (stderr) and at the end (JSON on stdout, the
+// fields of `gazesim --json`).
+
+#include "gazed/sim/serve_cli.hpp"
+
+#include "gazed/sim/pty_server.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+#include <unistd.h>
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+nlohmann::json to_json(const gazed::sim::WorldStats& s) {
+  return {{"rms_deg", s.rms_deg},
+          {"p95_deg", s.p95_deg},
+          {"max_deg", s.max_deg},
+          {"drift_deg", s.drift_deg},
+          {"rms_mm", s.rms_mm},
+          {"commands_sent", s.commands_received},
+          {"velocity_commands", s.velocity_commands},
+          {"faults", s.faults},
+          {"range_errors", s.range_errors},
+          {"syntax_errors", s.syntax_errors},
+          {"val_frames", s.val_frames},
+          {"truth_samples", s.truth_samples},
+          {"injected", {{"garbage_bytes", s.injected_garbage_bytes}, {"bitflips", s.injected_bitflips},
+                        {"dropped_frames", s.dropped_frames}, {"truncated_frames", s.truncated_frames},
+                        {"val_closures", s.val_closures}}}};
+}
+
+}  // namespace
+
+namespace gazed::sim {
+
+int serve_main(int argc, char** argv) {
+  g_stop = false;
+  CLI::App app{"gazesim-serve: the simulated Puma (VAL) and head motor controller on ptys"};
+  gazed::sim::PtyServerConfig c;
+  c.dir = "/tmp/gazesim-" + std::to_string(::getpid());
+  std::string protocol = "robotalk";
+  double status_every_s = 1.0;
+  app.add_option("--scenario", c.world.scenario, "circle | sweep-y | sweep-o | step | random | moving-target")
+      ->check(CLI::IsMember(gazed::sim::scenario_names()));
+  app.add_option("--seed", c.world.seed, "seed of every random draw");
+  app.add_option("--duration", c.duration_s, "seconds to run (0: until interrupted)")->check(CLI::NonNegativeNumber);
+  app.add_option("--dir", c.dir, "folder for the device links val and motor");
+  app.add_option("--protocol", protocol, "robotalk | probocom")->check(CLI::IsMember({"robotalk", "probocom"}));
+  app.add_option("--motor-lag-ms", c.world.motor.lag_s, "motor velocity lag, ms")
+      ->transform([](std::string v) { return std::to_string(std::stod(v) / 1000.0); });
+  app.add_option("--truth-from", c.world.truth_from_s, "count the gaze error from this time on, s (after the start-up slew)");
+  app.add_option("--status-every", status_every_s, "a status line on stderr this often, s (0: none)");
+  auto& f = c.world.faults;
+  app.add_option("--garbage-per-s", f.garbage_per_s, "bursts of random bytes per second on the VAL line");
+  app.add_option("--bitflip", f.bitflip_per_byte, "probability of a bit flip per VAL byte")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--drop", f.drop_frame_prob, "probability that a VAL frame is dropped")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--truncate", f.truncate_frame_prob, "probability that a VAL frame is truncated")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--stall-at", f.stall_at_s, "VAL stops sending at this time, s");
+  app.add_option("--stall-ms", f.stall_ms, "for this long, ms");
+  app.add_option("--val-close-every", f.val_close_every_s, "the VAL device goes away this often, s");
+  app.add_option("--val-close-ms", f.val_close_ms, "for this long, ms");
+  app.add_option("--val-close-count", f.val_close_count, "this many times (0: unlimited)");
+  app.add_option("--motor-silent-at", f.motor_silent_at_s, "the motor controller stops replying at this time, s");
+  app.add_option("--motor-silent-ms", f.motor_silent_ms, "for this long, ms");
+  CLI11_PARSE(app, argc, argv);
+  c.world.val.protocol = protocol == "probocom" ? gazed::sim::ValProtocol::probocom : gazed::sim::ValProtocol::robotalk;
+
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  try {
+    gazed::sim::PtyServer server(c);
+    std::cout << "val: " << server.val_path() << "\nmotor: " << server.motor_path() << std::endl;
+    server.start();
+    double next_status = status_every_s;
+    while (!g_stop && !server.finished()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (status_every_s > 0 && server.world_time_s() >= next_status) {
+        next_status += status_every_s;
+        const auto e = server.last_error_deg();
+        const auto s = server.summary();
+        std::fprintf(stderr, "t %7.1f s  gaze error L %.4f° R %.4f°  rms %.4f° max %.4f°  commands %llu faults %llu\n",
+                     server.world_time_s(), e[0], e[1], s.rms_deg, s.max_deg,
+                     static_cast<unsigned long long>(s.commands_received), static_cast<unsigned long long>(s.faults));
+      }
+    }
+    server.stop();
+    std::cout << to_json(server.summary()).dump() << std::endl;
+  } catch (const std::exception& e) {
+    std::cerr << "gazesim-serve: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace gazed::sim
