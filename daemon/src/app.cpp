@@ -87,7 +87,8 @@ serial::SerialSettings serial_settings(const config::SerialSettings& s) {
 class Recorder final : public serial::ChunkRecorder {
  public:
   Recorder(std::ostream* out, double start_s, std::function<void(std::string_view, double)> on_tx)
-      : writer_(out ? std::make_unique<drivers::CaptureWriter>(*out) : nullptr), on_tx_(std::move(on_tx)) {
+      : writer_(out ? std::make_unique<drivers::CaptureWriter>(*out) : nullptr), on_tx_(std::move(on_tx)),
+        start_s_(start_s) {
     if (writer_) {
       const std::vector<drivers::CaptureHeader> header{
           {"tool", "gazed"}, {"note", "recorded by gazed record.path; t = seconds since gazed opened the capture"}};
@@ -106,10 +107,18 @@ class Recorder final : public serial::ChunkRecorder {
       std::fprintf(stderr, "gazed: capture stopped: %s\n", err->c_str());
     }
   }
+  /// "# event <t> <what>": a line opened or lost, a shutdown (gazereplay replays them; docs/replay.md).
+  void event(double t_s, const std::string& what) {
+    if (!writer_ || failed_) return;
+    char t[32];
+    std::snprintf(t, sizeof t, "%.6f", std::max(0.0, t_s - start_s_));
+    writer_->comment(std::string("event ") + t + " " + what);
+  }
 
  private:
   std::unique_ptr<drivers::CaptureWriter> writer_;
   std::function<void(std::string_view, double)> on_tx_;
+  double start_s_ = 0;
   bool failed_ = false;
 };
 
@@ -271,7 +280,9 @@ void App::watch_signals() {
 
 void App::shutdown() {
   notifier_.stopping("stopping: S to the motors");
-  engine_->request_shutdown(now_s());
+  const double t = now_s();
+  static_cast<Recorder&>(*recorder_).event(t, "shutdown");
+  engine_->request_shutdown(t);
   // Bounded: whatever the motors answer, the process ends within a second.
   exit_timer_.expires_after(std::chrono::seconds(1));
   exit_timer_.async_wait([this](const boost::system::error_code& ec) {
@@ -287,11 +298,14 @@ void App::on_stream_event(Port p, const serial::StreamEvent& e) {
   switch (e.kind) {
     case serial::StreamEvent::Kind::opened:
       log(Level::info, e.message.empty() ? lines_[p]->name() + " line open" : e.message);
+      static_cast<Recorder&>(*recorder_).event(t, "up " + std::to_string(p) + " " + lines_[p]->name());
       engine_->on_line_up(p, t);
       break;
     case serial::StreamEvent::Kind::closed:
       if (e.reason != serial::CloseReason::stopped) {
         log(Level::error, e.message);
+        static_cast<Recorder&>(*recorder_).event(
+            t, "down " + std::to_string(p) + " " + lines_[p]->name() + " " + std::string(serial::to_string(e.reason)));
         engine_->on_line_down(p, t, std::string(serial::to_string(e.reason)));
       }
       break;
