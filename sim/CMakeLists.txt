@@ -3,8 +3,8 @@
 file(GLOB gazed_sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(gazed_sim ${gazed_sim_sources})
 add_library(gazed::sim ALIAS gazed_sim)
-# Only the header-only typed frames of drivers/ (protocol_types.hpp) are used, not its library.
-target_include_directories(gazed_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                            ${PROJECT_SOURCE_DIR}/drivers/include)
-target_link_libraries(gazed_sim PUBLIC gazed::control gazed::kinematics PRIVATE gazed_warnings)
+# drivers/ (pure codecs, no I/O) speaks the typed frames and writes every number the simulated
+# devices put on the wire (wire_format.hpp): one implementation of the bytes for both sides.
+target_include_directories(gazed_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(gazed_sim PUBLIC gazed::control gazed::kinematics gazed::drivers PRIVATE gazed_warnings)
 add_subdirectory(devices)

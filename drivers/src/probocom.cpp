@@ -58,12 +58,11 @@ std::optional<ProbocomLine> encode_probocom_reply(const ValSample& sample) {
   out.push_back(sample.kind == ValSample::Kind::compound ? 'L' : 'J');
   for (double v : sample.values) {
     std::array<char, 16> buf{};
-    // In range, so |v| <= 3000 and llround cannot overflow. A value rounding to 0 is "0".
-    const long long rounded = std::llround(v);
-    const auto [ptr, ec] = std::to_chars(buf.data(), buf.data() + buf.size(), rounded);
-    if (ec != std::errc()) return std::nullopt;
+    // In range, so |v| <= 3000: at most "-3000".
+    const char* end = format_rounded_integer(buf.data(), buf.data() + buf.size(), v);
+    if (end == nullptr) return std::nullopt;
     out.push_back(' ');
-    out.append(std::string_view(buf.data(), static_cast<std::size_t>(ptr - buf.data())));
+    out.append(std::string_view(buf.data(), static_cast<std::size_t>(end - buf.data())));
   }
   out.append("\r\n");
   return out;

@@ -55,6 +55,13 @@ char* format_fixed(char* first, char* last, double value, int decimals) {
   return ptr;
 }
 
+char* format_rounded_integer(char* first, char* last, double value) {
+  if (!std::isfinite(value) || std::fabs(value) >= 9007199254740992.0) return nullptr;  // 2^53
+  const long long rounded = std::llround(value);  // halves away from zero; -0.4 -> 0, never -0
+  const auto [ptr, ec] = std::to_chars(first, last, rounded);
+  return ec == std::errc() ? ptr : nullptr;
+}
+
 char* format_thousandths(char* first, char* last, std::int64_t thousandths) {
   // |INT64_MIN| has no positive counterpart; no wire value comes near it.
   if (thousandths == INT64_MIN) return nullptr;

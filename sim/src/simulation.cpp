@@ -181,6 +181,10 @@ std::string check(const SimConfig& c) {
   if (!(c.val.bits_per_byte > 0 && c.motor_bits_per_byte > 0)) return "bits per byte must be positive";
   if (!(c.stamp_jitter_s >= 0 && c.processing_s >= 0)) return "jitter and processing must be >= 0";
   if (!(c.val.noise_mm >= 0 && c.val.noise_deg >= 0)) return "noise must be >= 0";
+  // "C" + 6 x (" " + 14 columns) is 91 bytes; 15 columns would pass PROTOCOLS.md's 96.
+  if (c.val.field_width < 0 || c.val.field_width > 14)
+    return "val field width must be 0 .. 14 (wider lines exceed PROTOCOLS.md's 96 bytes), got " +
+           std::to_string(c.val.field_width);
   if (!(c.motor.lag_s >= 0 && c.motor.period_s > 0 && c.motor.buffer_size > 0))
     return "motor lag must be >= 0, period and buffer positive";
   if (c.readback_every < 0) return "readback_every must be >= 0";
@@ -327,11 +331,13 @@ SimResult run_simulation(const SimConfig& cfg, const TruthSink& sink) {
       case 3: {  // a VAL frame's terminator reaches the host
         const double stamp = t + (cfg.stamp_jitter_s > 0 ? jitter_rng.uniform(0.0, cfg.stamp_jitter_s) : 0.0);
         control::PoseSample s;
+        bool accepted = true;  // false: the host's decoder drops the line (PROTOCOLS.md ranges)
         if (probocom) {
           // PROTOCOLS.md: stamp at the reply's arrival minus half the round trip.
           s.t_s = stamp - 0.5 * (stamp - request_sent_s);
           s.age_s = 0.0;
           s.loc = kin::Loc::from_val(probocom_reply.values);
+          accepted = probocom_reply.accepted;
           // The host polls again once it has handled this reply.
           request_sent_s = stamp + cfg.processing_s;
           probocom_reply = val.answer(request_sent_s + request_wire_s);
@@ -340,9 +346,13 @@ SimResult run_simulation(const SimConfig& cfg, const TruthSink& sink) {
           s.t_s = stamp;
           s.age_s = val.wire_time_s(f.text.size());  // the host knows the frame's length
           s.loc = kin::Loc::from_val(f.values);
+          accepted = f.accepted;
           val.pop_frame();
         }
-        steps.push_back({stamp + cfg.processing_s, s});
+        if (accepted)
+          steps.push_back({stamp + cfg.processing_s, s});
+        else
+          ++out.rejected_frames;
         break;
       }
       case 4: {  // the host runs the stabilizer on a sample

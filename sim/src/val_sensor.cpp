@@ -28,7 +28,9 @@ ValFrame ValSensor::frame_at(double t_pose_s, double t_start_s) {
   }
   ValFrame f;
   f.text = format_val_location(config_.protocol, val, config_.field_width);
-  f.values = parse_val_location(f.text);
+  const auto read = parse_val_location(config_.protocol, f.text);
+  f.accepted = read.has_value();
+  if (read) f.values = *read;
   f.t_pose_s = t_pose_s;
   f.t_start_s = t_start_s;
   f.t_end_s = t_start_s + wire_time_s(f.text.size());

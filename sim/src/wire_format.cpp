@@ -1,51 +1,23 @@
 #include "gazed/sim/wire_format.hpp"
 
 #include "gazed/control/wire.hpp"
-
-#include <cstdarg>
-#include <cstdio>
-#include <cstdlib>
+#include "gazed/drivers/motor_codec.hpp"
+#include "gazed/drivers/val_line.hpp"
+#include "gazed/drivers/wire_text.hpp"
 
 namespace gazed::sim {
 
 using drivers::MotorCommand;
 using drivers::MotorReply;
 
-namespace {
-
-__attribute__((format(printf, 1, 2))) std::string printed(const char* format, ...) {
-  char buffer[128];
-  std::va_list args;
-  va_start(args, format);
-  const int n = std::vsnprintf(buffer, sizeof buffer, format, args);
-  va_end(args);
-  return std::string(buffer, n > 0 ? static_cast<std::size_t>(n) : 0U);
-}
-
-}  // namespace
-
 std::string format_command(const MotorCommand& c) {
-  const char axis = drivers::axis_letter(c.axis);
-  switch (c.kind) {
-    case MotorCommand::Kind::velocity: return printed("V%c %.3f\r", axis, c.value);
-    case MotorCommand::Kind::slew: return printed("A%c %.3f\r", axis, c.value);
-    case MotorCommand::Kind::position: return printed("P%c\r", axis);
-    case MotorCommand::Kind::stop: return "S\r";
-    case MotorCommand::Kind::query: return "Q\r";
-  }
-  return "?\r";
+  const auto line = drivers::encode_motor_command(c);
+  return line ? std::string(line->view()) : std::string();
 }
 
 std::string format_reply(const MotorReply& r) {
-  switch (r.kind) {
-    case MotorReply::Kind::ack: return "K\r\n";
-    case MotorReply::Kind::position: return printed("P%c %.3f\r\n", drivers::axis_letter(r.axis), r.value);
-    case MotorReply::Kind::state: return printed("Q %s %d\r\n", r.fault ? "FAULT" : "OK", r.free_slots);
-    case MotorReply::Kind::error_syntax: return "E1\r\n";
-    case MotorReply::Kind::error_range: return "E2\r\n";
-    case MotorReply::Kind::error_fault: return "E3\r\n";
-  }
-  return "E1\r\n";
+  const auto line = drivers::encode_motor_reply(r);
+  return line ? std::string(line->view()) : std::string();
 }
 
 std::size_t command_bytes(const MotorCommand& c) {
@@ -76,21 +48,30 @@ std::size_t reply_bytes(const MotorReply& r) {
 }
 
 std::string format_val_location(ValProtocol protocol, const std::array<double, 6>& v, int width) {
-  const int w = width > 0 ? width : 1;
-  if (protocol == ValProtocol::robotalk)
-    return printed("C %*.1f %*.1f %*.1f %*.1f %*.1f %*.1f\r\n", w, v[0], w, v[1], w, v[2], w, v[3], w, v[4], w, v[5]);
-  return printed("L %*.0f %*.0f %*.0f %*.0f %*.0f %*.0f\r\n", w, v[0], w, v[1], w, v[2], w, v[3], w, v[4], w, v[5]);
+  const bool robotalk = protocol == ValProtocol::robotalk;
+  std::string out(1, robotalk ? drivers::kRobotalkSyntax.compound_tag : drivers::kProbocomSyntax.compound_tag);
+  for (double x : v) {
+    char field[48];
+    char* end = robotalk ? drivers::format_fixed(field, field + sizeof field, x, 1)
+                         : drivers::format_rounded_integer(field, field + sizeof field, x);
+    if (end == nullptr) return {};
+    const auto n = static_cast<std::size_t>(end - field);
+    out.push_back(' ');
+    if (width > 0 && n < static_cast<std::size_t>(width)) out.append(static_cast<std::size_t>(width) - n, ' ');
+    out.append(field, n);
+  }
+  out += "\r\n";
+  return out;
 }
 
-std::array<double, 6> parse_val_location(const std::string& frame) {
-  std::array<double, 6> v{};
-  const char* p = frame.c_str() + 1;  // past the tag
-  for (double& x : v) {
-    char* end = nullptr;
-    x = std::strtod(p, &end);
-    p = end;
-  }
-  return v;
+std::optional<std::array<double, 6>> parse_val_location(ValProtocol protocol, std::string_view frame) {
+  // The framer hands the parser the line without its LF and one CR before it.
+  if (!frame.empty() && frame.back() == '\n') frame.remove_suffix(1);
+  if (!frame.empty() && frame.back() == '\r') frame.remove_suffix(1);
+  const drivers::ValLine line = drivers::parse_val_line(
+      frame, protocol == ValProtocol::robotalk ? drivers::kRobotalkSyntax : drivers::kProbocomSyntax);
+  if (line.kind != drivers::ValLine::Kind::sample) return std::nullopt;
+  return line.sample.values;
 }
 
 }  // namespace gazed::sim

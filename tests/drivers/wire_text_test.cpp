@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -64,6 +65,34 @@ TEST(FormatFixed, OneDecimalLikeVALAndNoNegativeZero) {
   EXPECT_FALSE(append_fixed(out, std::nan(""), 1));
   EXPECT_FALSE(append_fixed(out, 1.0, 10));
   EXPECT_EQ(out.size(), 0U);
+}
+
+TEST(FormatRoundedInteger, ProbocomsNearestIntegerHalvesAwayFromZero) {
+  // drivers/val/probocom.pg, pbfield: INT(value+0.5) for value >= 0, -INT(-value+0.5) below.
+  // By hand: 2.5+0.5 = 3 -> 3; -(2.5+0.5) -> -3; 0.5 -> INT(1.0) = 1; -0.4 -> -INT(0.9) = 0.
+  auto text = [](double v) {
+    std::array<char, 32> buf{};
+    char* end = format_rounded_integer(buf.data(), buf.data() + buf.size(), v);
+    EXPECT_NE(end, nullptr) << v;
+    return end == nullptr ? std::string() : std::string(buf.data(), end);
+  };
+  EXPECT_EQ(text(2.5), "3");  // not "2": the tie goes away from zero, unlike append_fixed(v, 0)
+  EXPECT_EQ(text(-2.5), "-3");
+  EXPECT_EQ(text(0.5), "1");
+  EXPECT_EQ(text(-0.5), "-1");
+  EXPECT_EQ(text(1.5), "2");
+  EXPECT_EQ(text(2.49), "2");
+  EXPECT_EQ(text(-0.4), "0");  // no negative zero
+  EXPECT_EQ(text(-0.0), "0");
+  EXPECT_EQ(text(1299.5), "1300");
+  EXPECT_EQ(text(-97.5), "-98");
+  EXPECT_EQ(text(-3000.0), "-3000");
+  std::array<char, 32> buf{};
+  char* b = buf.data();
+  EXPECT_EQ(format_rounded_integer(b, b + buf.size(), std::nan("")), nullptr);
+  EXPECT_EQ(format_rounded_integer(b, b + buf.size(), std::numeric_limits<double>::infinity()), nullptr);
+  EXPECT_EQ(format_rounded_integer(b, b + buf.size(), 1e300), nullptr);
+  EXPECT_EQ(format_rounded_integer(b, b + 2, -300.0), nullptr);  // "-300" needs 4 bytes
 }
 
 TEST(FormatThousandths, AlwaysThreeFractionDigits) {

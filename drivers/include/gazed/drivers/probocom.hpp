@@ -83,7 +83,7 @@ class ProbocomRequestDecoder {
 using ProbocomLine = FixedText<48>;
 
 /// VAL's reply: "L 1300 -98 780 -6 -90 0\r\n" (compound) or "J ..." (precision), each value
-/// rounded to the nearest integer, halves away from zero (std::llround; VAL's probocom
+/// rounded to the nearest integer, halves away from zero (format_rounded_integer; VAL's probocom
 /// rounds the same way, see drivers/val/probocom.pg). Refuses non-finite or out-of-range
 /// samples (nullopt).
 std::optional<ProbocomLine> encode_probocom_reply(const ValSample& sample);

@@ -80,6 +80,12 @@ bool append_fixed(FixedText<Capacity>& out, double value, int decimals);
 /// The core of append_fixed: writes into [first, last), returns the end or nullptr.
 char* format_fixed(char* first, char* last, double value, int decimals);
 
+/// Writes `value` rounded to the nearest integer, halves away from zero (std::llround: 2.5 ->
+/// "3", -2.5 -> "-3"), with no negative zero (-0.4 -> "0"): VAL's probocom field, as
+/// drivers/val/probocom.pg's pbfield computes it (INT(value+0.5), or -INT(-value+0.5) below 0).
+/// nullptr for a non-finite value, |value| >= 2^53, or too little room.
+char* format_rounded_integer(char* first, char* last, double value);
+
 /// Writes an integer in thousandths as a decimal with exactly three fraction digits:
 /// -5730 -> "-5.730", 0 -> "0.000" (PROTOCOLS.md "Motor controller").
 char* format_thousandths(char* first, char* last, std::int64_t thousandths);

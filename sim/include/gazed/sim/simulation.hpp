@@ -82,6 +82,7 @@ struct SimResult {
   std::array<double, 3> axis_drift_deg{};
 
   std::uint64_t samples = 0;            ///< VAL frames delivered to the stabilizer
+  std::uint64_t rejected_frames = 0;    ///< VAL lines the host's decoder drops (out of range)
   std::uint64_t commands_sent = 0;      ///< every command written to the motor line
   std::uint64_t velocity_commands = 0;
   std::uint64_t readbacks = 0;          ///< P replies received

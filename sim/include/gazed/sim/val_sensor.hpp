@@ -34,6 +34,7 @@ struct ValSensorConfig {
 struct ValFrame {
   std::string text;                 ///< the bytes, e.g. "C 1300.0 -98.0 780.0 -6.4 -90.0 0.0\r\n"
   std::array<double, 6> values{};   ///< as the host parses them: X, Y, Z mm, O, A, T deg
+  bool accepted = true;             ///< false: the host drops the line (a value out of range)
   double t_pose_s = 0;              ///< when VAL took the location (truth, not for the host)
   double t_start_s = 0;             ///< first byte on the wire
   double t_end_s = 0;               ///< last byte at the host
