@@ -174,7 +174,11 @@ control::Axis control_axis(Axis a) { return static_cast<control::Axis>(drivers::
 }  // namespace
 
 std::string check(const SimConfig& c) {
-  if (!make_scenario(c.scenario, c.seed)) return "unknown scenario '" + c.scenario + "'";
+  if (!make_scenario(c.scenario, c.seed)) {
+    std::string known;
+    for (const std::string& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
+    return "unknown scenario '" + c.scenario + "' (" + known + ")";
+  }
   if (!(std::isfinite(c.duration_s) && c.duration_s > 0 && c.duration_s <= 7 * 24 * 3600.0))
     return "duration_s must be positive (at most a week)";
   if (!(c.val.baud > 0 && c.motor_baud > 0)) return "baud rates must be positive";

@@ -1,3 +1,4 @@
 add_executable(gazesim main.cpp)
-target_link_libraries(gazesim PRIVATE gazed::sim CLI11::CLI11 nlohmann_json::nlohmann_json gazed_warnings)
+# gazed::sim_devices for `gazesim serve` (gazed::sim::serve_main).
+target_link_libraries(gazesim PRIVATE gazed::sim gazed::sim_devices CLI11::CLI11 nlohmann_json::nlohmann_json gazed_warnings)
 install(TARGETS gazesim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

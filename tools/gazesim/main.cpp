@@ -2,18 +2,24 @@
 //
 //   gazesim --scenario circle --method predictive --duration 600 --seed 1 --json
 //   gazesim --table --duration 120            every method on every scenario, a Markdown table
+//   gazesim serve --duration 60               the simulated robot on two ptys, for gazed to open
 //
-// The plain form (no subcommand) runs one simulation; subcommands may be added beside it.
+// The plain form runs the closed loop in simulated time (no I/O but the report). `serve`
+// (gazed::sim::serve_main, sim/devices/; the same as the gazesim-serve binary) plays VAL and
+// the motor controller on ptys in real time for a real daemon; it takes its own flags.
 
+#include "gazed/sim/serve_cli.hpp"
 #include "gazed/sim/simulation.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace {
@@ -33,6 +39,7 @@ Json result_json(const SimConfig& c, const SimResult& r) {
   j["method"] = gazed::control::to_string(c.method);
   j["duration_s"] = c.duration_s;
   j["seed"] = c.seed;
+  j["protocol"] = c.val.protocol == gazed::sim::ValProtocol::probocom ? "probocom" : "robotalk";
   j["rms_deg"] = r.all.rms_deg;
   j["p95_deg"] = r.all.p95_deg;
   j["max_deg"] = r.all.max_deg;
@@ -47,6 +54,7 @@ Json result_json(const SimConfig& c, const SimResult& r) {
   j["right"]["drift_deg"] = r.camera_drift_deg[1];
   j["axis_drift_deg"] = {{"tilt", r.axis_drift_deg[0]}, {"left", r.axis_drift_deg[1]}, {"right", r.axis_drift_deg[2]}};
   j["samples"] = r.samples;
+  j["rejected_frames"] = r.rejected_frames;
   j["mean_sample_interval_s"] = r.mean_sample_interval_s;
   j["velocity_commands"] = r.velocity_commands;
   j["readbacks"] = r.readbacks;
@@ -66,8 +74,10 @@ Json result_json(const SimConfig& c, const SimResult& r) {
 }
 
 void print_summary(const SimConfig& c, const SimResult& r) {
-  std::printf("%s / %s, %.1f s, seed %llu\n", c.scenario.c_str(), gazed::control::to_string(c.method),
-              c.duration_s, static_cast<unsigned long long>(c.seed));
+  std::printf("%s / %s / %s, %.1f s simulated, seed %llu\n", c.scenario.c_str(),
+              gazed::control::to_string(c.method),
+              c.val.protocol == gazed::sim::ValProtocol::probocom ? "probocom" : "robotalk", c.duration_s,
+              static_cast<unsigned long long>(c.seed));
   std::printf("  error     rms %.4f deg  p95 %.4f deg  max %.4f deg  drift %+.4f deg\n", r.all.rms_deg,
               r.all.p95_deg, r.all.max_deg, r.drift_deg);
   std::printf("  at target rms %.2f mm  max %.2f mm\n", r.all.rms_mm, r.all.max_mm);
@@ -77,15 +87,21 @@ void print_summary(const SimConfig& c, const SimResult& r) {
               static_cast<unsigned long long>(r.faults));
 }
 
-int run_table(SimConfig base, bool json) {
+/// Every method on every scenario, or only the scenario and method given (--scenario, --method).
+int run_table(SimConfig base, bool json, bool one_scenario, bool one_method) {
   Json rows = Json::array();
   if (!json) {
     std::printf("| scenario | method | rms ° | p95 ° | max ° | drift ° | rms mm | commands | faults |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|\n");
   }
-  for (const std::string& scenario : gazed::sim::scenario_names()) {
-    for (auto method : {gazed::control::Method::predictive, gazed::control::Method::differencing,
-                        gazed::control::Method::jacobian}) {
+  const std::vector<std::string> scenarios =
+      one_scenario ? std::vector<std::string>{base.scenario} : gazed::sim::scenario_names();
+  std::vector<gazed::control::Method> methods{gazed::control::Method::predictive,
+                                              gazed::control::Method::differencing,
+                                              gazed::control::Method::jacobian};
+  if (one_method) methods = {base.method};
+  for (const std::string& scenario : scenarios) {
+    for (auto method : methods) {
       SimConfig c = base;
       c.scenario = scenario;
       c.method = method;
@@ -108,8 +124,19 @@ int run_table(SimConfig base, bool json) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"gazesim: the stabilizer in a simulated world (TR394 7-8 scenarios)"};
-  app.require_subcommand(0, 1);
+  if (argc >= 2 && std::string_view(argv[1]) == "serve") {
+    // `gazesim serve ARGS...`: serve_main parses ARGS, with "gazesim serve" as its name.
+    std::vector<char*> serve_argv(argv + 1, argv + argc);
+    std::string name = "gazesim serve";
+    serve_argv[0] = name.data();
+    serve_argv.push_back(nullptr);
+    return gazed::sim::serve_main(argc - 1, serve_argv.data());
+  }
+
+  CLI::App app{"gazesim: the stabilizer in a simulated world (TR394 7-8 scenarios), in simulated time.\n"
+               "  gazesim [OPTIONS]          one run (or --table: every method on every scenario)\n"
+               "  gazesim serve [OPTIONS]    the simulated robot on ptys, in real time, for gazed "
+               "(gazesim serve --help)"};
 
   SimConfig cfg;
   std::string method = "predictive", protocol = "robotalk", profile = "tr394", pid_input = "desired";
@@ -129,11 +156,13 @@ int main(int argc, char** argv) {
   app.add_option("--csv", csv_path, "write the ground-truth time series to FILE");
   app.add_option("--csv-every-ms", csv_every_ms, "one CSV row every N ms")->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_flag("--table", table, "every method on every scenario (Markdown, or JSON with --json)");
+  app.add_flag("--table", table,
+               "every method on every scenario, or on the --scenario / with the --method given "
+               "(Markdown, or JSON with --json)");
   app.add_option("--protocol", protocol, "VAL link: robotalk or probocom")->capture_default_str();
-  app.add_option("--baud", baud, "both lines' baud rate (default 9600)");
-  app.add_option("--val-baud", cfg.val.baud, "VAL line baud rate")->capture_default_str();
-  app.add_option("--motor-baud", cfg.motor_baud, "motor line baud rate")->capture_default_str();
+  auto* both_baud = app.add_option("--baud", baud, "both lines' baud rate (default 9600)");
+  app.add_option("--val-baud", cfg.val.baud, "VAL line baud rate")->capture_default_str()->excludes(both_baud);
+  app.add_option("--motor-baud", cfg.motor_baud, "motor line baud rate")->capture_default_str()->excludes(both_baud);
   app.add_option("--motor-lag-ms", motor_lag_ms, "the motors' velocity time constant")->capture_default_str();
   app.add_option("--model-lag-ms", model_lag_ms, "the lag the stabilizer assumes (default: the motors')");
   app.add_option("--jitter-ms", jitter_ms, "host stamps late by up to this, uniformly")->capture_default_str();
@@ -143,7 +172,7 @@ int main(int argc, char** argv) {
   double val_gap_ms = 0.0;
   app.add_option("--val-gap-ms", val_gap_ms, "robotalk: VAL's pause between frames")->capture_default_str();
   app.add_option("--val-field-width", cfg.val.field_width,
-                 "VAL prints each number in N columns (0: as short as it goes)")
+                 "VAL prints each number in N columns, 0 .. 14 (0: one space between numbers)")
       ->capture_default_str();
   app.add_option("--readback-every", cfg.readback_every, "a P read-back every N samples; 0: none")
       ->capture_default_str();
@@ -219,7 +248,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "gazesim: %s\n", problem.c_str());
     return 2;
   }
-  if (table) return run_table(cfg, json);
+  if (table) return run_table(cfg, json, app.count("--scenario") > 0, app.count("--method") > 0);
 
   std::ofstream csv;
   gazed::sim::TruthSink sink;
