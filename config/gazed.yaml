@@ -51,6 +51,14 @@ head:
   profile: tr394             # restart. tr394 | tr394-text | tr259 | a head file path (ERRATA.md)
   tool: nulltool             # restart. nulltool | flange_tool | [X, Y, Z, O, A, T] (mm, deg)
 
+# The Puma's forward kinematics for VAL precision points (P frames: joint angles); all restart.
+# docs/kinematics.md says which values of the rochester-lab table are measured, which inferred.
+arm:
+  model: rochester-lab       # rochester-lab | puma560 (Corke) | custom (needs dh)
+  dh: ~                      # custom: 6 rows [d_mm, a_mm, alpha_deg, offset_deg, sign]
+  base: ~                    # LAB from the DH base, [X, Y, Z, O, A, T] relative (zeros: identity)
+  t6: ~                      # the DH end frame relative to T6, as a TOOL (rochester-lab: NULLTOOL)
+
 # What the cameras fix and how (TR394 5-7).
 stabilization:
   mode: predictive           # predictive | differencing (TR394 5) | jacobian (TR394 6); bumpless
@@ -79,16 +87,16 @@ watchdog:
 control:
   socket: /run/gazed/gazed.sock   # restart
   socket_mode: 0660               # restart. octal, with its leading 0
-  max_line_bytes: 65536           # longest request line
-  max_clients: 16                 # simultaneous connections
-  max_watch_hz: 50                # fastest status stream a watch client may ask for
+  max_line_bytes: 65536           # restart. longest request line
+  max_clients: 16                 # restart. simultaneous connections
+  max_watch_hz: 50                # restart. fastest status stream a watch client may ask for
 
 record:
-  path: ""                   # a gazecap file of all serial traffic; "" = no capture
+  path: ""                   # restart. a gazecap file of all serial traffic; "" = no capture
 
 log:
-  level: info                # trace | debug | info | warn | error | critical | off
-  status_interval_s: 60      # a status line in the log this often; 0 = never
+  level: info                # restart. trace | debug | info | warn | error | critical | off
+  status_interval_s: 60      # restart. a status line in the log this often; 0 = never
 
 calibration:
   path: /var/lib/gazed/calibration.yaml   # restart. zero offsets written by `gazectl zero`

@@ -66,6 +66,31 @@ std::string_view to_string(ToolKind v) {
   return "?";
 }
 
+std::string_view to_string(ArmModel v) {
+  switch (v) {
+    case ArmModel::rochester_lab: return "rochester-lab";
+    case ArmModel::puma560: return "puma560";
+    case ArmModel::custom: return "custom";
+  }
+  return "?";
+}
+
+kin::PumaModel ArmConfig::puma() const {
+  kin::PumaModel m = model == ArmModel::rochester_lab ? kin::PumaModel::rochester_lab()
+                     : model == ArmModel::puma560     ? kin::PumaModel::corke_puma560()
+                                                      : kin::PumaModel{};
+  if (dh) {
+    for (std::size_t i = 0; i < 6; ++i) {
+      const DhRow& r = (*dh)[i];
+      m.links[i] = kin::DhLink{r.d_mm, r.a_mm, kin::deg_to_rad(r.alpha_deg), kin::deg_to_rad(r.offset_deg), r.sign};
+    }
+  }
+  if (base) m.lab_from_base = kin::relative_transform(kin::Loc::from_val(*base));
+  // t6 is T6_from_DH-end (the end frame as a TOOL of T6); the model keeps its inverse.
+  if (t6) m.dh_from_t6 = kin::rigid_inverse(kin::relative_transform(kin::Loc::from_val(*t6)));
+  return m;
+}
+
 std::string_view to_string(Scenario v) {
   switch (v) {
     case Scenario::circle: return "circle";

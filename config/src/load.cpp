@@ -141,6 +141,7 @@ class Rules {
     filter_stability("stabilization.predictive.position", c_.stabilization.predictive.position);
     filter_stability("stabilization.predictive.rotation", c_.stabilization.predictive.rotation);
     range_margin();
+    arm();
   }
 
  private:
@@ -265,6 +266,21 @@ class Rules {
         error(given({m, key}), number(margin) + " deg at both ends leaves nothing of " + key + " [" +
                                    number(range->min) + ", " + number(range->max) + "]");
       }
+    }
+  }
+
+  // arm.dh is the custom model's table: required with it, refused with a named model (whose
+  // table it would silently replace).
+  void arm() {
+    if (!usable({"arm.model", "arm.dh"})) return;
+    const ArmConfig& a = c_.arm;
+    if (a.model == ArmModel::custom && !a.dh) {
+      error(given({"arm.model", "arm.dh"}),
+            "arm.model custom needs arm.dh: 6 rows [d_mm, a_mm, alpha_deg, offset_deg, sign], one per joint");
+    } else if (a.model != ArmModel::custom && a.dh) {
+      error(given({"arm.dh", "arm.model"}), std::string("arm.dh is only read with arm.model custom; ") +
+                                                std::string(to_string(a.model)) +
+                                                " has its own table (set arm.model: custom to use this one)");
     }
   }
 

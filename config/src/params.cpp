@@ -534,6 +534,92 @@ Decl head_tool(std::string path, bool reloadable, std::string description) {
   return d;
 }
 
+// arm.dh: absent or ~ (the model's table), or 6 rows [d_mm, a_mm, alpha_deg, offset_deg, sign],
+// each element checked and reported at its own place.
+Decl arm_dh(std::string path, bool reloadable, std::string description) {
+  Decl d = info(path, "DH table",
+                "~ (the model's), or 6 rows [d_mm, a_mm, alpha_deg, offset_deg, sign]: |d|, |a| <= 5000, "
+                "alpha, offset in [-360, 360], sign 1 or -1",
+                "mm, deg", reloadable, std::move(description));
+  d.set_default = [](Config& c) { c.arm.dh.reset(); };
+  d.parse = [path](const Place& p, Config& c, Reporter& r) {
+    if (!p.value.IsDefined() || p.value.IsNull()) {
+      c.arm.dh.reset();
+      return true;
+    }
+    const std::string rows = "6 rows [d_mm, a_mm, alpha_deg, offset_deg, sign], one per joint";
+    if (!p.value.IsSequence() || p.value.size() != 6) {
+      r.error(p.mark(), path,
+              "expected " + rows + ", got " +
+                  (p.value.IsSequence() ? std::to_string(p.value.size()) + (p.value.size() == 1 ? " row" : " rows")
+                                        : describe(p.value)));
+      return false;
+    }
+    constexpr std::array<const char*, 5> kNames{"d_mm", "a_mm", "alpha_deg", "offset_deg", "sign"};
+    const Bounds<double> mm{-5000, 5000}, deg{-360, 360}, any{-1e300, 1e300};
+    std::array<DhRow, 6> table{};
+    bool ok = true;
+    for (std::size_t j = 0; j < 6; ++j) {
+      const Place row{p.key, p.value[j]};
+      std::array<std::string, 5> labels;
+      std::array<const char*, 5> names{};
+      for (std::size_t k = 0; k < 5; ++k) {
+        labels[k] = "joint " + std::to_string(j + 1) + " " + kNames[k];
+        names[k] = labels[k].c_str();
+      }
+      const auto v = read_list<double, 5>(row, r, path,
+                                          "5 numbers [d_mm, a_mm, alpha_deg, offset_deg, sign] for joint " +
+                                              std::to_string(j + 1),
+                                          names, {mm, mm, deg, deg, any});
+      if (!v) {
+        ok = false;
+        continue;
+      }
+      if ((*v)[4] != 1.0 && (*v)[4] != -1.0) {
+        r.error(row.value[4].Mark(), path, labels[4] + ": " + number_text((*v)[4]) + " must be 1 or -1");
+        ok = false;
+        continue;
+      }
+      table[j] = DhRow{(*v)[0], (*v)[1], (*v)[2], (*v)[3], (*v)[4]};
+    }
+    if (!ok) return false;
+    c.arm.dh = table;
+    return true;
+  };
+  d.format = [](const Config& c) {
+    if (!c.arm.dh) return std::string("~");
+    std::string s = "[";
+    for (std::size_t j = 0; j < 6; ++j) {
+      const DhRow& w = (*c.arm.dh)[j];
+      s += (j ? ", " : "") + list_text(std::array<double, 5>{w.d_mm, w.a_mm, w.alpha_deg, w.offset_deg, w.sign});
+    }
+    return s + "]";
+  };
+  return d;
+}
+
+// arm.base, arm.t6: absent or ~ (the model's frame), or a relative location [X, Y, Z, O, A, T].
+template <class Access>
+Decl arm_frame(std::string path, bool reloadable, std::string description, Access at) {
+  Decl d = info(path, "frame", "~ (the model's), or [X, Y, Z, O, A, T] with |X|,|Y|,|Z| <= 10000, O, A, T in [-360, 360]",
+                "mm, deg", reloadable, std::move(description));
+  d.set_default = [at](Config& c) { at(c).reset(); };
+  d.parse = [at, path](const Place& p, Config& c, Reporter& r) {
+    if (!p.value.IsDefined() || p.value.IsNull()) {
+      at(c).reset();
+      return true;
+    }
+    const Bounds<double> mm{-10000, 10000}, deg{-360, 360};
+    const auto v = read_list<double, 6>(p, r, path, "~ or 6 numbers [X, Y, Z, O, A, T]",
+                                        {"X", "Y", "Z", "O", "A", "T"}, {mm, mm, mm, deg, deg, deg});
+    if (!v) return false;
+    at(c) = *v;
+    return true;
+  };
+  d.format = [at](const Config& c) { return at(c) ? list_text(*at(c)) : std::string("~"); };
+  return d;
+}
+
 // ---------------------------------------------------------------------------------------------
 // The table
 
@@ -548,6 +634,7 @@ constexpr std::array kProtocols{Protocol::robotalk, Protocol::probocom};
 constexpr std::array kParities{Parity::none, Parity::even, Parity::odd};
 constexpr std::array kFlowControls{FlowControl::none, FlowControl::rtscts, FlowControl::xonxoff};
 constexpr std::array kModes{Mode::predictive, Mode::differencing, Mode::jacobian};
+constexpr std::array kArmModels{ArmModel::rochester_lab, ArmModel::puma560, ArmModel::custom};
 constexpr std::array kPidInputs{PidInput::desired_velocity, PidInput::velocity_error};
 constexpr std::array kLogLevels{LogLevel::trace, LogLevel::debug,    LogLevel::info, LogLevel::warn,
                                 LogLevel::error, LogLevel::critical, LogLevel::off};
@@ -679,6 +766,19 @@ std::vector<Decl> build_table() {
   t.push_back(head_tool("head.tool", kRestart,
                         "the TOOL VAL is set to, relative to T6 (TR394 2.1; VAL's TOOL command)"));
 
+  // --- arm: forward kinematics of VAL precision points (TR259 13.3, shared/reference/puma-dh.md)
+  t.push_back(choice("arm.model", ArmModel::rochester_lab, kArmModels, kRestart,
+                     "the Puma's DH table for P frames: rochester-lab (inferred from TR259 13.3), puma560 (Corke), custom (arm.dh)",
+                     [](auto& c) -> auto& { return c.arm.model; }));
+  t.push_back(arm_dh("arm.dh", kRestart,
+                     "arm.model custom: the table, theta_i = sign q_i + offset (standard DH); required with custom, refused otherwise"));
+  t.push_back(arm_frame("arm.base", kRestart,
+                        "LAB from the DH base frame, as a relative location (zeros: identity); ~: the model's (identity)",
+                        [](auto& c) -> auto& { return c.arm.base; }));
+  t.push_back(arm_frame("arm.t6", kRestart,
+                        "the DH end frame relative to T6, as a TOOL setting; ~: the model's (rochester-lab: NULLTOOL, else identity)",
+                        [](auto& c) -> auto& { return c.arm.t6; }));
+
   // --- stabilization (TR394 5-7)
   t.push_back(choice("stabilization.mode", Mode::predictive, kModes, kReload,
                      "predictive (default), differencing (TR394 5, eq. 6) or jacobian (TR394 6.1); switches bumplessly",
@@ -740,25 +840,25 @@ std::vector<Decl> build_table() {
                          [](auto& c) -> auto& { return c.control.socket; }));
   t.push_back(octal_mode("control.socket_mode", 0660, kRestart, "permission bits of the socket",
                          [](auto& c) -> auto& { return c.control.socket_mode; }));
-  t.push_back(integer("control.max_line_bytes", 65536, {256, 16777216}, "bytes", kReload,
+  t.push_back(integer("control.max_line_bytes", 65536, {256, 16777216}, "bytes", kRestart,
                       "longest request line; a longer one closes the connection",
                       [](auto& c) -> auto& { return c.control.max_line_bytes; }));
-  t.push_back(integer("control.max_clients", 16, {1, 256}, "connections", kReload,
+  t.push_back(integer("control.max_clients", 16, {1, 256}, "connections", kRestart,
                       "simultaneous control connections; more are refused",
                       [](auto& c) -> auto& { return c.control.max_clients; }));
-  t.push_back(real("control.max_watch_hz", 50, {0.1, 1000}, "Hz", kReload,
+  t.push_back(real("control.max_watch_hz", 50, {0.1, 1000}, "Hz", kRestart,
                    "highest rate a watch client may ask for; faster requests are capped",
                    [](auto& c) -> auto& { return c.control.max_watch_hz; }));
 
   // --- record
-  t.push_back(path_value("record.path", "", {true, 4095, "no capture"}, kReload,
+  t.push_back(path_value("record.path", "", {true, 4095, "no capture"}, kRestart,
                          "gazecap file of every byte on the serial lines (PROTOCOLS.md \"Captures\")",
                          [](auto& c) -> auto& { return c.record.path; }));
 
   // --- log
-  t.push_back(choice("log.level", LogLevel::info, kLogLevels, kReload, "least severe level logged",
+  t.push_back(choice("log.level", LogLevel::info, kLogLevels, kRestart, "least severe level logged",
                      [](auto& c) -> auto& { return c.log.level; }));
-  t.push_back(real("log.status_interval_s", 60, {0, 86400}, "s", kReload,
+  t.push_back(real("log.status_interval_s", 60, {0, 86400}, "s", kRestart,
                    "a status line (rates, errors, counters) in the log this often; 0: never",
                    [](auto& c) -> auto& { return c.log.status_interval_s; }));
 

@@ -114,7 +114,7 @@ Engine::Engine(const EngineSetup& setup, double t_s)
     : config_(setup.config),
       geometry_(setup.geometry),
       head_(setup.geometry, setup.config.head.tool()),
-      puma_(kin::PumaModel::rochester_lab()),
+      puma_(setup.config.arm.puma()),
       stabilizer_(head_, stabilizer_config(setup.config)),
       links_(setup.config.motors.per_axis() ? drivers::MotorTopology::line_per_axis
                                             : drivers::MotorTopology::shared_line,

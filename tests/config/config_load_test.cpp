@@ -160,6 +160,17 @@ motors:
 head:
   profile: tr259
   tool: [1, 2, 3, 4, 5, 6]
+arm:
+  model: custom
+  dh:
+    - [0, 0, 90, 0, 1]
+    - [0, 431.8, 0, 0, 1]
+    - [150.05, 20.3, -90, 0, 1]
+    - [431.8, 0, 90, 0, 1]
+    - [0, 0, -90, 0, 1]
+    - [0, 0, 0, 90, -1]
+  base: [10, 20, 30, 0, 0, 45]
+  t6: [0, 0, 100, 90, -90, 0]
 stabilization:
   mode: jacobian
   target_lab_mm: [11300, -82.55, 1214.3]
@@ -226,6 +237,12 @@ TEST(ConfigLoad, EveryKeyReachesItsOwnField) {
   EXPECT_EQ(c.head.profile, "tr259");
   EXPECT_EQ(c.head.tool_kind, ToolKind::custom);
   EXPECT_EQ(c.head.tool_val, (std::array<double, 6>{1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(c.arm.model, ArmModel::custom);
+  ASSERT_TRUE(c.arm.dh.has_value());
+  EXPECT_EQ((*c.arm.dh)[2], (DhRow{150.05, 20.3, -90, 0, 1}));
+  EXPECT_EQ((*c.arm.dh)[5], (DhRow{0, 0, 0, 90, -1}));
+  EXPECT_EQ(c.arm.base, (std::array<double, 6>{10, 20, 30, 0, 0, 45}));
+  EXPECT_EQ(c.arm.t6, (std::array<double, 6>{0, 0, 100, 90, -90, 0}));
   EXPECT_EQ(c.stabilization.mode, Mode::jacobian);
   EXPECT_EQ(c.stabilization.target_lab_mm, (std::array<double, 3>{11300, -82.55, 1214.3}));
   EXPECT_EQ(c.stabilization.target_velocity_lab_mm_s, (std::array<double, 3>{1, -2, 3}));

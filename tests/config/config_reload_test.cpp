@@ -33,7 +33,7 @@ TEST(ConfigReload, ReloadableChangesAreAcceptedAndListed) {
   const Config running = defaults();
   const Config candidate = load(
       "stabilization:\n  mode: differencing\n  target_lab_mm: [2000, -170, 805]\n"
-      "  pid: {tilt: {kp: 2}}\nlog: {level: debug}\nmotors: {limits: {velocity_dps: 60}}\n");
+      "  pid: {tilt: {kp: 2}}\nwatchdog: {stream_timeout_ms: 300}\nmotors: {limits: {velocity_dps: 60}}\n");
   const ReloadDecision d = check_reload(running, candidate);
   EXPECT_TRUE(d.accepted);
   EXPECT_TRUE(d.refusals.empty());
@@ -49,7 +49,7 @@ TEST(ConfigReload, ReloadableChangesAreAcceptedAndListed) {
   EXPECT_EQ(d.changes[2].new_value, "[2000, -170, 805]");
   EXPECT_EQ(d.changes[3].path, "stabilization.pid.tilt.kp");
   EXPECT_EQ(d.changes[3].old_value, "1.5");
-  EXPECT_EQ(d.changes[4].path, "log.level");
+  EXPECT_EQ(d.changes[4].path, "watchdog.stream_timeout_ms");
   for (const FieldChange& c : d.changes) EXPECT_TRUE(c.reloadable) << c.path;
 }
 
@@ -80,9 +80,10 @@ TEST(ConfigReload, TheSocketAndTheHeadNeedARestart) {
   EXPECT_EQ(tool.changes[0].new_value, "[0, 0, 100, 90, -90, 0]");
 }
 
-// The reload policy, key by key (docs/config.md "Reload"): lines, links, the socket, the head,
-// the process and the simulated world need a restart; rates, limits, gains, target, logging and
-// recording may change at a sample boundary.
+// The reload policy, key by key (docs/config.md "Reload"): lines, links, the socket and its
+// limits, the head, the arm, logging, recording, the process and the simulated world need a
+// restart; what the Engine reads (rates, limits, gains, target, watchdog) may change at a
+// sample boundary, and Engine::reload applies each of those (tests/daemon/engine_test.cpp).
 TEST(ConfigReload, ThePolicyIsAsDocumented) {
   const std::set<std::string> restart{
       "val.device", "val.baud", "val.data_bits", "val.parity", "val.stop_bits", "val.flow_control",
@@ -90,7 +91,9 @@ TEST(ConfigReload, ThePolicyIsAsDocumented) {
       "motors.device", "motors.tilt", "motors.left", "motors.right", "motors.baud",
       "motors.data_bits", "motors.parity", "motors.stop_bits", "motors.flow_control",
       "motors.reopen_backoff_ms", "motors.buffer_size", "motors.in_flight", "motors.reply_timeout_ms",
-      "head.profile", "head.tool", "control.socket", "control.socket_mode", "calibration.path",
+      "head.profile", "head.tool", "arm.model", "arm.dh", "arm.base", "arm.t6",
+      "control.socket", "control.socket_mode", "control.max_line_bytes", "control.max_clients",
+      "control.max_watch_hz", "record.path", "log.level", "log.status_interval_s", "calibration.path",
       "realtime.sched_fifo_priority", "realtime.lock_memory",
       "simulator.scenario", "simulator.seed", "simulator.motor_lag_ms"};
   std::set<std::string> seen;
@@ -115,7 +118,8 @@ TEST(ConfigReload, EveryDeclaredFieldTakesPartInTheDiff) {
       {"motors.reply_timeout_ms", "100"}, {"motors.limits.tilt_deg", "[-40, 30]"},
       {"motors.limits.pan_deg", "[-61, 60]"}, {"motors.limits.velocity_dps", "89.5"},
       {"motors.limits.acceleration_dps2", "200"}, {"motors.delay_ms", "0"},
-      {"head.profile", "tr394-text"}, {"head.tool", "flange_tool"}, {"stabilization.mode", "jacobian"},
+      {"head.profile", "tr394-text"}, {"head.tool", "flange_tool"}, {"arm.model", "puma560"},
+      {"arm.base", "[0, 0, 10, 0, 0, 0]"}, {"arm.t6", "[0, 0, 0, 0, 0, 0]"}, {"stabilization.mode", "jacobian"},
       {"stabilization.target_lab_mm", "[2140, -170, 806]"},
       {"stabilization.target_velocity_lab_mm_s", "[0, 0, 1]"}, {"stabilization.window", "11"},
       {"stabilization.send_every", "1"}, {"stabilization.pid.tilt.kp", "1.4"},
@@ -138,7 +142,8 @@ TEST(ConfigReload, EveryDeclaredFieldTakesPartInTheDiff) {
       {"realtime.lock_memory", "true"}, {"simulator.scenario", "random"}, {"simulator.seed", "0"},
       {"simulator.motor_lag_ms", "0"}};
   for (const ParamInfo& p : parameters()) {
-    if (p.path == "motors.tilt" || p.path == "motors.left" || p.path == "motors.right") continue;  // below
+    if (p.path == "motors.tilt" || p.path == "motors.left" || p.path == "motors.right" || p.path == "arm.dh")
+      continue;  // below
     const auto it = other_value.find(p.path);
     ASSERT_NE(it, other_value.end()) << p.path << " has no test value";
     // Build nested YAML from the dotted path.
@@ -160,6 +165,14 @@ TEST(ConfigReload, EveryDeclaredFieldTakesPartInTheDiff) {
   EXPECT_EQ(axes[0].path, "motors.tilt");
   EXPECT_EQ(axes[1].path, "motors.left");
   EXPECT_EQ(axes[2].path, "motors.right");
+  // arm.dh is given with arm.model custom only.
+  const std::vector<FieldChange> arm = diff(
+      base, load("arm: {model: custom, dh: [[0, 0, 0, 0, 1], [0, 0, 0, 0, 1], [0, 0, 0, 0, 1], "
+                 "[0, 0, 0, 0, 1], [0, 0, 0, 0, 1], [0, 0, 0, 0, 1]]}\n"));
+  ASSERT_EQ(arm.size(), 2u);
+  EXPECT_EQ(arm[0].path, "arm.model");
+  EXPECT_EQ(arm[1].path, "arm.dh");
+  EXPECT_FALSE(arm[1].reloadable);
 }
 
 }  // namespace

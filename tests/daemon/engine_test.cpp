@@ -1,6 +1,7 @@
 // The Engine against the simulated devices, byte for byte, on a virtual clock.
 #include "closed_loop.hpp"
 
+#include "gazed/config/load.hpp"
 #include "gazed/drivers/motor_codec.hpp"
 
 #include <gtest/gtest.h>
@@ -233,6 +234,46 @@ TEST(Engine, SameInputsSameBytes) {
   b.run_until(8.0);
   EXPECT_EQ(a.motor_tx(), b.motor_tx());
   EXPECT_FALSE(a.motor_tx().empty());
+}
+
+}  // namespace
+}  // namespace gazed::daemon
+
+namespace gazed::daemon {
+namespace {
+
+// A robotalk P frame (PROTOCOLS.md: "P <J1> ... <J6>\r\n", joint angles in deg) through a
+// custom arm table, against the forward chain worked by hand: a planar two-link arm.
+TEST(Engine, APrecisionPointGoesThroughTheConfiguredArmTable) {
+  // Joint 1: d = 100, a = 500; joint 2: a = 300, theta_2 = -q_2 + 90; joints 3-6 zero.
+  // Base Trans(10, 20, 30); the DH end frame is Trans(0, 0, 50) in T6, so T6 is 50 mm below
+  // it; the TOOL is T6 itself ([0, 0, 0, 0, 0, 0]).
+  const config::LoadResult r = config::parse_config(
+      "head: {tool: [0, 0, 0, 0, 0, 0]}\n"
+      "arm:\n  model: custom\n  dh:\n    - [100, 500, 0, 0, 1]\n    - [0, 300, 0, 90, -1]\n"
+      "    - [0, 0, 0, 0, 1]\n    - [0, 0, 0, 0, 1]\n    - [0, 0, 0, 0, 1]\n    - [0, 0, 0, 0, 1]\n"
+      "  base: [10, 20, 30, 0, 0, 0]\n  t6: [0, 0, 50, 0, 0, 0]\n",
+      "arm.yaml");
+  ASSERT_TRUE(r.ok()) << ::testing::PrintToString(r.messages());
+  Engine e(EngineSetup{*r.config, kin::HeadGeometry{}, {}}, 0.0);
+  e.on_line_up(kValPort, 0.0);
+  // The first bytes up to a LF are discarded (joining mid-frame), then one P frame.
+  e.on_val_bytes(0.1, "\nP 30.0 30.0 0.0 0.0 0.0 0.0\r\n");
+  const auto s = e.status(0.1);
+  ASSERT_FALSE(s["last_sample"].is_null());
+  EXPECT_EQ(s["last_sample"]["kind"], "precision");
+  const std::vector<double> loc = s["last_sample"]["loc"];
+  // theta_1 = 30, theta_2 = -30 + 90 = 60: the links point at 30 and 90 deg in the plane.
+  const double c30 = std::sqrt(3.0) / 2.0;
+  EXPECT_NEAR(loc[0], 10 + 500 * c30 + 0.0, 1e-9);  // x = base + a1 cos 30 + a2 cos 90
+  EXPECT_NEAR(loc[1], 20 + 250 + 300, 1e-9);        // y = base + a1 sin 30 + a2 sin 90
+  EXPECT_NEAR(loc[2], 30 + 100 - 50, 1e-9);         // z = base + d1 - 50
+  // The TOOL's orientation is Rot_z(90 deg): compare matrices (O, A, T are not unique).
+  const kin::Mat3 got = kin::lab_from_tool_rotation(kin::deg_to_rad(loc[3]), kin::deg_to_rad(loc[4]),
+                                                    kin::deg_to_rad(loc[5]));
+  kin::Mat3 want;
+  want << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 1e-9) << got;
 }
 
 }  // namespace

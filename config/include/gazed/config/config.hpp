@@ -13,9 +13,11 @@
 // relative to the file's folder).
 
 #include "gazed/kinematics/loc.hpp"
+#include "gazed/kinematics/puma.hpp"
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -37,6 +39,8 @@ enum class FlowControl : std::uint8_t { none, rtscts, xonxoff };
 enum class Mode : std::uint8_t { predictive, differencing, jacobian };  ///< TR394 5, 6; predictive
 enum class LogLevel : std::uint8_t { trace, debug, info, warn, error, critical, off };  ///< spdlog's
 enum class ToolKind : std::uint8_t { nulltool, flange_tool, custom };  ///< VAL's TOOL setting
+/// The arm's DH table for precision points (shared/reference/puma-dh.md, docs/kinematics.md).
+enum class ArmModel : std::uint8_t { rochester_lab, puma560, custom };
 /// The simulated world's scenarios (the simulator's names, TR394 7 and 8).
 enum class Scenario : std::uint8_t { circle, sweep_y, sweep_o, step, random, moving_target };
 
@@ -46,6 +50,7 @@ std::string_view to_string(FlowControl v);
 std::string_view to_string(Mode v);
 std::string_view to_string(LogLevel v);
 std::string_view to_string(ToolKind v);
+std::string_view to_string(ArmModel v);
 std::string_view to_string(Scenario v);
 
 /// How head.profile tells a head file from a profile name: a path contains '/' or ends in
@@ -115,6 +120,31 @@ struct HeadConfig {
   std::array<double, 6> tool_val;
   bool profile_is_path() const;  ///< see is_head_file_path
   kin::Loc tool() const { return kin::Loc::from_val(tool_val); }
+};
+
+/// One standard-DH row of `arm.dh`, as puma.hpp's DhLink: A_i = Rot_z(theta_i) Trans(0,0,d)
+/// Trans(a,0,0) Rot_x(alpha) with theta_i = sign * q_i + offset (q_i VAL's joint angle).
+struct DhRow {
+  double d_mm;
+  double a_mm;
+  double alpha_deg;
+  double offset_deg;
+  double sign;  ///< 1 or -1
+  bool operator==(const DhRow&) const = default;
+};
+
+/// `arm:` the Puma's forward kinematics, which turn VAL precision points (P frames: six joint
+/// angles) into locations (TR259 13.3). A named model brings its table, base and T6 frames;
+/// `custom` takes the table from `dh`. `base` and `t6` override the model's frames. Frames are
+/// written as VAL relative locations [X, Y, Z, O, A, T] (mm, deg), i.e. Trans(X,Y,Z) Rot_x(-O)
+/// Rot_y(A) Rot_z(T) as VAL's TOOL setting (kin::relative_transform): all zeros is the identity.
+struct ArmConfig {
+  ArmModel model;
+  std::optional<std::array<DhRow, 6>> dh;     ///< the table; given exactly when model is custom
+  std::optional<std::array<double, 6>> base;  ///< LAB from the DH base frame; absent: the model's
+  std::optional<std::array<double, 6>> t6;    ///< the DH end frame relative to T6; absent: the model's
+  /// The model the daemon uses: the named table (or `dh`) with `base` and `t6` applied.
+  kin::PumaModel puma() const;
 };
 
 /// One PID of TR394 5: m_n = Kg (Kp e_n + Ki sum_k c^(n-k) e_k + Kd (e_n - e_(n-1)) / dt).
@@ -227,6 +257,7 @@ struct Config {
   ValConfig val;
   MotorsConfig motors;
   HeadConfig head;
+  ArmConfig arm;
   StabilizationConfig stabilization;
   WatchdogConfig watchdog;
   ControlConfig control;
