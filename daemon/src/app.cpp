@@ -371,7 +371,9 @@ void App::schedule() {
 
 void App::on_timer(const boost::system::error_code& ec) {
   if (ec || finishing_) return;
-  engine_->on_tick(now_s());
+  const double t = now_s();
+  static_cast<Recorder&>(*recorder_).event(t, "tick");
+  engine_->on_tick(t);
   flush();
 }
 
