@@ -359,18 +359,27 @@ void App::flush() {
 }
 
 void App::schedule() {
+  // The engine's deadline moves with every sample (the VAL watchdog) and every command (its
+  // reply timeout), mostly later. Re-arming the timer each time costs a cancelled wait (one more
+  // handler through the loop) and a timerfd update per sample, so the timer is only moved
+  // earlier: a wait that fires before the deadline ticks the engine early, which is harmless
+  // (on_tick acts on what is due at that moment), and arms it again (docs/performance.md).
   const double deadline = engine_->next_deadline_s();
   if (!std::isfinite(deadline)) {
-    timer_.cancel();
+    if (std::isfinite(armed_s_)) timer_.cancel();
+    armed_s_ = kNotArmed;
     return;
   }
+  if (armed_s_ <= deadline) return;
+  armed_s_ = deadline;
   const double wait = std::max(0.0, deadline - now_s());
   timer_.expires_after(std::chrono::nanoseconds(static_cast<long long>(wait * 1e9) + 1000));
   timer_.async_wait([this](const boost::system::error_code& ec) { on_timer(ec); });
 }
 
 void App::on_timer(const boost::system::error_code& ec) {
-  if (ec || finishing_) return;
+  if (ec || finishing_) return;  // cancelled: a newer wait is pending, or none is needed
+  armed_s_ = kNotArmed;
   const double t = now_s();
   static_cast<Recorder&>(*recorder_).event(t, "tick");
   engine_->on_tick(t);

@@ -14,6 +14,7 @@
 
 #include <array>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -98,6 +99,9 @@ class App {
   mutable std::mutex summary_mutex_;
   std::string summary_line_ = "starting";
   double summary_s_ = -1;
+  /// The deadline the pending timer wait is set for (kNotArmed: none pending).
+  static constexpr double kNotArmed = std::numeric_limits<double>::infinity();
+  double armed_s_ = kNotArmed;
 };
 
 }  // namespace gazed::daemon
