@@ -34,6 +34,9 @@ DeviceWorld::DeviceWorld(const DeviceWorldConfig& config, double t0_s)
     next_garbage_s_ = t0_s - std::log(1.0 - fault_rng_.uniform()) / config_.faults.garbage_per_s;
   else
     next_garbage_s_ = kNever;
+  if (config_.faults.val_flood_at_s >= 0 && config_.faults.val_flood_ms > 0 && config_.faults.val_flood_hz > 0)
+    next_val_flood_s_ = config_.faults.val_flood_at_s;
+  for (std::size_t i = 0; i < 3; ++i) seen_dps_[i] = controller_.commanded_dps(drivers::kAxes[i]);
 }
 
 kin::Loc DeviceWorld::true_loc(double t_s) const {
@@ -53,7 +56,8 @@ double DeviceWorld::val_next_close_s() const {
   const FaultConfig& f = config_.faults;
   if (f.val_close_every_s <= 0) return kNever;
   if (f.val_close_count > 0 && val_closes_done_ >= f.val_close_count) return kNever;
-  return f.val_close_every_s * (val_closes_done_ + 1);
+  const double first_s = f.val_close_at_s >= 0 ? f.val_close_at_s : f.val_close_every_s;
+  return first_s + f.val_close_every_s * val_closes_done_;
 }
 
 void DeviceWorld::host_to_val(double t_s, std::string_view bytes) {
@@ -90,17 +94,30 @@ void DeviceWorld::host_to_motor(double t_s, std::string_view bytes) {
 
 void DeviceWorld::flood_controller(double t_s, int n) {
   advance(t_s);
+  flood_now(t_s, n);
+  deliver_replies(replies_);
+  observe_commands(t_s);
+  stats_.faults = controller_.counters().overflows;
+}
+
+void DeviceWorld::flood_now(double t_s, int n) {
+  const std::uint64_t overflows = controller_.counters().overflows;
+  stats_.flooded_commands += static_cast<std::uint64_t>(std::max(n, 0));
   drivers::MotorCommand c;
   c.kind = drivers::MotorCommand::Kind::velocity;
   c.axis = drivers::Axis::tilt;
   c.value = 0;
-  for (int i = 0; i < n; ++i) controller_.receive(c, t_s, replies_);
   // The replies go to whoever flooded the line, not to the host.
-  replies_.clear();
+  std::vector<TimedReply> theirs;
+  for (int i = 0; i < n; ++i) controller_.receive(c, t_s, theirs);
+  stats_.flood_overflows += controller_.counters().overflows - overflows;
 }
 
 void DeviceWorld::motor_byte_arrives(char byte, double t_s) {
-  if (motor_silent(t_s)) return;  // a controller that stopped listening loses what it is sent
+  if (motor_silent(t_s)) {  // a controller that stopped listening loses what it is sent
+    ++stats_.silent_lost_bytes;
+    return;
+  }
   const auto line = command_decoder_.push(byte);
   if (!line) return;
   ++stats_.commands_received;
@@ -111,8 +128,16 @@ void DeviceWorld::motor_byte_arrives(char byte, double t_s) {
     replies_.push_back(TimedReply{t_s, e1});
     return;
   }
-  if (line->command->kind == drivers::MotorCommand::Kind::velocity) ++stats_.velocity_commands;
-  controller_.receive(*line->command, t_s, replies_);
+  const drivers::MotorCommand& c = *line->command;
+  if (!std::isfinite(c.value)) ++stats_.non_finite_commands;
+  if (c.kind == drivers::MotorCommand::Kind::velocity) {
+    ++stats_.velocity_commands;
+    double& m = stats_.max_abs_commanded_dps[drivers::axis_index(c.axis)];
+    m = std::max(m, std::abs(c.value));
+  }
+  const std::uint64_t overflows = controller_.counters().overflows;
+  controller_.receive(c, t_s, replies_);
+  stats_.host_overflows += controller_.counters().overflows - overflows;
 }
 
 void DeviceWorld::deliver_replies(std::vector<TimedReply>& replies) {
@@ -139,6 +164,7 @@ void DeviceWorld::emit_val(const ValFrame& frame) {
     return;
   }
   std::string text = frame.text;
+  bool flipped = false;
   if (f.truncate_frame_prob > 0 && text.size() > 4 && fault_rng_.uniform() < f.truncate_frame_prob) {
     ++stats_.truncated_frames;
     text.resize(1 + static_cast<std::size_t>(fault_rng_.uniform() * static_cast<double>(text.size() - 3)));
@@ -147,10 +173,51 @@ void DeviceWorld::emit_val(const ValFrame& frame) {
     for (char& c : text)
       if (fault_rng_.uniform() < f.bitflip_per_byte) {
         ++stats_.injected_bitflips;
+        flipped = true;
         c = static_cast<char>(static_cast<unsigned char>(c) ^ (1u << static_cast<unsigned>(fault_rng_.uniform() * 8)));
       }
   ++stats_.val_frames;
+  if (flipped) ++stats_.corrupted_frames;
+  stats_.val_bytes += text.size();
   val_out_.push_back(Delivery{frame.t_end_s, std::move(text)});
+}
+
+void DeviceWorld::emit_flood_frame(double t_s) {
+  const FaultConfig& f = config_.faults;
+  next_val_flood_s_ = t_s + 1.0 / f.val_flood_hz;
+  if (next_val_flood_s_ >= f.val_flood_at_s + f.val_flood_ms / 1000.0) next_val_flood_s_ = kNever;
+  if (val_closed_) return;
+  std::string text = format_val_location(config_.val.protocol, true_loc(t_s).to_val(), config_.val.field_width);
+  ++stats_.flood_frames;
+  stats_.val_bytes += text.size();
+  val_out_.push_back(Delivery{t_s, std::move(text)});
+}
+
+void DeviceWorld::observe_commands(double t_s) {
+  const FaultConfig& f = config_.faults;
+  bool all_zero = true;
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double now = controller_.commanded_dps(drivers::kAxes[i]);
+    all_zero &= now == 0.0;
+    if (now == seen_dps_[i]) continue;
+    ++stats_.command_changes;
+    if (config_.keep_command_log) command_log_.push_back(CommandChange{t_s, i, seen_dps_[i], now});
+    seen_dps_[i] = now;
+    if (now == 0.0) continue;
+    // The first change to a non-zero velocity after each disturbance: the host is back.
+    if (stall_stopped_ && stats_.stall_resume_ms < 0 && t_s >= f.stall_at_s + f.stall_ms / 1000.0)
+      stats_.stall_resume_ms = (t_s - (f.stall_at_s + f.stall_ms / 1000.0)) * 1000.0;
+    const double silent_end_s = f.motor_silent_at_s + f.motor_silent_ms / 1000.0;
+    if (f.motor_silent_at_s >= 0 && stats_.silent_resume_ms < 0 && t_s >= silent_end_s)
+      stats_.silent_resume_ms = (t_s - silent_end_s) * 1000.0;
+    if (!val_closed_ && !stats_.val_reopens.empty() && stats_.val_reopens.back().resumed_after_ms < 0)
+      stats_.val_reopens.back().resumed_after_ms = (t_s - stats_.val_reopens.back().t_s) * 1000.0;
+  }
+  if (f.stall_at_s >= 0 && f.stall_ms > 0 && !stall_stopped_ && t_s >= f.stall_at_s && all_zero) {
+    stall_stopped_ = true;
+    stats_.stall_stop_ms = (t_s - f.stall_at_s) * 1000.0;
+  }
+  if (val_closed_ && all_zero) val_all_zero_while_away_ = true;
 }
 
 void DeviceWorld::inject_garbage(double t_s) {
@@ -159,6 +226,7 @@ void DeviceWorld::inject_garbage(double t_s) {
     std::string junk(n, '\0');
     for (char& c : junk) c = static_cast<char>(fault_rng_.next() & 0xff);
     stats_.injected_garbage_bytes += n;
+    ++stats_.garbage_bursts;
     val_out_.push_back(Delivery{t_s, std::move(junk)});
   }
   next_garbage_s_ = t_s - std::log(1.0 - fault_rng_.uniform()) / config_.faults.garbage_per_s;
@@ -173,7 +241,7 @@ void DeviceWorld::truth_at(double t_s) {
   for (std::size_t side = 0; side < 2; ++side) {
     const double deg = kin::rad_to_deg(g.angle_rad[side]);
     last_error_deg_[side] = deg;
-    if (t_s < config_.truth_from_s) continue;
+    if (t_s < config_.truth_from_s || t_s >= config_.truth_until_s) continue;
     errors_deg_.push_back(static_cast<float>(deg));
     sum_deg_ += deg;
     sum_sq_deg_ += deg * deg;
@@ -181,7 +249,7 @@ void DeviceWorld::truth_at(double t_s) {
     stats_.max_deg = std::max(stats_.max_deg, deg);
     stats_.max_mm = std::max(stats_.max_mm, g.distance_mm[side]);
   }
-  if (t_s >= config_.truth_from_s) ++stats_.truth_samples;
+  if (t_s >= config_.truth_from_s && t_s < config_.truth_until_s) ++stats_.truth_samples;
   for (std::size_t i = 0; i < 3; ++i) {
     stats_.max_abs_angle_deg[i] = std::max(stats_.max_abs_angle_deg[i], std::abs(controller_.angle_deg(drivers::kAxes[i])));
     stats_.max_abs_velocity_dps[i] =
@@ -189,15 +257,21 @@ void DeviceWorld::truth_at(double t_s) {
   }
 }
 
-double DeviceWorld::next_event_s() const {
+double DeviceWorld::next_event_s() const { return std::min(next_output_s(), next_truth_s_); }
+
+double DeviceWorld::next_output_s() const {
   double t = kNever;
+  for (const Delivery& d : val_out_) t = std::min(t, d.t_s);
+  for (const Delivery& d : motor_out_) t = std::min(t, d.t_s);
   if (config_.val.protocol == ValProtocol::robotalk) t = std::min(t, sensor_.next_frame().t_end_s);
   if (!probocom_answers_.empty()) t = std::min(t, probocom_answers_.front().t_end_s);
   if (!motor_in_.empty()) t = std::min(t, motor_in_.front().first);
   t = std::min(t, controller_.next_event_s());
-  t = std::min(t, next_truth_s_);
   t = std::min(t, next_garbage_s_);
   t = std::min(t, val_closed_ ? val_close_until_s_ : val_next_close_s());
+  if (!flood_done_ && config_.faults.flood_at_s >= 0 && config_.faults.flood_count > 0)
+    t = std::min(t, config_.faults.flood_at_s);
+  t = std::min(t, next_val_flood_s_);
   return t;
 }
 
@@ -210,13 +284,18 @@ void DeviceWorld::advance(double t_s) {
     const double byte_s = motor_in_.empty() ? kNever : motor_in_.front().first;
     const double tick_s = controller_.next_event_s();
     const double close_s = val_closed_ ? val_close_until_s_ : val_next_close_s();
-    const double next = std::min({robotalk_s, answer_s, byte_s, tick_s, next_truth_s_, next_garbage_s_, close_s});
+    const double flood_s =
+        !flood_done_ && config_.faults.flood_at_s >= 0 && config_.faults.flood_count > 0 ? config_.faults.flood_at_s : kNever;
+    const double next = std::min(
+        {robotalk_s, answer_s, byte_s, tick_s, next_truth_s_, next_garbage_s_, close_s, flood_s, next_val_flood_s_});
     if (!(next <= t_s)) break;
     if (next == close_s) {
       if (val_closed_) {
         val_closed_ = false;
+        stats_.val_reopens.push_back(ValReopen{next, val_all_zero_while_away_, -1});
       } else {
         val_closed_ = true;
+        val_all_zero_while_away_ = false;
         ++val_closes_done_;
         ++stats_.val_closures;
         val_close_until_s_ = next + config_.faults.val_close_ms / 1000.0;
@@ -236,15 +315,19 @@ void DeviceWorld::advance(double t_s) {
       probocom_answers_.pop_front();
     } else if (next == next_garbage_s_) {
       inject_garbage(next);
+    } else if (next == flood_s) {
+      flood_done_ = true;
+      controller_.advance(next, replies_);
+      flood_now(next, config_.faults.flood_count);
+    } else if (next == next_val_flood_s_) {
+      emit_flood_frame(next);
     } else {
       controller_.advance(next, replies_);
       truth_at(next);
       next_truth_s_ += config_.truth_period_s;
     }
     deliver_replies(replies_);
-    if (motor_silent(next)) {
-      // The silent controller neither executes nor answers: what it had queued is lost with it.
-    }
+    observe_commands(next);
   }
   controller_.advance(std::max(t_s, controller_.time_s()), replies_);
   deliver_replies(replies_);
@@ -271,6 +354,7 @@ std::vector<Delivery> DeviceWorld::take_motor() {
 
 WorldStats DeviceWorld::summary() const {
   WorldStats s = stats_;
+  for (std::size_t i = 0; i < 3; ++i) s.final_commanded_dps[i] = controller_.commanded_dps(drivers::kAxes[i]);
   const auto n = errors_deg_.size();
   if (n == 0) return s;
   s.rms_deg = std::sqrt(sum_sq_deg_ / static_cast<double>(n));

@@ -1,21 +1,47 @@
 #include "gazed/sim/pty_server.hpp"
 
 #include <poll.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <filesystem>
+#include <stdexcept>
 
 namespace gazed::sim {
+
+namespace {
+
+/// Raw mode on a new pty (through its master) before anyone opens the slave: a new pty echoes
+/// (ECHO, ONLCR), so until the daemon opens the slave and sets raw mode itself, every frame VAL
+/// wrote came back to the simulator as if the daemon had sent it (and into a --record capture).
+void make_raw(int master_fd) {
+  termios t{};
+  if (master_fd < 0 || ::tcgetattr(master_fd, &t) != 0) return;
+  ::cfmakeraw(&t);
+  ::tcsetattr(master_fd, TCSANOW, &t);
+}
+
+}  // namespace
 
 PtyServer::PtyServer(const PtyServerConfig& config)
     : config_(config),
       val_((std::filesystem::create_directories(config.dir), config.dir + "/val")),
       motor_(config.dir + "/motor") {
+  if (!config_.record_path.empty()) {
+    record_file_.open(config_.record_path, std::ios::trunc);
+    if (!record_file_)
+      throw std::runtime_error("--record " + config_.record_path + ": cannot be written");
+    recorder_ = std::make_unique<drivers::CaptureWriter>(record_file_);
+    if (auto err = recorder_->begin(config_.record_header, 0.0))
+      throw std::runtime_error("--record " + config_.record_path + ": " + *err);
+  }
   val_.plug();
+  make_raw(val_.master_fd());
   motor_.plug();
+  make_raw(motor_.master_fd());
   world_ = std::make_unique<DeviceWorld>(config_.world, 0.0);
 }
 
@@ -48,12 +74,22 @@ double PtyServer::world_time_s() const {
   return world_->time_s();
 }
 
+std::vector<CommandChange> PtyServer::command_log() const {
+  std::lock_guard lock(mutex_);
+  return world_->command_log();
+}
+
+std::string PtyServer::record_error() const {
+  std::lock_guard lock(mutex_);
+  return record_error_;
+}
+
 namespace {
 
 /// Writes all of `bytes` to a non-blocking master (the pty buffer holds far more than a
 /// 9600-baud line carries between two passes); what does not fit is dropped, as on a wire
-/// nobody reads.
-void write_all(int fd, const std::string& bytes) {
+/// nobody reads. Returns the bytes written.
+std::size_t write_all(int fd, const std::string& bytes) {
   std::size_t done = 0;
   while (fd >= 0 && done < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
@@ -65,9 +101,15 @@ void write_all(int fd, const std::string& bytes) {
       break;
     }
   }
+  return done;
 }
 
 }  // namespace
+
+void PtyServer::record(double t_s, drivers::CapturePort port, drivers::CaptureDirection dir, std::string_view bytes) {
+  if (!recorder_ || !record_error_.empty()) return;
+  if (auto err = recorder_->record(t_s, port, dir, bytes)) record_error_ = *err;
+}
 
 void PtyServer::loop() {
   using clock = std::chrono::steady_clock;
@@ -75,25 +117,40 @@ void PtyServer::loop() {
   auto now_s = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
   char buf[4096];
   bool val_was_closed = false;
+  // A master whose slave nobody has open polls as POLLHUP at once, every time: such a line is
+  // left out of the poll for 5 ms at a time (its bytes then wait at most that long; no daemon
+  // is reading them anyway).
+  double hup_until_s[2] = {0, 0};
   while (!stop_) {
     const double t = now_s();
     if (config_.duration_s > 0 && t >= config_.duration_s) break;
     double next;
     {
       std::lock_guard lock(mutex_);
-      next = world_->next_event_s();
+      next = world_->next_output_s();
     }
-    // Wake at the next world event (at most 1 ms away: the truth period) or on host bytes.
-    const int timeout_ms = std::clamp(static_cast<int>((next - t) * 1000.0), 0, 1);
-    pollfd fds[2] = {{val_.master_fd(), POLLIN, 0}, {motor_.master_fd(), POLLIN, 0}};
-    ::poll(fds, 2, timeout_ms);
+    // Wake at the next output of the world (a frame, a reply; the truth samples between are
+    // taken by the next advance) or on host bytes, to the microsecond. (Waking for every 1 ms
+    // truth sample with a millisecond timeout rounded down to 0 was a busy loop: half a core
+    // taken from the daemon under test on a 2-core machine.) At most 10 ms, for the clock.
+    const double wait_s = std::clamp(next - t, 0.0, 0.010);
+    const timespec timeout{0, static_cast<long>(wait_s * 1e9)};
+    pollfd fds[2] = {{t < hup_until_s[0] ? -1 : val_.master_fd(), POLLIN, 0},
+                     {t < hup_until_s[1] ? -1 : motor_.master_fd(), POLLIN, 0}};
+    ::ppoll(fds, 2, &timeout, nullptr);
     std::lock_guard lock(mutex_);
     const double t_read = now_s();
     for (int i = 0; i < 2; ++i) {
+      if (fds[i].fd >= 0 && (fds[i].revents & POLLHUP) && !(fds[i].revents & POLLIN)) hup_until_s[i] = t_read + 0.005;
       if (fds[i].fd < 0 || !(fds[i].revents & POLLIN)) continue;
       const ssize_t n = ::read(fds[i].fd, buf, sizeof buf);
-      if (n <= 0) continue;
+      if (n <= 0) {  // EIO: the daemon closed the slave (POLLIN with POLLHUP); as above
+        hup_until_s[i] = t_read + 0.005;
+        continue;
+      }
       const std::string_view bytes(buf, static_cast<std::size_t>(n));
+      record(t_read, i == 0 ? drivers::CapturePort::val : drivers::CapturePort::motor, drivers::CaptureDirection::tx,
+             bytes);
       if (i == 0)
         world_->host_to_val(t_read, bytes);
       else
@@ -104,12 +161,20 @@ void PtyServer::loop() {
       val_was_closed = world_->val_closed();
       if (val_was_closed)
         val_.unplug();
-      else
+      else {
         val_.plug();
+        make_raw(val_.master_fd());
+      }
     }
-    for (const Delivery& d : world_->take_val()) write_all(val_.master_fd(), d.bytes);
-    for (const Delivery& d : world_->take_motor()) write_all(motor_.master_fd(), d.bytes);
+    const double t_write = now_s();
+    for (const Delivery& d : world_->take_val())
+      record(t_write, drivers::CapturePort::val, drivers::CaptureDirection::rx,
+             std::string_view(d.bytes).substr(0, write_all(val_.master_fd(), d.bytes)));
+    for (const Delivery& d : world_->take_motor())
+      record(t_write, drivers::CapturePort::motor, drivers::CaptureDirection::rx,
+             std::string_view(d.bytes).substr(0, write_all(motor_.master_fd(), d.bytes)));
   }
+  if (recorder_) record_file_.flush();
   finished_ = true;
 }
 

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -46,6 +47,16 @@ struct FaultConfig {
   double val_close_every_s = 0;
   double val_close_ms = 0;
   int val_close_count = 0;  ///< 0: unlimited
+  double val_close_at_s = -1;  ///< the first time it goes away, s (-1: at val_close_every_s)
+  /// Another program writes `flood_count` velocity commands at once onto the motor line at
+  /// flood_at_s (flood_controller()): with more than 8 the controller overflows (FAULT).
+  double flood_at_s = -1;
+  int flood_count = 0;
+  /// VAL sends valid frames of the true location at val_flood_hz (far faster than its 9600
+  /// baud line could, as a pty allows) from val_flood_at_s for val_flood_ms, besides its own.
+  double val_flood_at_s = -1;
+  double val_flood_ms = 0;
+  double val_flood_hz = 1000;
 };
 
 struct DeviceWorldConfig {
@@ -63,6 +74,25 @@ struct DeviceWorldConfig {
   /// Ground truth is accumulated only while the world says the host should be on target: from
   /// this time on (the start-up slew excluded), s.
   double truth_from_s = 0;
+  /// ... until this time (a test stops the host after it), s.
+  double truth_until_s = std::numeric_limits<double>::infinity();
+  /// Keep every CommandChange (command_log()); off for unbounded runs.
+  bool keep_command_log = false;
+};
+
+/// A commanded velocity changing at the controller (a V executed, S, a FAULT's stop), in world
+/// time: the ground truth of what reached the motors.
+struct CommandChange {
+  double t_s = 0;
+  std::size_t axis = 0;  ///< 0 tilt, 1 left, 2 right
+  double from_dps = 0, to_dps = 0;
+};
+
+/// One return of the VAL device (FaultConfig::val_close_*) and what the host did about it.
+struct ValReopen {
+  double t_s = 0;                 ///< when the device came back
+  bool stopped_while_away = false;  ///< every commanded velocity was 0 at some moment while away
+  double resumed_after_ms = -1;   ///< reopen to the first commanded velocity changed to non-zero; -1: never
 };
 
 /// Summary of the ground truth, as gazesim prints it.
@@ -76,10 +106,32 @@ struct WorldStats {
   std::uint64_t faults = 0;             ///< FAULT entries (buffer overflows)
   std::uint64_t range_errors = 0;
   std::uint64_t syntax_errors = 0;      ///< E1 answered
+  std::uint64_t garbage_bursts = 0;
   std::uint64_t injected_garbage_bytes = 0, injected_bitflips = 0, dropped_frames = 0, truncated_frames = 0;
   std::uint64_t val_closures = 0;
   std::array<double, 3> max_abs_angle_deg{};
   std::array<double, 3> max_abs_velocity_dps{};
+
+  // What the host commanded, seen at the controller (docs/testing.md "Observation").
+  std::uint64_t val_bytes = 0;          ///< bytes of the frames sent (faults included)
+  std::uint64_t corrupted_frames = 0;   ///< frames sent with at least one bit flipped
+  std::uint64_t flood_frames = 0;       ///< extra frames of a VAL flood
+  std::array<double, 3> final_commanded_dps{};  ///< the controller's commanded velocities now (filled by summary())
+  std::array<double, 3> max_abs_commanded_dps{};  ///< the largest |value| of a V the host sent (E2 ones too)
+  std::uint64_t non_finite_commands = 0;  ///< commands whose value decoded to a non-finite number
+  std::uint64_t host_overflows = 0;       ///< overflows a host command caused (faults minus a flood's)
+  std::uint64_t flood_overflows = 0;      ///< overflows flood_controller() caused
+  std::uint64_t flooded_commands = 0;
+  std::uint64_t command_changes = 0;      ///< CommandChange events
+  /// Stall: from stall_at_s to every commanded velocity 0 (0 if already), and from the stall's
+  /// end to the first change to a non-zero velocity; -1: did not happen (or no stall).
+  double stall_stop_ms = -1;
+  double stall_resume_ms = -1;
+  /// Silent controller: bytes lost while it did not listen, and from the end of the silence to
+  /// the first change to a non-zero velocity.
+  std::uint64_t silent_lost_bytes = 0;
+  double silent_resume_ms = -1;
+  std::vector<ValReopen> val_reopens;
 };
 
 /// Chunks the devices put on the lines, with the time their last byte reaches the host.
@@ -87,6 +139,8 @@ struct Delivery {
   double t_s = 0;
   std::string bytes;
 };
+
+inline constexpr double kNeverS = std::numeric_limits<double>::infinity();
 
 class DeviceWorld {
  public:
@@ -108,6 +162,9 @@ class DeviceWorld {
   void advance(double t_s);
   /// The next time advance() has something to do.
   double next_event_s() const;
+  /// The next time advance() puts bytes on a line or changes what the host can see (truth
+  /// samples excluded: they may be taken late, by a later advance(), with the same result).
+  double next_output_s() const;
 
   /// What reached the host by the last advance() (taken).
   std::vector<Delivery> take_val();
@@ -127,6 +184,8 @@ class DeviceWorld {
   double time_s() const { return t_; }
   /// The last truth sample: gaze error of each camera, deg.
   std::array<double, 2> last_error_deg() const { return last_error_deg_; }
+  /// Every change of a commanded velocity at the controller (with keep_command_log).
+  const std::vector<CommandChange>& command_log() const { return command_log_; }
 
  private:
   void emit_val(const ValFrame& frame);
@@ -136,6 +195,11 @@ class DeviceWorld {
   void truth_at(double t_s);
   bool motor_silent(double t_s) const;
   double val_next_close_s() const;
+  double val_flood_next_s() const;
+  void emit_flood_frame(double t_s);
+  void flood_now(double t_s, int n);
+  /// Compares the controller's commanded velocities with the last seen ones after an event.
+  void observe_commands(double t_s);
 
   DeviceWorldConfig config_;
   std::unique_ptr<Scenario> scenario_;
@@ -162,6 +226,14 @@ class DeviceWorld {
   bool val_closed_ = false;
   double val_close_until_s_ = 0;
   int val_closes_done_ = 0;
+  bool flood_done_ = false;
+  double next_val_flood_s_ = kNeverS;
+
+  // Observation (observe_commands).
+  std::array<double, 3> seen_dps_{};
+  std::vector<CommandChange> command_log_;
+  bool stall_stopped_ = false;
+  bool val_all_zero_while_away_ = false;
 
   WorldStats stats_;
   std::vector<float> errors_deg_;  // every truth sample, both cameras

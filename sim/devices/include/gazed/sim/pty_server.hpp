@@ -4,10 +4,12 @@
 // own thread. `gazesim-serve` and gazed's embedded simulator (no devices configured) use it;
 // the daemon under test opens the two paths as it would open serial ports.
 
+#include "gazed/drivers/capture.hpp"
 #include "gazed/serial/pty.hpp"
 #include "gazed/sim/device_world.hpp"
 
 #include <atomic>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -21,6 +23,11 @@ struct PtyServerConfig {
   std::string dir;
   /// Stop after this many seconds of world time; 0: run until stop().
   double duration_s = 0;
+  /// A gazecap 1 file of what crossed the two lines (PROTOCOLS.md "Captures"), from the
+  /// daemon's point of view: rx the bytes written to it, tx those read from it; t = seconds of
+  /// world time (since the server started). "": no capture.
+  std::string record_path;
+  std::vector<drivers::CaptureHeader> record_header;
 };
 
 class PtyServer {
@@ -48,13 +55,22 @@ class PtyServer {
   /// The gaze error of each camera at the last truth sample, deg.
   std::array<double, 2> last_error_deg() const;
   double world_time_s() const;
+  /// Every change of a commanded velocity so far (DeviceWorldConfig::keep_command_log).
+  std::vector<CommandChange> command_log() const;
+  /// The first capture error (a failed write of the file), empty if none.
+  std::string record_error() const;
 
  private:
   void loop();
+  /// One capture record (the mutex held); the first error stops the capture.
+  void record(double t_s, drivers::CapturePort port, drivers::CaptureDirection dir, std::string_view bytes);
   PtyServerConfig config_;
   serial::PtyDevice val_;
   serial::PtyDevice motor_;
   std::unique_ptr<DeviceWorld> world_;
+  std::ofstream record_file_;
+  std::unique_ptr<drivers::CaptureWriter> recorder_;
+  std::string record_error_;
   mutable std::mutex mutex_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
