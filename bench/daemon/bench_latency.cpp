@@ -54,6 +54,7 @@ struct Common {
   std::string echo = GAZED_BENCH_ECHO;
   std::string json_path;
   std::string scenario = "circle";
+  int decimals = 4;
   int realtime = 0;
   bool keep = false;
   bool require_targets = false;
@@ -113,23 +114,19 @@ Program program_of(const std::string& name) {
 }
 
 /// Frames at the rate until the program answers (gazed: its first V, i.e. stabilizing), then
-/// `settle` more. Returns the next frame number.
-std::uint64_t warm_up(Rig& rig, const FrameSource& frames, Pacer& pacer, std::uint64_t settle, double timeout_s,
-                      double rate_hz) {
-  std::uint64_t k = 0;
+/// `settle` more. Frame poses are those of the scenario at the moment they are sent.
+void warm_up(Rig& rig, const FrameSource& frames, Pacer& pacer, std::uint64_t settle, double timeout_s) {
   std::uint64_t after = 0;
-  const auto limit = static_cast<std::uint64_t>(timeout_s * rate_hz);
   while (after < settle) {
     pacer.wait_next();
-    rig.send(frames.frame(k++));
+    rig.send(frames.at(pacer.now_s()));
     if (rig.answering()) ++after;
-    if (k > limit && !rig.answering())
+    if (pacer.now_s() > timeout_s && !rig.answering())
       throw std::runtime_error(std::string(to_string(rig.options().program)) + " gave no command in " +
                                std::to_string(timeout_s) + " s of frames (log: " + rig.log_path() + ")");
     if (!rig.alive())
       throw std::runtime_error(std::string(to_string(rig.options().program)) + " exited (log: " + rig.log_path() + ")");
   }
-  return k;
 }
 
 double percentile(const std::vector<double>& sorted, double q) {
@@ -178,9 +175,9 @@ void sleep_ns(long ns) {
 json latency_one(const Common& c, const LatencyArgs& a, Program p) {
   Rig rig(rig_options(c, p, a.frames * 8 + 64));
   rig.start();
-  const FrameSource frames(c.scenario, a.rate_hz);
+  const FrameSource frames(c.scenario, a.rate_hz, c.decimals);
   Pacer pacer(a.rate_hz);
-  std::uint64_t k = warm_up(rig, frames, pacer, a.settle, c.warmup_timeout_s, a.rate_hz);
+  warm_up(rig, frames, pacer, a.settle, c.warmup_timeout_s);
 
   std::vector<std::int64_t> t0(a.frames);
   std::vector<std::int64_t> before(a.frames);  // right before the write()
@@ -188,7 +185,7 @@ json latency_one(const Common& c, const LatencyArgs& a, Program p) {
   const std::int64_t began = monotonic_ns();
   for (std::uint64_t i = 0; i < a.frames; ++i) {
     pacer.wait_next();
-    t0[i] = rig.send(frames.frame(k++), &before[i]);
+    t0[i] = rig.send(frames.at(pacer.now_s()), &before[i]);
     // Closed loop, so that each frame is handled before the next even when the machine is
     // busy: the next frame waits (beyond its due time if need be) for this one's first command
     // (at most kAnswerTimeout) and then for the motor line to be quiet for kQuiet (gazed's
@@ -235,6 +232,7 @@ json latency_one(const Common& c, const LatencyArgs& a, Program p) {
          {"answered_before_write_returned", before_t0},
          {"command_lines", starts.size()},
          {"late_frames", pacer.late()},
+         {"write_stalls", rig.write_stalls()},
          {"wall_s", wall_s},
          {"rate_achieved_hz", static_cast<double>(a.frames) / wall_s},
          {"p50_us", percentile(us, 0.50)},
@@ -329,16 +327,16 @@ int run_cpu(const Common& c, const CpuArgs& a, const std::string& cmd) {
     const Program p = program_of(name);
     Rig rig(rig_options(c, p, 0));
     rig.start();
-    const FrameSource frames(c.scenario, a.rate_hz);
+    const FrameSource frames(c.scenario, a.rate_hz, c.decimals);
     Pacer pacer(a.rate_hz);
-    std::uint64_t k = warm_up(rig, frames, pacer, a.settle, c.warmup_timeout_s, a.rate_hz);
+    warm_up(rig, frames, pacer, a.settle, c.warmup_timeout_s);
     const auto cpu0 = gazed::bench::process_cpu_s(rig.pid());
     const std::int64_t w0 = monotonic_ns();
     const std::uint64_t lines0 = rig.command_lines();
     const auto n = static_cast<std::uint64_t>(a.seconds * a.rate_hz);
     for (std::uint64_t i = 0; i < n; ++i) {
       pacer.wait_next();
-      rig.send(frames.frame(k++));
+      rig.send(frames.at(pacer.now_s()));
     }
     pacer.wait_next();
     const auto cpu1 = gazed::bench::process_cpu_s(rig.pid());
@@ -380,9 +378,9 @@ struct RssArgs {
 int run_rss(const Common& c, const RssArgs& a, const std::string& cmd) {
   Rig rig(rig_options(c, Program::gazed, 0));
   rig.start();
-  const FrameSource frames(c.scenario, a.rate_hz);
+  const FrameSource frames(c.scenario, a.rate_hz, c.decimals);
   Pacer pacer(a.rate_hz);
-  std::uint64_t k = warm_up(rig, frames, pacer, a.settle, c.warmup_timeout_s, a.rate_hz);
+  warm_up(rig, frames, pacer, a.settle, c.warmup_timeout_s);
   const std::int64_t w0 = monotonic_ns();
   const auto cpu0 = gazed::bench::process_cpu_s(rig.pid());
   const std::uint64_t lines0 = rig.command_lines();
@@ -393,7 +391,7 @@ int run_rss(const Common& c, const RssArgs& a, const std::string& cmd) {
   const auto n = static_cast<std::uint64_t>(a.duration_s * a.rate_hz);
   for (std::uint64_t i = 0; i < n; ++i) {
     pacer.wait_next();
-    rig.send(frames.frame(k++));
+    rig.send(frames.at(pacer.now_s()));
     const double t = static_cast<double>(monotonic_ns() - w0) * 1e-9;
     if (t >= next_sample) {
       next_sample += a.sample_every_s;
@@ -451,6 +449,7 @@ int run_rss(const Common& c, const RssArgs& a, const std::string& cmd) {
            {"cpu_percent_of_one_core", cpu0 && cpu1 ? 100.0 * (*cpu1 - *cpu0) / wall : -1.0},
            {"command_lines_per_frame", per_frame},
            {"late_frames", pacer.late() - late0},
+           {"write_stalls", rig.write_stalls()},
            {"samples_t_s_rss_kb", samples},
            {"targets", {{"flat", flat}, {"allowed_growth_kb", allowed}, {"pass", flat}}}};
   if (status) out["state"] = (*status).value("state", "");
@@ -476,6 +475,7 @@ int main(int argc, char** argv) {
     s->add_option("--echo", c.echo, "the echo baseline (gazed_echo_line)")->capture_default_str();
     s->add_option("--json", c.json_path, "write the JSON here (default: stdout)");
     s->add_option("--scenario", c.scenario, "the arm's motion (sim scenarios)")->capture_default_str();
+    s->add_option("--decimals", c.decimals, "fraction digits of the frames (VAL: 1)")->capture_default_str()->check(CLI::Range(0, 6));
     s->add_option("--realtime", c.realtime, "run the program and the rig SCHED_FIFO at this priority (0: normal)");
     s->add_flag("--keep", c.keep, "keep the work directory (config, logs)");
     s->add_flag("--require-targets", c.require_targets, "exit 3 when a target is missed");

@@ -129,21 +129,23 @@ void PromptController::on_bytes(std::string_view bytes, double t_s, std::string&
 
 // --- FrameSource -----------------------------------------------------------------------------
 
-FrameSource::FrameSource(const std::string& scenario, double rate_hz)
-    : scenario_(sim::make_scenario(scenario, 1)), rate_hz_(rate_hz) {
+FrameSource::FrameSource(const std::string& scenario, double rate_hz, int decimals)
+    : scenario_(sim::make_scenario(scenario, 1)), rate_hz_(rate_hz), decimals_(decimals) {
   if (!scenario_) throw std::runtime_error("unknown scenario " + scenario);
 }
 
-std::string FrameSource::frame(std::uint64_t k) const {
-  const sim::ArmPose pose = scenario_->arm(static_cast<double>(k) / rate_hz_);
+std::string FrameSource::frame(std::uint64_t k) const { return at(static_cast<double>(k) / rate_hz_); }
+
+std::string FrameSource::at(double t_s) const {
+  const sim::ArmPose pose = scenario_->arm(t_s);
   kin::Transform lab_from_tool = kin::Transform::Identity();
   lab_from_tool.linear() = pose.lab_from_tool;
   lab_from_tool.translation() = pose.position_lab;
   drivers::ValSample s;
   s.kind = drivers::ValSample::Kind::compound;
   s.values = kin::loc_from_lab_from_tool(lab_from_tool).to_val();
-  const auto line = drivers::encode_robotalk(s, 1);
-  if (!line) throw std::runtime_error("frame " + std::to_string(k) + " cannot be encoded");
+  const auto line = drivers::encode_robotalk(s, decimals_);
+  if (!line) throw std::runtime_error("the pose at " + std::to_string(t_s) + " s cannot be encoded");
   return std::string(line->view());
 }
 
@@ -228,11 +230,21 @@ void Rig::start() {
 
 std::int64_t Rig::send(std::string_view bytes, std::int64_t* before_ns) {
   if (before_ns) *before_ns = monotonic_ns();
-  const ssize_t n = ::write(val_->master_fd(), bytes.data(), bytes.size());
-  const std::int64_t t0 = monotonic_ns();
-  if (n != static_cast<ssize_t>(bytes.size()))
-    throw std::runtime_error(n < 0 ? std::string("VAL write: ") + std::strerror(errno) : "VAL write: short");
-  return t0;
+  const int fd = val_->master_fd();
+  for (;;) {
+    const ssize_t n = ::write(fd, bytes.data(), bytes.size());
+    const std::int64_t t0 = monotonic_ns();
+    if (n == static_cast<ssize_t>(bytes.size())) return t0;
+    if (n > 0) {
+      bytes.remove_prefix(static_cast<std::size_t>(n));
+    } else if (errno != EAGAIN && errno != EINTR) {
+      throw sys_error("VAL write");
+    }
+    // The pty's input queue is full: the program is not reading. Wait for room (counted).
+    ++write_stalls_;
+    pollfd p{fd, POLLOUT, 0};
+    if (::poll(&p, 1, 1000) == 0) throw std::runtime_error("VAL write: the program has not read for 1 s");
+  }
 }
 
 void Rig::motor_loop() {
@@ -373,7 +385,15 @@ void Pacer::wait_next() {
   ts.tv_nsec = due % 1'000'000'000;
   while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
   }
-  if (static_cast<double>(monotonic_ns() - due) > period_ns_) ++late_;
+  // Woken more than a period late (a busy machine): the slots missed are skipped rather than
+  // sent in a burst, which no serial line could carry.
+  const double behind = static_cast<double>(monotonic_ns() - start_ns_) / period_ns_;
+  if (behind > static_cast<double>(k_) + 1.0) {
+    ++late_;
+    k_ = static_cast<std::uint64_t>(std::ceil(behind));
+  }
 }
+
+double Pacer::now_s() const { return static_cast<double>(monotonic_ns() - start_ns_) * 1e-9; }
 
 }  // namespace gazed::bench

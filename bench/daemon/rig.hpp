@@ -47,16 +47,22 @@ class PromptController {
 };
 
 /// One robotalk C line a frame: the TOOL pose of a simulator scenario (default: TR394 7's
-/// circle) at t = k / rate, as VAL prints it (one decimal), through the drivers' encoder.
+/// circle) at t = k / rate, through the drivers' encoder. Four decimals by default (PROTOCOLS.md:
+/// "a modified robotalk may send four"): VAL's one decimal at 200 Hz to 1 kHz is 20 to 100 °/s
+/// of quantization noise on the differenced orientation, which drives the predictive method
+/// out of range; a real VAL at 20 Hz does not meet that.
 class FrameSource {
  public:
-  FrameSource(const std::string& scenario, double rate_hz);
+  FrameSource(const std::string& scenario, double rate_hz, int decimals = 4);
   /// Frame k's bytes ("C 1300.0 -98.0 ...\r\n").
   std::string frame(std::uint64_t k) const;
+  /// The frame of the pose at scenario time t_s.
+  std::string at(double t_s) const;
 
  private:
   std::unique_ptr<sim::Scenario> scenario_;
   double rate_hz_;
+  int decimals_;
 };
 
 enum class Program : std::uint8_t { gazed, echo };
@@ -99,6 +105,8 @@ class Rig {
   /// gazed only: the status object from its control socket, or nullopt.
   std::optional<nlohmann::json> status() const;
   pid_t pid() const { return pid_; }
+  /// Times send() found the pty's input queue full (the program not reading) and waited.
+  std::uint64_t write_stalls() const { return write_stalls_; }
   bool alive() const;
   /// SIGTERM, keeps answering until the program exits (2 s, then SIGKILL); the exit status.
   int stop();
@@ -122,6 +130,7 @@ class Rig {
   std::atomic<std::int64_t> last_command_ns_{0};
   std::atomic<std::int64_t> last_read_ns_{0};
   std::vector<std::int64_t> starts_;
+  std::uint64_t write_stalls_ = 0;
 };
 
 /// CPU time (user + system) of a process so far, seconds, from /proc/PID/stat.
@@ -134,8 +143,10 @@ class Pacer {
  public:
   explicit Pacer(double rate_hz);
   void wait_next();
-  /// Frames whose due time had passed by more than one period when they were sent.
+  /// Times the pacer woke more than a period late (the slots missed are skipped).
   std::uint64_t late() const { return late_; }
+  /// Seconds since the pacer started (the scenario time of a frame sent now).
+  double now_s() const;
 
  private:
   std::int64_t start_ns_;
