@@ -64,8 +64,10 @@ std::string save_calibration(const std::string& path, const std::array<double, 3
 
 namespace {
 
+// Whole microseconds, the resolution of a capture (gazecap 1 has six fraction digits), so that
+// a replay hands the engine the very times the live run did (docs/replay.md "Exactness").
 double seconds(serial::Clock::time_point t) {
-  return std::chrono::duration<double>(t.time_since_epoch()).count();
+  return static_cast<double>(std::chrono::duration_cast<std::chrono::microseconds>(t.time_since_epoch()).count()) / 1e6;
 }
 
 serial::SerialSettings serial_settings(const config::SerialSettings& s) {
@@ -91,7 +93,9 @@ class Recorder final : public serial::ChunkRecorder {
         start_s_(start_s) {
     if (writer_) {
       const std::vector<drivers::CaptureHeader> header{
-          {"tool", "gazed"}, {"note", "recorded by gazed record.path; t = seconds since gazed opened the capture"}};
+          {"tool", "gazed"},
+          {"note", "recorded by gazed record.path; t = seconds since gazed opened the capture"},
+          {"start_us", std::to_string(std::llround(start_s * 1e6))}};  // the engine's clock at t = 0
       writer_->begin(header, start_s);
     }
   }
