@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace gazed::control {
 
@@ -94,6 +95,37 @@ Stabilizer::Stabilizer(const kin::HeadModel& head, const StabilizerConfig& confi
       method_(config.method) {
   result_.method = method_;
   result_.status = config_error_.ok() ? Status::no_data : Status::invalid_config;
+}
+
+ConfigError Stabilizer::reconfigure(const StabilizerConfig& next_in) {
+  StabilizerConfig next = next_in;
+  // Settings the stabilizer was built with and does not change live (restart-only keys).
+  next.controller_tilt_range = config_.controller_tilt_range;
+  next.controller_pan_range = config_.controller_pan_range;
+  next.motor_baud = config_.motor_baud;
+  next.motor_bits_per_byte = config_.motor_bits_per_byte;
+  if (history_.capacity() > next.window) next.history_capacity = history_.capacity();
+  const ConfigError e = check_config(next);
+  if (!e.ok()) return e;
+  if (next.history_capacity != history_.capacity()) {
+    // The ring is too small for the new window: a larger one with the newest samples.
+    PoseHistory grown(next.history_capacity);
+    for (std::size_t age = std::min(history_.size(), next.history_capacity); age-- > 0;)
+      grown.push(history_.back(age).t_s, history_.back(age).loc);
+    history_ = std::move(grown);
+  }
+  filter_.set_gains(next.predictive.position, next.predictive.rotation);
+  pids_[0].set_gains(next.tilt_pid);
+  pids_[1].set_gains(next.pan_pid);
+  pids_[2].set_gains(next.pan_pid);
+  if (next.pid_input != config_.pid_input) prime_pids_ = method_ != Method::predictive;
+  for (AxisModel& m : models_) m.set_lag(next.motor_lag_s);
+  if (next.method != (pending_method_ ? *pending_method_ : method_)) pending_method_ = next.method;
+  config_ = next;
+  config_error_ = ConfigError{};
+  method_samples_ = 0;  // the next sample sends (and iterates the PIDs)
+  retuned_ = true;
+  return {};
 }
 
 void Stabilizer::set_target(const kin::Vec3& target, const kin::Vec3& velocity, double t_s) {
@@ -434,7 +466,10 @@ const StepResult& Stabilizer::step(const PoseSample& sample, double t_now, doubl
     // Stopped: a PID method starts afresh when it resumes (TR394 5, from n = 0).
     reset_pids();
   }
-  if (active && switched) {
+  // A reconfigure() is transferred like a switch at the step after it (an inactive step sends
+  // zeros: nothing to transfer).
+  const bool retuned = std::exchange(retuned_, false);
+  if (active && (switched || retuned)) {
     // Bumpless transfer: keep the last command now, converge to the new method's.
     for (std::size_t i = 0; i < 3; ++i) bump_offset_[i] = last_command_[i] - desired[i];
     bump_t_s_ = t_now;

@@ -1,5 +1,7 @@
 #include "gazed/daemon/engine.hpp"
 
+#include "gazed/config/reload.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -665,21 +667,56 @@ nlohmann::json Engine::command(const nlohmann::json& req, double t_s) {
 }
 
 std::vector<std::string> Engine::reload(const config::Config& next, double t_s) {
+  // Every reloadable field is applied here, at this sample boundary, or none is
+  // (docs/daemon.md "Reload"): the stabilizer takes its whole configuration (gains, filter,
+  // window, cadence, limits, lag, timeouts, mode) bumplessly, the motor links their read-back
+  // period and limits, the probocom poller its rate; the watchdog timeout, the restart gap and
+  // the read-back rate of the aim check are read from config_ where they are used.
+  const std::vector<config::FieldChange> changes = config::diff(config_, next);
   std::vector<std::string> applied;
-  const config::Config old = config_;
+  if (changes.empty()) return applied;
+  for (const config::FieldChange& c : changes) {
+    if (!c.reloadable) {
+      log(LogEvent::Level::error, "reload: " + c.path + " is not reloadable: nothing applied");
+      return applied;
+    }
+  }
+  const auto starts = [](const std::string& path, std::string_view prefix) { return path.rfind(prefix, 0) == 0; };
+  bool target = false, links = false, poll_rate = false;
+  for (const config::FieldChange& c : changes) {
+    target |= starts(c.path, "stabilization.target");
+    links |= c.path == "motors.readback_hz" || starts(c.path, "motors.limits.");
+    poll_rate |= c.path == "val.poll_hz";
+  }
+  // Checked before anything changes.
+  const drivers::MotorLinkConfig link_config = motor_link_config(next);
+  drivers::ProbocomPollerConfig poll_config;
+  poll_config.rate_hz = next.val.poll_hz;
+  poll_config.reply_timeout_s = next.val.reply_timeout_ms / 1000.0;
+  std::optional<std::string> bad = links ? drivers::validate(link_config) : std::nullopt;
+  if (!bad && poll_rate && poller_) bad = drivers::validate(poll_config);
+  if (bad) {
+    log(LogEvent::Level::error, "reload: " + *bad + ": nothing applied");
+    return applied;
+  }
+  const control::Method method_before = stabilizer_.method();
+  if (const control::ConfigError e = stabilizer_.reconfigure(stabilizer_config(next)); !e.ok()) {
+    log(LogEvent::Level::error, std::string("reload: stabilizer configuration: ") + e.field + ": " + e.problem +
+                                    ": nothing applied");
+    return applied;
+  }
+  if (links) links_.retune(link_config.position_period_s, link_config.limits);
+  if (poll_rate && poller_) poller_->set_rate_hz(poll_config.rate_hz);
   config_ = next;
   ++reloads_;
-  if (old.stabilization.mode != next.stabilization.mode) {
-    const auto m = stabilizer_config(next).method;
-    stabilizer_.set_method(m);
-    applied.push_back(std::string("stabilization.mode -> ") + control::to_string(m) + " (bumpless)");
-  }
-  if (old.stabilization.target_lab_mm != next.stabilization.target_lab_mm ||
-      old.stabilization.target_velocity_lab_mm_s != next.stabilization.target_velocity_lab_mm_s) {
+  if (stabilizer_config(next).method != method_before)
+    log(LogEvent::Level::info, std::string("mode switching to ") + control::to_string(stabilizer_config(next).method) +
+                                   " (bumpless)");
+  if (target) {
     set_target(next.stabilization, t_s);
-    applied.push_back("stabilization.target");
     if (phase_ == Phase::stabilizing || phase_ == Phase::unreachable) begin_aim(t_s, false);
   }
+  for (const config::FieldChange& c : changes) applied.push_back(c.path);
   pump(t_s);
   return applied;
 }

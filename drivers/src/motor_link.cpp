@@ -1,5 +1,6 @@
 #include "gazed/drivers/motor_link.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -71,6 +72,30 @@ MotorLink::MotorLink(const MotorLinkConfig& config)
   angle_limit_thousandths_[axis_index(Axis::tilt)] = limit_thousandths(config.limits.tilt_deg);
   angle_limit_thousandths_[axis_index(Axis::left)] = limit_thousandths(config.limits.pan_deg);
   angle_limit_thousandths_[axis_index(Axis::right)] = limit_thousandths(config.limits.pan_deg);
+}
+
+std::optional<std::string> MotorLink::retune(double position_period_s, const MotorLimits& limits) {
+  MotorLinkConfig next = config_;
+  next.position_period_s = position_period_s;
+  next.limits = limits;
+  if (auto e = validate(next)) return e;
+  const bool was_off = config_.position_period_s <= 0;
+  config_ = next;
+  velocity_limit_thousandths_ = limit_thousandths(limits.velocity_dps);
+  angle_limit_thousandths_[axis_index(Axis::tilt)] = limit_thousandths(limits.tilt_deg);
+  angle_limit_thousandths_[axis_index(Axis::left)] = limit_thousandths(limits.pan_deg);
+  angle_limit_thousandths_[axis_index(Axis::right)] = limit_thousandths(limits.pan_deg);
+  // Read-backs turned on: due at the next poll, as at the first one (the stored times are from
+  // when they were off).
+  if (was_off) started_ = false;
+  for (Axis a : kAxes) {
+    Motion& m = motion_[axis_index(a)];
+    if (!m.pending) continue;
+    const std::int64_t limit = m.kind == MotorCommand::Kind::velocity ? velocity_limit_thousandths_
+                                                                      : angle_limit_thousandths_[axis_index(a)];
+    m.thousandths = std::clamp(m.thousandths, -limit, limit);
+  }
+  return std::nullopt;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -395,6 +420,12 @@ MotorLinks::MotorLinks(MotorTopology topology, const MotorLinkConfig& base)
 
 void MotorLinks::stop() {
   for (std::size_t i = 0; i < line_count(); ++i) links_[i].stop();
+}
+
+std::optional<std::string> MotorLinks::retune(double position_period_s, const MotorLimits& limits) {
+  for (std::size_t i = 0; i < line_count(); ++i)
+    if (auto e = links_[i].retune(position_period_s, limits)) return e;
+  return std::nullopt;
 }
 
 }  // namespace gazed::drivers

@@ -107,6 +107,16 @@ double ProbocomPoller::next_deadline_s() const {
   return next_send_s_;
 }
 
+std::optional<std::string> ProbocomPoller::set_rate_hz(double rate_hz) {
+  ProbocomPollerConfig next = config_;
+  next.rate_hz = rate_hz;
+  if (auto e = validate(next)) return e;
+  config_ = next;
+  period_s_ = 1.0 / rate_hz;
+  if (started_) next_send_s_ = sent_s_ + period_s_;
+  return std::nullopt;
+}
+
 void ProbocomPoller::expire(double now_s) {
   if (outstanding_ && now_s - sent_s_ >= config_.reply_timeout_s) {
     events_.add(ProbocomEvent::timeout);

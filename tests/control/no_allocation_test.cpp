@@ -1,4 +1,4 @@
-// step() allocates nothing (STYLE.md: no allocation in the per-sample path): every global
+// step() (and reconfigure() when the history ring is large enough) allocates nothing (STYLE.md: no allocation in the per-sample path): every global
 // operator new in this test binary is counted.
 #include "gazed/control/stabilizer.hpp"
 
@@ -26,7 +26,7 @@ __attribute__((noinline)) void operator delete(void* p, std::size_t) noexcept { 
 namespace gazed::control {
 namespace {
 
-TEST(NoAllocation, StepAndTickDoNotAllocate) {
+TEST(NoAllocation, StepTickAndReconfigureDoNotAllocate) {
   const kin::HeadModel head;
   Stabilizer s(head);
   const kin::Vec3 target(2140, -170, 805);
@@ -36,6 +36,14 @@ TEST(NoAllocation, StepAndTickDoNotAllocate) {
   for (int i = 1; i < 3000; ++i) {
     const double t = 0.0385 * i, w = 2 * kin::kPi / 10.9;
     if (i % 1000 == 0) s.set_method(static_cast<Method>((i / 1000) % 3));
+    if (i % 1000 == 500) {  // a reload: new gains, window and limits (the ring holds 256)
+      StabilizerConfig next = s.config();
+      next.method = static_cast<Method>((i / 1000 + 1) % 3);
+      next.pan_pid.kp += 0.1;
+      next.window = 20 + static_cast<std::size_t>(i / 1000);
+      next.pan_limits.max_velocity_rad_s *= 0.9;
+      s.reconfigure(next);
+    }
     s.step(PoseSample{t, 0.0385,
                       kin::Loc::from_val(1300, -98 + 150 * std::cos(w * t), 780 + 150 * std::sin(w * t), -6.4, -90, 0)},
            t);

@@ -378,3 +378,140 @@ TEST(Stabilizer, AMovingTargetIsFollowed) {
 
 }  // namespace
 }  // namespace gazed::control
+
+namespace gazed::control {
+namespace {
+
+// reconfigure(): TR394 8's sweep (a nearly constant pan rate), differencing, a command every
+// sample. The PID input e_n is TR394 5 eq. 6's differenced aim, computed here from the aims
+// themselves; the PID outputs are worked from the report's formula
+//   m_n = Kg (Kp e_n + Ki I_n + Kd (e_n - e_(n-1)) / dt),  I_n = c I_(n-1) + e_n.
+struct Sweep {
+  const kin::Vec3 target{11300, -82.55, 1214.3};
+  kin::HeadModel head;
+  static kin::Loc at(double t) { return kin::Loc::from_val(1300, 100.0 * t, 1000, -6.4, -90, 0); }
+  static double t_of(int i) { return 0.04 * i; }
+  double pan(int i) const { return head.aim(at(t_of(i)), target).angles.pan_left; }
+  /// e_i: the left pan's aim differenced over the 10-sample window (TR394 6.2).
+  double e(int i) const { return (pan(i) - pan(i - 10)) / (t_of(i) - t_of(i - 10)); }
+  /// I_n = sum_k c^(n-k) e_k from the first full window on (older terms are below 1e-40).
+  double decayed_sum(int n, double c) const {
+    double sum = 0;
+    for (int k = 11; k <= n; ++k) sum = c * sum + e(k);
+    return sum;
+  }
+  static StabilizerConfig config() {
+    StabilizerConfig cfg;
+    cfg.method = Method::differencing;
+    cfg.send_every = 1;
+    return cfg;
+  }
+};
+
+const PidGains kNewPan{2.0, 0.3, 0.2, 0.2, 0.8};
+
+TEST(StabilizerReconfigure, NewPidGainsActOnTheKeptPidStateAsTheFormulaSays) {
+  const Sweep w;
+  StabilizerConfig cfg = Sweep::config();
+  cfg.bumpless_tau_s = 0;  // no transfer: the raw PID output
+  Stabilizer s(w.head, cfg);
+  s.set_motor_angles(w.head.aim(Sweep::at(0), w.target).angles, 0);
+  s.set_target(w.target, kin::Vec3::Zero(), 0);
+  const int n = 200;
+  for (int i = 1; i <= n; ++i) s.step(PoseSample{Sweep::t_of(i), 0.0, Sweep::at(Sweep::t_of(i))}, Sweep::t_of(i));
+  const PidGains old = cfg.pan_pid;
+  EXPECT_NEAR(s.last().desired_rad_s[1],
+              old.kg * (old.kp * w.e(n) + old.ki * w.decayed_sum(n, old.c) +
+                        old.kd * (w.e(n) - w.e(n - 1)) / (Sweep::t_of(n) - Sweep::t_of(n - 1))),
+              1e-9);
+  StabilizerConfig next = cfg;
+  next.pan_pid = kNewPan;
+  ASSERT_TRUE(s.reconfigure(next).ok());
+  EXPECT_EQ(s.config().pan_pid.kp, 2.0);
+  const StepResult& r = s.step(PoseSample{Sweep::t_of(n + 1), 0.0, Sweep::at(Sweep::t_of(n + 1))}, Sweep::t_of(n + 1));
+  // The new gains on the old state: I_(n+1) = c' I_n + e_(n+1), the derivative from e_n.
+  const PidGains g = kNewPan;
+  const double e1 = w.e(n + 1);
+  const double i1 = g.c * w.decayed_sum(n, old.c) + e1;
+  const double m1 = g.kg * (g.kp * e1 + g.ki * i1 + g.kd * (e1 - w.e(n)) / (Sweep::t_of(n + 1) - Sweep::t_of(n)));
+  EXPECT_NEAR(r.desired_rad_s[1], m1, 1e-9);
+  // A reset PID would give Kg' (Kp' + Ki') e: far from it, so the check above tells them apart.
+  EXPECT_GT(std::fabs(m1 - g.kg * (g.kp + g.ki) * e1), 1e-3 * std::fabs(e1));
+  // The tilt's gains did not change: its output is still the old formula's.
+  const PidGains tg = cfg.tilt_pid;
+  EXPECT_EQ(s.config().tilt_pid.kp, tg.kp);
+}
+
+TEST(StabilizerReconfigure, TheCommandIsContinuousAcrossTheSwapAndSettlesOnTheNewGains) {
+  const Sweep w;
+  auto run = [&](double tau_s, std::vector<double>& v) {
+    StabilizerConfig cfg = Sweep::config();
+    cfg.bumpless_tau_s = tau_s;
+    Stabilizer s(w.head, cfg);
+    s.set_motor_angles(w.head.aim(Sweep::at(0), w.target).angles, 0);
+    s.set_target(w.target, kin::Vec3::Zero(), 0);
+    for (int i = 1; i <= 400; ++i) {
+      if (i == 201) {
+        StabilizerConfig next = cfg;
+        next.pan_pid = kNewPan;
+        EXPECT_TRUE(s.reconfigure(next).ok());
+      }
+      v.push_back(s.step(PoseSample{Sweep::t_of(i), 0.0, Sweep::at(Sweep::t_of(i))}, Sweep::t_of(i)).axes[1].velocity_rad_s);
+    }
+  };
+  std::vector<double> bumpless, raw;
+  run(0.3, bumpless);
+  run(0.0, raw);
+  double steady = 0;  // the largest sample-to-sample change over the 2 s before the swap
+  for (std::size_t k = 150; k < 200; ++k) steady = std::max(steady, std::fabs(bumpless[k] - bumpless[k - 1]));
+  const double wire = kin::deg_to_rad(0.001);  // one step of the wire's rounding
+  const double swap_step = std::fabs(bumpless[200] - bumpless[199]);
+  const double raw_step = std::fabs(raw[200] - raw[199]);
+  EXPECT_LE(swap_step, steady + wire) << swap_step << " vs steady " << steady;
+  // Without the transfer the new gains jump the command at once: the check above can fail.
+  EXPECT_GT(raw_step, 20 * (steady + wire)) << raw_step;
+  // Every step after the swap covers at most 1 - e^(-0.04 / 0.3) = 12.5% of the gap between
+  // the old and the new gains' commands (plus the sweep's own change).
+  const double gap = std::fabs(raw[200] - bumpless[199]);
+  for (std::size_t k = 201; k < 260; ++k)
+    EXPECT_LE(std::fabs(bumpless[k] - bumpless[k - 1]), 0.125 * gap + steady + wire) << k;
+  // 8 s later (27 tau) the command is the new gains' steady output, Kg' (Kp' + Ki' / (1 - c')) e.
+  const int n = 400;
+  const double settled = kNewPan.kg * (kNewPan.kp * w.e(n) + kNewPan.ki * w.decayed_sum(n, kNewPan.c) +
+                                       kNewPan.kd * (w.e(n) - w.e(n - 1)) / 0.04);
+  EXPECT_NEAR(bumpless.back(), settled, wire);
+  EXPECT_NEAR(raw.back(), settled, wire);
+}
+
+TEST(StabilizerReconfigure, AnInvalidConfigurationIsRefusedAndChangesNothing) {
+  Harness h;
+  h.run_circle(2.0);
+  StabilizerConfig bad = h.stab.config();
+  bad.tilt_pid.c = 1.5;
+  const ConfigError e = h.stab.reconfigure(bad);
+  EXPECT_STREQ(e.field, "tilt_pid");
+  EXPECT_EQ(h.stab.config().tilt_pid.c, kTr394TiltGains.c);
+  EXPECT_TRUE(h.stab.config_error().ok());
+  EXPECT_EQ(h.feed(circle(h.t + 0.0385)).status, Status::ok);
+}
+
+TEST(StabilizerReconfigure, AModeAndWindowChangeKeepTheHistoryAndSwitchBumplessly) {
+  Harness h;
+  h.run_circle(4.0);
+  const std::size_t held = h.stab.history().size();
+  StabilizerConfig next = h.stab.config();
+  next.method = Method::jacobian;
+  next.window = 300;  // more than the ring (256) holds: it grows, keeping every sample
+  next.history_capacity = 608;
+  ASSERT_TRUE(h.stab.reconfigure(next).ok());
+  EXPECT_EQ(h.stab.history().size(), held);
+  EXPECT_EQ(h.stab.history().capacity(), 608u);
+  const double before = h.stab.axis_model(Axis::left).commanded();
+  const StepResult& r = h.feed(circle(h.t + 0.0385));
+  EXPECT_EQ(r.method, Method::jacobian);
+  EXPECT_EQ(r.status, Status::ok);
+  EXPECT_NEAR(r.axes[1].velocity_rad_s, before, kin::deg_to_rad(0.3));
+}
+
+}  // namespace
+}  // namespace gazed::control

@@ -278,3 +278,173 @@ TEST(Engine, APrecisionPointGoesThroughTheConfiguredArmTable) {
 
 }  // namespace
 }  // namespace gazed::daemon
+
+namespace gazed::daemon {
+namespace {
+
+using testing::circle_options;
+using testing::ClosedLoop;
+
+std::array<double, 3> commanded(ClosedLoop& loop, double t) {
+  const auto c = loop.engine().status(t)["commanded_dps"];
+  return {c["tilt"], c["pan_left"], c["pan_right"]};
+}
+
+/// The largest change of a commanded velocity between consecutive events up to t1.
+double largest_step_until(ClosedLoop& loop, double t1) {
+  double worst = 0;
+  auto prev = commanded(loop, loop.now());
+  loop.run_until(t1, [&](double t) {
+    const auto now = commanded(loop, t);
+    for (std::size_t i = 0; i < 3; ++i) worst = std::max(worst, std::abs(now[i] - prev[i]));
+    prev = now;
+  });
+  return worst;
+}
+
+struct ReloadRun {
+  double steady = 0;  ///< the largest step over the 10 s before the reload, deg/s
+  double first = 0;   ///< the step at the first sample after the reload
+  double across = 0;  ///< the largest step over the 3 s from the reload on
+  std::vector<std::string> applied;
+};
+
+/// On the circle from `from`; at 20 s a reload switches to `to` and changes the PID gains and
+/// the predictive feedback gain, with the given bumpless_tau_ms.
+ReloadRun reload_gains_and_mode(config::Mode from, config::Mode to, double bumpless_tau_ms) {
+  auto o = circle_options();
+  o.config.stabilization.mode = from;
+  o.config.stabilization.bumpless_tau_ms = bumpless_tau_ms;
+  ClosedLoop loop(o);
+  loop.run_until(10.0);
+  ReloadRun r;
+  r.steady = largest_step_until(loop, 20.0);
+  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
+  config::Config next = loop.engine().config();
+  next.stabilization.mode = to;
+  next.stabilization.pid.tilt.kg = 0.8;                   // from 0.58
+  next.stabilization.pid.pan.kp = 1.6;                    // from 1.0
+  next.stabilization.predictive.feedback_gain_per_s = 6;  // from 10
+  const auto before = commanded(loop, loop.now());
+  r.applied = loop.engine().reload(next, loop.now());
+  const std::uint64_t samples = loop.engine().samples();
+  loop.run_until(20.1, [&](double t) {
+    if (r.first == 0 && loop.engine().samples() > samples) {
+      const auto now = commanded(loop, t);
+      for (std::size_t i = 0; i < 3; ++i) r.first = std::max(r.first, std::abs(now[i] - before[i]) + 1e-12);
+    }
+  });
+  loop.run_until(loop.now());
+  r.across = std::max(r.first, largest_step_until(loop, 23.0));
+  EXPECT_EQ(loop.engine().stabilizer().config().tilt_pid.kg, 0.8);
+  EXPECT_EQ(loop.engine().stabilizer().config().pan_pid.kp, 1.6);
+  EXPECT_EQ(loop.engine().stabilizer().config().predictive.feedback_gain_per_s, 6.0);
+  EXPECT_EQ(loop.engine().config().stabilization.pid.pan.kp, 1.6);
+  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
+  return r;
+}
+
+TEST(EngineReload, NewGainsAndModeAreAppliedWithoutAVelocityJump) {
+  // Differencing (TR394 5) to predictive with new gains. A 1 s transfer spreads the change over
+  // 26 commands; without a transfer the command jumps at once by several steady steps.
+  const ReloadRun with = reload_gains_and_mode(config::Mode::differencing, config::Mode::predictive, 1000);
+  const ReloadRun without = reload_gains_and_mode(config::Mode::differencing, config::Mode::predictive, 0);
+  EXPECT_EQ(with.applied,
+            (std::vector<std::string>{"stabilization.mode", "stabilization.pid.tilt.kg", "stabilization.pid.pan.kp",
+                                      "stabilization.predictive.feedback_gain_per_s"}));
+  ::testing::Test::RecordProperty("with_first_dps", std::to_string(with.first));
+  ::testing::Test::RecordProperty("with_across_dps", std::to_string(with.across));
+  ::testing::Test::RecordProperty("steady_dps", std::to_string(with.steady));
+  ::testing::Test::RecordProperty("without_first_dps", std::to_string(without.first));
+  EXPECT_GT(without.first, 3 * without.steady) << "the test needs a reload that would bump";
+  EXPECT_LE(with.first, 0.5 * with.steady) << "first " << with.first << " deg/s";
+  EXPECT_LE(with.across, 1.5 * with.steady) << "across " << with.across << " deg/s, steady " << with.steady;
+}
+
+TEST(EngineReload, NewPidGainsInTheSameModeContinueTheLastCommand) {
+  // Differencing with new gains: the first command after the reload is the last one (the PIDs
+  // keep their state, the transfer takes the difference), where without the transfer the new
+  // gains move it at once.
+  const ReloadRun with = reload_gains_and_mode(config::Mode::differencing, config::Mode::differencing, 200);
+  const ReloadRun without = reload_gains_and_mode(config::Mode::differencing, config::Mode::differencing, 0);
+  EXPECT_EQ(with.applied, (std::vector<std::string>{"stabilization.pid.tilt.kg", "stabilization.pid.pan.kp",
+                                                     "stabilization.predictive.feedback_gain_per_s"}));
+  ::testing::Test::RecordProperty("with_first_dps", std::to_string(with.first));
+  ::testing::Test::RecordProperty("with_across_dps", std::to_string(with.across));
+  ::testing::Test::RecordProperty("steady_dps", std::to_string(with.steady));
+  ::testing::Test::RecordProperty("without_first_dps", std::to_string(without.first));
+  EXPECT_GT(without.first, 1.5 * without.steady);
+  EXPECT_LE(with.first, 0.002) << "first " << with.first << " deg/s";  // wire rounding only
+  // Afterwards the exponential transfer (tau 200 ms, a command every 154 ms) covers at most
+  // 1 - e^(-0.77) = 54% of the difference per command, on top of the circle's own change.
+  EXPECT_LE(with.across, with.steady + 0.54 * without.first) << "across " << with.across;
+}
+
+/// Commands of one kind the engine wrote to the motors in [from, to) of a run, per second.
+double command_rate(const std::string& tx_part, drivers::MotorCommand::Kind kind, double seconds) {
+  std::size_t n = 0;
+  for (const auto& c : commands_in(tx_part)) n += c.kind == kind;
+  return static_cast<double>(n) / seconds;
+}
+
+TEST(EngineReload, ReadBackRateAndLimitsReachTheMotorLink) {
+  ClosedLoop loop(circle_options());
+  loop.run_until(10.0);
+  std::size_t mark = loop.motor_tx().size();
+  loop.run_until(20.0);
+  // 5 Hz for each of three axes (motors.readback_hz default).
+  EXPECT_NEAR(command_rate(loop.motor_tx().substr(mark), drivers::MotorCommand::Kind::position, 10.0), 15.0, 0.5);
+  config::Config next = loop.engine().config();
+  next.motors.readback_hz = 1;
+  next.motors.limits.velocity_dps = 4;  // below what the circle needs (the gaze lags)
+  const auto applied = loop.engine().reload(next, loop.now());
+  EXPECT_EQ(applied, (std::vector<std::string>{"motors.readback_hz", "motors.limits.velocity_dps"}));
+  mark = loop.motor_tx().size();
+  loop.run_until(30.0);
+  const std::string after = loop.motor_tx().substr(mark);
+  EXPECT_NEAR(command_rate(after, drivers::MotorCommand::Kind::position, 10.0), 3.0, 0.5);
+  double fastest = 0;
+  for (const auto& c : commands_in(after))
+    if (c.kind == drivers::MotorCommand::Kind::velocity) fastest = std::max(fastest, std::abs(c.value));
+  EXPECT_LE(fastest, 4.0);
+  EXPECT_GT(fastest, 3.9) << "the circle needs more than the new limit";
+}
+
+TEST(EngineReload, ThePollRateAndTheWatchdogTimeoutAreApplied) {
+  auto o = circle_options();
+  o.config.val.protocol = config::Protocol::probocom;
+  o.world.val.protocol = sim::ValProtocol::probocom;
+  ClosedLoop loop(o);
+  auto requests = [&] { return loop.engine().status(loop.now())["counters"]["val"]["request_sent"].get<double>(); };
+  loop.run_until(10.0);
+  double before = requests();
+  loop.run_until(20.0);
+  EXPECT_NEAR((requests() - before) / 10.0, 15.0, 0.3);  // val.poll_hz default
+  config::Config next = loop.engine().config();
+  next.val.poll_hz = 5;
+  next.watchdog.stream_timeout_ms = 1000;  // five periods at 5 Hz
+  const auto applied = loop.engine().reload(next, loop.now());
+  EXPECT_EQ(applied, (std::vector<std::string>{"val.poll_hz", "watchdog.stream_timeout_ms"}));
+  EXPECT_DOUBLE_EQ(loop.engine().stabilizer().config().stale_after_s, 1.0);
+  before = requests();
+  loop.run_until(30.0);
+  EXPECT_NEAR((requests() - before) / 10.0, 5.0, 0.3);
+  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing) << "the watchdog trips at 200 ms gaps unless reloaded";
+}
+
+TEST(EngineReload, ANonReloadableChangeAppliesNothing) {
+  ClosedLoop loop(circle_options());
+  loop.run_until(5.0);
+  config::Config next = loop.engine().config();
+  next.stabilization.pid.pan.kp = 3;
+  next.head.profile = "tr259";
+  EXPECT_TRUE(loop.engine().reload(next, loop.now()).empty());
+  EXPECT_EQ(loop.engine().config().stabilization.pid.pan.kp, 1.0);
+  EXPECT_EQ(loop.engine().stabilizer().config().pan_pid.kp, 1.0);
+  loop.flush(loop.now());
+  EXPECT_NE(loop.events().back().message.find("head.profile is not reloadable"), std::string::npos)
+      << loop.events().back().message;
+}
+
+}  // namespace
+}  // namespace gazed::daemon

@@ -47,6 +47,9 @@ class AxisModel {
   /// The time of the newest knot.
   double last_knot_s() const;
   double lag_s() const { return lag_s_; }
+  /// A new lag time constant (a reload of motors.delay_ms): every propagation from now on uses
+  /// it, also from the knots already held (their angles and velocities stay as computed).
+  void set_lag(double lag_s) { lag_s_ = lag_s > 0 ? lag_s : 0.0; }
 
  private:
   struct Knot {

@@ -156,6 +156,21 @@ class Stabilizer {
   const StabilizerConfig& config() const { return config_; }
   const ConfigError& config_error() const { return config_error_; }
 
+  /// Swaps in a new configuration (a SIGHUP reload) without a jump in the commands; a
+  /// configuration that fails check_config() is refused (returned) and nothing changes.
+  /// Kept: the pose history (its ring stays unless next.window does not fit it: then it grows,
+  /// the one allocation, keeping the newest samples), the pose filter's state (new gains from
+  /// the next sample), the PIDs' decayed sums and last errors (new gains from their next
+  /// iteration; reset and primed instead when pid_input changes, since the input means
+  /// something else), the axis models (new lag from now on), the target and hold state. A new
+  /// `method` is switched to as set_method() does. Reset: the send cadence (the next sample is a
+  /// send sample). Every change is followed by the bumpless transfer of a method switch: the
+  /// next active step's command equals the last one sent and moves to the new configuration's
+  /// with bumpless_tau_s. The limits are the exception: a narrower velocity, acceleration or
+  /// range limit holds from the next step on (the command never exceeds a limit in force).
+  /// Controller ranges, baud and bits per byte are not changed (restart-only settings).
+  ConfigError reconfigure(const StabilizerConfig& next);
+
   /// A LAB target (mm) moving with a constant LAB velocity (mm/s) from t_s on.
   void set_target(const kin::Vec3& target_lab_mm, const kin::Vec3& velocity_lab_mm_s, double t_s);
   void clear_target() { has_target_ = false; }
@@ -242,6 +257,7 @@ class Stabilizer {
   std::uint64_t method_samples_ = 0;       // samples since the method last changed
   double last_stamp_s_ = 0;
   bool prime_pids_ = false;
+  bool retuned_ = false;  // reconfigure() since the last active step: bumpless transfer
   std::array<AxisMotion, 3> motion_{};  // each axis where its command takes effect (this step)
   AxisArray pid_output_{};   // the PIDs' last outputs
   double pid_t_s_ = 0;       // the sample time of their last iteration

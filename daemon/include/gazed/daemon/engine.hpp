@@ -105,8 +105,11 @@ class Engine {
   /// A control-socket request (status, target, mode, hold, resume, jog, zero). reload and
   /// watch are the shell's.
   nlohmann::json command(const nlohmann::json& request, double t_s);
-  /// Swaps in a validated configuration whose changes config::check_reload accepted; returns
-  /// the fields applied.
+  /// Swaps in a validated configuration whose changes config::check_reload accepted, at this
+  /// sample boundary: every changed field is applied (the stabilizer bumplessly, the motor
+  /// links' read-back period and limits, the poller's rate, the watchdog), and their dotted
+  /// paths are returned in table order. A non-reloadable change, or a setting a component
+  /// refuses, applies nothing (an error event says why) and returns an empty list.
   std::vector<std::string> reload(const config::Config& next, double t_s);
   /// SIGTERM/SIGINT: S on every motor line, then stopped once each is answered (bounded).
   void request_shutdown(double t_s);

@@ -135,6 +135,11 @@ class MotorLink {
   void stop();
   /// Queues a Q (the answer comes as a MotorLinkReport::Kind::state).
   void request_state();
+  /// A reload's live settings (daemon::Engine::reload): the read-back period (0: off; the next
+  /// read-back of each axis keeps its time, the following ones use the new period) and the
+  /// limits (a motion queued but not yet sent is clamped to them). Everything else of the
+  /// configuration stays. Returns validate()'s error, changing nothing, for a bad period.
+  std::optional<std::string> retune(double position_period_s, const MotorLimits& limits);
 
   /// The next line to write now, if the window and the state allow one. Also detects reply
   /// timeouts and schedules P read-backs, so call it at next_deadline_s() at the latest.
@@ -246,6 +251,8 @@ class MotorLinks {
   MotorRequest slew_to(Axis axis, double angle_deg) { return link_for(axis).slew_to(axis, angle_deg); }
   /// S on every line.
   void stop();
+  /// MotorLink::retune on every line.
+  std::optional<std::string> retune(double position_period_s, const MotorLimits& limits);
 
  private:
   static MotorLinkConfig config_for(MotorTopology topology, const MotorLinkConfig& base, std::size_t line);

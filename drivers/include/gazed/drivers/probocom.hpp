@@ -151,6 +151,9 @@ class ProbocomPoller {
   /// first poll(): due at once).
   double next_deadline_s() const;
   bool outstanding() const { return outstanding_; }
+  /// A new request rate (a reload of val.poll_hz): the grid restarts at the last request, so
+  /// the next one goes out a new period after it. Returns validate()'s error, changing nothing.
+  std::optional<std::string> set_rate_hz(double rate_hz);
 
   /// One byte read at now_s; a stamped sample when it completes a valid reply.
   std::optional<ProbocomSample> push(char byte, double now_s);
