@@ -682,9 +682,12 @@ std::vector<std::string> Engine::reload(const config::Config& next, double t_s) 
     }
   }
   const auto starts = [](const std::string& path, std::string_view prefix) { return path.rfind(prefix, 0) == 0; };
-  bool target = false, links = false, poll_rate = false;
+  bool target = false, stabilizer = false, links = false, poll_rate = false;
   for (const config::FieldChange& c : changes) {
     target |= starts(c.path, "stabilization.target");
+    stabilizer |= (starts(c.path, "stabilization.") && !starts(c.path, "stabilization.target")) ||
+                  starts(c.path, "motors.limits.") || c.path == "motors.delay_ms" ||
+                  c.path == "watchdog.stream_timeout_ms";
     links |= c.path == "motors.readback_hz" || starts(c.path, "motors.limits.");
     poll_rate |= c.path == "val.poll_hz";
   }
@@ -700,7 +703,9 @@ std::vector<std::string> Engine::reload(const config::Config& next, double t_s) 
     return applied;
   }
   const control::Method method_before = stabilizer_.method();
-  if (const control::ConfigError e = stabilizer_.reconfigure(stabilizer_config(next)); !e.ok()) {
+  if (const control::ConfigError e = stabilizer ? stabilizer_.reconfigure(stabilizer_config(next))
+                                                : control::ConfigError{};
+      !e.ok()) {
     log(LogEvent::Level::error, std::string("reload: stabilizer configuration: ") + e.field + ": " + e.problem +
                                     ": nothing applied");
     return applied;
