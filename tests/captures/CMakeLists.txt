@@ -1,0 +1,27 @@
+# Captures replayed in CI (docs/replay.md): every *.gazecap of this folder on the virtual clock
+# (label unit: no ptys, no daemon process, so they also run under ASan), one in real time
+# through ptys into the gazed binary (e2e), and gazereplay's own
+# checks (determinism, an altered velocity caught, a bad line named, --write-golden refused).
+file(GLOB gazed_captures CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.gazecap)
+foreach(capture ${gazed_captures})
+  get_filename_component(name ${capture} NAME_WE)
+  add_test(NAME Replay.${name} COMMAND gazereplay ${capture})
+  set_tests_properties(Replay.${name} PROPERTIES LABELS unit TIMEOUT 120)
+endforeach()
+
+set(check ${CMAKE_CURRENT_SOURCE_DIR}/check.sh)
+set(probe ${CMAKE_CURRENT_SOURCE_DIR}/robotalk-predictive.gazecap)
+foreach(what deterministic altered badline golden)
+  add_test(NAME Replay.Check.${what} COMMAND ${check} ${what} $<TARGET_FILE:gazereplay> ${probe})
+  set_tests_properties(Replay.Check.${what} PROPERTIES LABELS unit TIMEOUT 120)
+endforeach()
+
+# Real time: ptys and the gazed binary (the capture's length, 8 s).
+# Compared over the first 3 s (S, read-backs, the slews, the first velocities): later the
+# capture's motor replies, which answered the live commands, no longer fit those of this run
+# (docs/replay.md "Real time").
+add_test(NAME Replay.Realtime.robotalk-predictive
+         COMMAND gazereplay --realtime --gazed $<TARGET_FILE:gazed> --compare-until 3 ${probe})
+set_tests_properties(Replay.Realtime.robotalk-predictive PROPERTIES LABELS e2e TIMEOUT 60)
+
+gazed_add_gtest(replay_tests SOURCES compare_test.cpp LIBS gazed::replay)

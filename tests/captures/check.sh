@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Checks of gazereplay that need more than its exit status (tests/captures/CMakeLists.txt).
+#   check.sh deterministic GAZEREPLAY CAPTURE   two replays write the same bytes
+#   check.sh altered GAZEREPLAY CAPTURE         a tx velocity changed by +0.5 deg/s after 6 s is a
+#                                               mismatch naming it; +0.005 deg/s is not
+#   check.sh badline GAZEREPLAY CAPTURE         a broken record line: exit 2 naming file:line
+#   check.sh golden GAZEREPLAY CAPTURE          --write-golden is refused (exit 2), the capture unchanged
+set -euo pipefail
+what=$1 replay=$2 capture=$3
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cfg=$(dirname "$capture")/$(sed -n 's/^# config: //p' "$capture" | head -1)
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+case $what in
+deterministic)
+  "$replay" "$capture" --output "$tmp/a.gazecap" >/dev/null
+  "$replay" "$capture" --output "$tmp/b.gazecap" >/dev/null
+  grep -q ' tx ' "$tmp/a.gazecap" || fail "the replay sent nothing"
+  cmp "$tmp/a.gazecap" "$tmp/b.gazecap" || fail "two replays of $capture differ"
+  echo "two replays identical: $(grep -c ' tx ' "$tmp/a.gazecap") tx records"
+  ;;
+altered)
+  # The first velocity command of the left pan after 6 s (stabilizing), value v.
+  line=$(awk '$1 >= 6 && $2 == "motor" && $3 == "tx" && $4 == "\"VL" && NF == 5 { print NR; exit }' "$capture")
+  [ -n "$line" ] || fail "no VL command after 6 s in $capture"
+  t=$(awk -v n="$line" 'NR == n { print $1 }' "$capture")
+  v=$(awk -v n="$line" 'NR == n { sub(/\\r"$/, "", $5); print $5 }' "$capture")
+  for delta in 0.5 0.005; do
+    nv=$(awk -v v="$v" -v d="$delta" 'BEGIN { printf "%.3f", v + d }')
+    awk -v n="$line" -v nv="$nv" 'NR == n { $0 = $1 " " $2 " " $3 " \"VL " nv "\\r\"" } { print }' "$capture" >"$tmp/altered.gazecap"
+    cp "$cfg" "$tmp/"
+    grep -q "VL $nv" "$tmp/altered.gazecap" || fail "alteration not written"
+    rc=0
+    "$replay" "$tmp/altered.gazecap" >"$tmp/out.txt" || rc=$?
+    cat "$tmp/out.txt"
+    if [ "$delta" = 0.5 ]; then
+      [ $rc -eq 1 ] || fail "VL $v -> $nv at $t s: exit $rc, expected 1"
+      # The table names the time (to the microsecond), the axis, the capture's value and the replay's.
+      grep -Eq "^ +$t +L +$nv +$v " "$tmp/out.txt" || fail "the difference at $t s (L, expected $nv, got $v) is not printed"
+    else
+      [ $rc -eq 0 ] || fail "VL $v -> $nv (within 0.01 deg/s) at $t s: exit $rc, expected 0"
+    fi
+  done
+  ;;
+badline)
+  n=$(awk '$1 >= 1 && !/^#/ { print NR; exit }' "$capture")
+  awk -v n="$n" 'NR == n { sub(/ "/, "  \"") } { print }' "$capture" >"$tmp/bad.gazecap"
+  cp "$cfg" "$tmp/"
+  rc=0
+  "$replay" "$tmp/bad.gazecap" 2>"$tmp/err.txt" >/dev/null || rc=$?
+  cat "$tmp/err.txt"
+  [ $rc -eq 2 ] || fail "exit $rc, expected 2"
+  grep -q "bad.gazecap:$n:" "$tmp/err.txt" || fail "the error does not name bad.gazecap:$n"
+  ;;
+golden)
+  cp "$capture" "$tmp/c.gazecap"
+  cp "$cfg" "$tmp/"
+  rc=0
+  "$replay" "$tmp/c.gazecap" --write-golden 2>"$tmp/err.txt" >/dev/null || rc=$?
+  cat "$tmp/err.txt"
+  [ $rc -eq 2 ] || fail "--write-golden: exit $rc, expected 2"
+  cmp "$capture" "$tmp/c.gazecap" || fail "--write-golden changed the capture"
+  ;;
+*) echo "usage: $0 deterministic|altered|badline|golden GAZEREPLAY CAPTURE" >&2; exit 2 ;;
+esac

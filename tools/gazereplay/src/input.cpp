@@ -1,0 +1,204 @@
+// Loading what gazereplay plays: gazecap 1 (with gazed's "# event" comments) or socat -v -x
+// transcripts (docs/replay.md "Inputs").
+
+#include "gazed/replay/replay.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace gazed::replay {
+
+namespace {
+
+bool read_file(const std::string& path, std::string& text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream s;
+  s << in.rdbuf();
+  text = s.str();
+  return static_cast<bool>(in) || in.eof();
+}
+
+std::string_view first_line(std::string_view text) {
+  const auto nl = text.find('\n');
+  return text.substr(0, nl);
+}
+
+/// "> 2026/12/13 08:32:50.000851503 length=..." -> seconds since 1970 (civil calendar), the
+/// fraction read as socat 1.7.4 prints it (microseconds padded to nine digits) when `micro`.
+std::optional<double> socat_block_time(std::string_view line, bool micro) {
+  int y, mo, d, h, mi, s;
+  char frac[16] = {};
+  const std::string l(line);
+  if (std::sscanf(l.c_str(), "%*c %d/%d/%d %d:%d:%d.%15[0-9]", &y, &mo, &d, &h, &mi, &s, frac) != 7) return {};
+  // days_from_civil (H. Hinnant)
+  y -= mo <= 2;
+  const int era = (y >= 0 ? y : y - 399) / 400;
+  const unsigned yoe = static_cast<unsigned>(y - era * 400);
+  const unsigned doy = static_cast<unsigned>((153 * (mo + (mo > 2 ? -3 : 9)) + 2) / 5 + d - 1);
+  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+  const long days = era * 146097L + static_cast<long>(doe) - 719468L;
+  const std::string f(frac);
+  double fraction = 0;
+  if (f.size() == 9 && micro)
+    fraction = std::stod(f.substr(3)) / 1e6;
+  else
+    fraction = std::stod("0." + f);
+  return static_cast<double>(days) * 86400.0 + h * 3600.0 + mi * 60.0 + s + fraction;
+}
+
+bool is_socat(std::string_view text) {
+  const std::string_view l = first_line(text);
+  return l.size() > 2 && (l[0] == '>' || l[0] == '<') && l[1] == ' ' && l.find("length=") != std::string_view::npos;
+}
+
+/// The "# event ..." comments of a gazecap text, each with the number of records before it.
+std::optional<LoadError> scan_events(const std::string& path, std::string_view text, Input& out) {
+  std::size_t line_no = 0, records = 0, pos = 0;
+  while (pos <= text.size()) {
+    const auto nl = text.find('\n', pos);
+    const std::string_view line = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
+    pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
+    ++line_no;
+    if (line.empty()) continue;
+    if (line[0] != '#') {
+      ++records;
+      continue;
+    }
+    if (line.substr(0, 8) != "# event ") continue;
+    std::istringstream in{std::string(line.substr(8))};
+    LineEvent e;
+    std::string kind;
+    in >> e.t_s >> kind;
+    const auto bad = [&](const std::string& why) {
+      return LoadError{path + ":" + std::to_string(line_no) + ": " + why + ": " + std::string(line)};
+    };
+    if (!in || !(e.t_s >= 0)) return bad("an event comment needs a time");
+    if (kind == "shutdown") {
+      e.kind = LineEvent::Kind::shutdown;
+    } else if (kind == "tick") {
+      e.kind = LineEvent::Kind::tick;
+      out.has_ticks = true;
+    } else if (kind == "up" || kind == "down") {
+      e.kind = kind == "up" ? LineEvent::Kind::up : LineEvent::Kind::down;
+      std::string name;
+      if (!(in >> e.port >> name) || e.port > 3) return bad("an up/down event needs a port 0..3 and a name");
+      std::getline(in, e.why);
+      if (!e.why.empty() && e.why[0] == ' ') e.why.erase(0, 1);
+    } else {
+      return bad("unknown event '" + kind + "' (up, down, shutdown, tick)");
+    }
+    out.events.push_back(e);
+    out.events_before.push_back(records);
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string Input::header_value(const std::string& key) const {
+  for (const auto& h : capture.header)
+    if (h.key == key) return h.value;
+  return {};
+}
+
+std::vector<Step> Input::steps() const {
+  std::vector<Step> out;
+  std::size_t e = 0;
+  for (std::size_t r = 0; r <= capture.records.size(); ++r) {
+    for (; e < events.size() && events_before[e] <= r; ++e) out.push_back(Step{events[e].t_s, nullptr, &events[e]});
+    if (r == capture.records.size()) break;
+    const auto& rec = capture.records[r];
+    if (rec.dir == drivers::CaptureDirection::rx) out.push_back(Step{rec.t_s, &rec, nullptr});
+  }
+  double t = 0;
+  for (auto& s : out) t = s.t_s = std::max(t, s.t_s);
+  return out;
+}
+
+std::optional<LoadError> load_input(const SocatInput& first, const std::vector<SocatInput>& more,
+                                    double shutdown_at_s, Input& out) {
+  out = Input{};
+  std::string text;
+  if (!read_file(first.path, text)) return LoadError{first.path + ": cannot be read"};
+  out.source = first.path;
+  if (!is_socat(text)) {
+    if (!more.empty()) return LoadError{first.path + ": further transcripts go with a socat transcript, not a gazecap"};
+    const drivers::CaptureParse p = drivers::parse_capture(text);
+    if (!p.ok()) return LoadError{first.path + ":" + std::to_string(p.error->line) + ": " + p.error->message};
+    out.capture = p.capture;
+    if (auto err = scan_events(first.path, text, out)) return err;
+    const std::string cfg = out.header_value("config");
+    if (!cfg.empty()) {
+      const std::filesystem::path c(cfg);
+      out.header_config = c.is_absolute() ? cfg : (std::filesystem::path(first.path).parent_path() / c).string();
+    }
+  } else {
+    // One transcript per line; merged on socat's absolute times (the parser makes each
+    // relative to its own first block).
+    std::vector<SocatInput> all{first};
+    all.insert(all.end(), more.begin(), more.end());
+    std::vector<std::pair<double, drivers::CaptureParse>> parsed;
+    for (const auto& s : all) {
+      std::string t;
+      if (&s != &all.front()) {
+        if (!read_file(s.path, t)) return LoadError{s.path + ": cannot be read"};
+        out.source += " + " + s.path;
+      } else {
+        t = text;
+      }
+      if (!is_socat(t)) return LoadError{s.path + ":1: not a socat -v -x transcript (\"> YYYY/MM/DD hh:mm:ss.f length=...\")"};
+      drivers::SocatOptions o;
+      o.port = s.port;
+      o.rx_marker = s.rx_marker;
+      drivers::CaptureParse p = drivers::parse_socat_transcript(t, o);
+      if (!p.ok()) return LoadError{s.path + ":" + std::to_string(p.error->line) + ": " + p.error->message};
+      const auto t0 = socat_block_time(first_line(t), o.microseconds_in_nine_digits);
+      if (!t0) return LoadError{s.path + ":1: cannot read the block's time"};
+      parsed.emplace_back(*t0, std::move(p));
+    }
+    double base = parsed.front().first;
+    for (const auto& p : parsed) base = std::min(base, p.first);
+    out.capture.header.push_back({"source", "socat -v -x"});
+    for (auto& [t0, p] : parsed)
+      for (auto r : p.capture.records) {
+        r.t_s += t0 - base;
+        out.capture.records.push_back(std::move(r));
+      }
+    std::stable_sort(out.capture.records.begin(), out.capture.records.end(),
+                     [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
+  }
+  for (const auto& r : out.capture.records) out.end_s = std::max(out.end_s, r.t_s);
+
+  if (out.events.empty()) {
+    // No "# event" comments (a transcript, or a capture by another recorder): VAL is up from
+    // the start; the motor line from its first tx (gazed writes S the moment it opens it).
+    out.events_inferred = true;
+    out.events.push_back(LineEvent{LineEvent::Kind::up, 0.0, 0, {}});
+    out.events_before.push_back(0);
+    for (std::size_t i = 0; i < out.capture.records.size(); ++i) {
+      const auto& r = out.capture.records[i];
+      if (r.port == drivers::CapturePort::motor) {
+        const bool tx = r.dir == drivers::CaptureDirection::tx;
+        out.events.push_back(LineEvent{LineEvent::Kind::up, tx ? r.t_s : 0.0, 1, {}});
+        out.events_before.push_back(tx ? i : 0);
+        break;
+      }
+    }
+  }
+  if (shutdown_at_s >= 0) {
+    std::size_t before = 0;
+    while (before < out.capture.records.size() && out.capture.records[before].t_s <= shutdown_at_s) ++before;
+    // Keep events_before non-decreasing: insert in order.
+    std::size_t at = 0;
+    while (at < out.events.size() && out.events_before[at] <= before) ++at;
+    out.events.insert(out.events.begin() + static_cast<std::ptrdiff_t>(at), LineEvent{LineEvent::Kind::shutdown, shutdown_at_s, 0, {}});
+    out.events_before.insert(out.events_before.begin() + static_cast<std::ptrdiff_t>(at), before);
+  }
+  return {};
+}
+
+}  // namespace gazed::replay
