@@ -16,7 +16,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 const char* const kAxisNames[3] = {"T", "L", "R"};
 
-/// %.3f, or %g with `general`.
+/// `v` printed "%.3f", or "%g" when `f` is "%g".
 std::string fmt(const char* f, double v) {
   char b[64];
   if (f[1] == 'g')

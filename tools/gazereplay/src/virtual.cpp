@@ -54,7 +54,7 @@ std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config&
     (void)engine.take_calibration_change();
   };
   // The live shell ticked when its timer fired: at the deadline plus its latency, which on a
-  // loaded machine reaches 10 ms and more (docs/replay.md "Tick times"). A tick that wrote
+  // loaded machine reaches 10 ms and more (docs/replay.md "Replaying"). A tick that wrote
   // something left a tx record; so a deadline is ticked at the first tx record of the capture
   // at or after it, if that comes before the next rx record or event (any later and the live
   // engine handled the deadline with that input: the replay ticks just before it), else 1 µs
