@@ -216,7 +216,11 @@ std::string App::start() {
   control_ = std::make_unique<ControlServer>(
       io_, cs,
       [this](const nlohmann::json& req) {
-        nlohmann::json reply = req.value("cmd", std::string()) == "reload" ? reload() : engine_->command(req, now_s());
+        // status: the shell's whole status (config generation, lines, uptime: docs/daemon.md),
+        // not only the engine's part of it.
+        const std::string cmd = req.value("cmd", std::string());
+        nlohmann::json reply = cmd == "reload" ? reload() : cmd == "status" ? status() : engine_->command(req, now_s());
+        if (cmd == "status") reply["ok"] = true;
         flush();
         return reply;
       },
