@@ -119,7 +119,7 @@ void warm_up(Rig& rig, const FrameSource& frames, Pacer& pacer, std::uint64_t se
   std::uint64_t after = 0;
   while (after < settle) {
     pacer.wait_next();
-    rig.send(frames.at(pacer.now_s()));
+    rig.send(frames.now());
     if (rig.answering()) ++after;
     if (pacer.now_s() > timeout_s && !rig.answering())
       throw std::runtime_error(std::string(to_string(rig.options().program)) + " gave no command in " +
@@ -172,69 +172,64 @@ void sleep_ns(long ns) {
   ::nanosleep(&ts, nullptr);
 }
 
-json latency_one(const Common& c, const LatencyArgs& a, Program p) {
-  Rig rig(rig_options(c, p, a.frames * 8 + 64));
-  rig.start();
-  const FrameSource frames(c.scenario, a.rate_hz, c.decimals);
-  Pacer pacer(a.rate_hz);
-  warm_up(rig, frames, pacer, a.settle, c.warmup_timeout_s);
+/// A program under test in the latency run: its rig and the stamps of its frames.
+struct Subject {
+  explicit Subject(RigOptions o) : rig(std::move(o)) {}
+  Rig rig;
+  std::vector<std::int64_t> t0;      // after the write() returned
+  std::vector<std::int64_t> before;  // right before the write()
+};
 
-  std::vector<std::int64_t> t0(a.frames);
-  std::vector<std::int64_t> before(a.frames);  // right before the write()
-  rig.set_recording(true);
-  const std::int64_t began = monotonic_ns();
-  for (std::uint64_t i = 0; i < a.frames; ++i) {
-    pacer.wait_next();
-    t0[i] = rig.send(frames.at(pacer.now_s()), &before[i]);
-    // Closed loop, so that each frame is handled before the next even when the machine is
-    // busy: the next frame waits (beyond its due time if need be) for this one's first command
-    // (at most kAnswerTimeout) and then for the motor line to be quiet for kQuiet (gazed's
-    // third V of a frame goes out after the first K). Its window is then its own.
-    const std::int64_t give_up = t0[i] + kAnswerTimeoutNs;
-    while (rig.last_command_ns() < t0[i] && monotonic_ns() < give_up) sleep_ns(100'000);
-    while (monotonic_ns() - rig.last_read_ns() < kQuietNs) sleep_ns(200'000);
-  }
-  pacer.wait_next();  // one more period for the last frame's answer
-  rig.set_recording(false);
-  const double wall_s = static_cast<double>(monotonic_ns() - began) * 1e-9;
-  const auto status = rig.status();
-  const bool alive = rig.alive();
-  const int exit_status = rig.stop();
+/// Sends one frame to `s` and waits, so that each frame is handled before the next even when the
+/// machine is busy: for the frame's first command (at most kAnswerTimeout), then for the motor
+/// line to be quiet for kQuiet (gazed's third V of a frame goes out after the first K). The
+/// frame's window is then its own.
+void send_closed_loop(Subject& s, std::string_view frame, std::uint64_t i) {
+  s.t0[i] = s.rig.send(frame, &s.before[i]);
+  const std::int64_t give_up = s.t0[i] + kAnswerTimeoutNs;
+  while (s.rig.last_command_ns() < s.before[i] && monotonic_ns() < give_up) sleep_ns(100'000);
+  while (monotonic_ns() - s.rig.last_read_ns() < kQuietNs) sleep_ns(200'000);
+}
 
+json result_of(Subject& s, std::uint64_t frames, double rate_hz, double wall_s, std::uint64_t late) {
+  const auto status = s.rig.status();
+  const bool alive = s.rig.alive();
+  const int exit_status = s.rig.stop();
   // Frame i's command: the first command line whose first byte was read after the write() of
   // frame i began and before that of frame i+1 (the line was quiet before each write). On a
   // busy machine the writer can be preempted inside write(), by the very program it woke,
   // long enough for the answer to be read before t0 is taken: such a frame counts 0 µs.
-  const auto& starts = rig.command_starts();
-  const auto period_ns = static_cast<std::int64_t>(1e9 / a.rate_hz);
+  const auto& starts = s.rig.command_starts();
+  const auto period_ns = static_cast<std::int64_t>(1e9 / rate_hz);
   std::vector<double> us;
-  us.reserve(a.frames);
+  us.reserve(frames);
   std::uint64_t unanswered = 0;
   std::uint64_t before_t0 = 0;
   json unanswered_frames = json::array();  // the first few, by index in the measured run
-  for (std::uint64_t i = 0; i < a.frames; ++i) {
-    const std::int64_t end = i + 1 < a.frames ? before[i + 1] : t0[i] + period_ns;
-    const auto it = std::lower_bound(starts.begin(), starts.end(), before[i]);
+  for (std::uint64_t i = 0; i < frames; ++i) {
+    const std::int64_t end = i + 1 < frames ? s.before[i + 1] : s.t0[i] + period_ns;
+    const auto it = std::lower_bound(starts.begin(), starts.end(), s.before[i]);
     if (it != starts.end() && *it < end) {
-      if (*it < t0[i]) ++before_t0;
-      us.push_back(static_cast<double>(std::max<std::int64_t>(0, *it - t0[i])) * 1e-3);
+      if (*it < s.t0[i]) ++before_t0;
+      us.push_back(static_cast<double>(std::max<std::int64_t>(0, *it - s.t0[i])) * 1e-3);
     } else {
       ++unanswered;
       if (unanswered_frames.size() < 20) unanswered_frames.push_back(i);
     }
   }
   std::sort(us.begin(), us.end());
+  const Program p = s.rig.options().program;
   json r{{"program", to_string(p)},
-         {"frames", a.frames},
+         {"frames", frames},
          {"answered", us.size()},
          {"unanswered", unanswered},
          {"unanswered_frames", unanswered_frames},
          {"answered_before_write_returned", before_t0},
          {"command_lines", starts.size()},
-         {"late_frames", pacer.late()},
-         {"write_stalls", rig.write_stalls()},
+         {"late_wakeups", late},
+         {"write_stalls", s.rig.write_stalls()},
          {"wall_s", wall_s},
-         {"rate_achieved_hz", static_cast<double>(a.frames) / wall_s},
+         {"rate_achieved_hz", static_cast<double>(frames) / wall_s},
          {"p50_us", percentile(us, 0.50)},
          {"p90_us", percentile(us, 0.90)},
          {"p99_us", percentile(us, 0.99)},
@@ -251,8 +246,51 @@ json latency_one(const Common& c, const LatencyArgs& a, Program p) {
     }
     if (status->contains("counters")) r["gazed_counters"] = (*status)["counters"];
   }
-  cleanup(c, rig);
   return r;
+}
+
+/// Every program gets the same frames at the same moments: each slot sends to each program in
+/// turn (the order alternating), so that a busy machine's load falls on them alike.
+std::vector<json> latency_interleaved(const Common& c, const LatencyArgs& a) {
+  std::vector<std::unique_ptr<Subject>> subjects;
+  for (const auto& name : c.programs)
+    subjects.push_back(std::make_unique<Subject>(rig_options(c, program_of(name), a.frames * 8 + 64)));
+  const FrameSource frames(c.scenario, a.rate_hz, c.decimals);
+  for (auto& s : subjects) {
+    s->rig.start();
+    Pacer pacer(a.rate_hz);
+    warm_up(s->rig, frames, pacer, a.settle, c.warmup_timeout_s);
+    s->t0.resize(a.frames);
+    s->before.resize(a.frames);
+  }
+  // The programs warmed up one after the other, so an earlier one sat idle during the later
+  // ones' warm-up (gazed's watchdog would have stopped its motors): all get `settle` frames
+  // more, together, before anything is measured.
+  Pacer pacer(a.rate_hz);
+  for (std::uint64_t i = 0; i < a.settle; ++i) {
+    pacer.wait_next();
+    const std::string f = frames.now();
+    for (auto& s : subjects) s->rig.send(f);
+  }
+  for (auto& s : subjects) s->rig.set_recording(true);
+  const std::int64_t began = monotonic_ns();
+  for (std::uint64_t i = 0; i < a.frames; ++i) {
+    pacer.wait_next();
+    const std::string f = frames.now();
+    for (std::size_t j = 0; j < subjects.size(); ++j) {
+      auto& s = subjects[(i + j) % subjects.size()];
+      send_closed_loop(*s, f, i);
+    }
+  }
+  pacer.wait_next();  // one more period for the last frame's answer
+  const double wall_s = static_cast<double>(monotonic_ns() - began) * 1e-9;
+  std::vector<json> results;
+  for (auto& s : subjects) {
+    s->rig.set_recording(false);
+    results.push_back(result_of(*s, a.frames, a.rate_hz, wall_s, pacer.late()));
+    cleanup(c, s->rig);
+  }
+  return results;
 }
 
 int run_latency(const Common& c, const LatencyArgs& a, const std::string& cmd) {
@@ -267,15 +305,16 @@ int run_latency(const Common& c, const LatencyArgs& a, const std::string& cmd) {
            {"definition", "t0: CLOCK_MONOTONIC after write() of a VAL frame (whole frame, one write) to the VAL "
                           "pty master returned; t1: CLOCK_MONOTONIC after the read() of the motor pty master "
                           "that returned the first byte of the first command line (gazed: V, echo: the C line) "
-                          "after t0 and before the next frame; each frame is sent at its due time, or later once the previous "
-                          "one's first command has arrived and the motor line has been quiet for 2 ms"}};
+                          "after the write began and before the next frame's; each slot sends the same frame to each program in turn "
+                          "(order alternating), each waiting for its first command and 2 ms of quiet on the motor line"}};
   bool ok = true;
   std::printf("latency: %llu frames at %.0f Hz after a warm-up (start-up slew, then %llu frames)\n",
               static_cast<unsigned long long>(a.frames), a.rate_hz, static_cast<unsigned long long>(a.settle));
   std::printf("%-6s %9s %9s %9s %9s %9s %10s\n", "", "p50 us", "p90 us", "p99 us", "max us", "mean us", "unanswered");
-  for (const auto& name : c.programs) {
+  const std::vector<json> results = latency_interleaved(c, a);
+  for (const json& r : results) {
+    const std::string name = r["program"];
     const Program p = program_of(name);
-    json r = latency_one(c, a, p);
     std::printf("%-6s %9.1f %9.1f %9.1f %9.1f %9.1f %10llu\n", name.c_str(), r["p50_us"].get<double>(),
                 r["p90_us"].get<double>(), r["p99_us"].get<double>(), r["max_us"].get<double>(),
                 r["mean_us"].get<double>(), static_cast<unsigned long long>(r["unanswered"].get<std::uint64_t>()));
@@ -336,7 +375,7 @@ int run_cpu(const Common& c, const CpuArgs& a, const std::string& cmd) {
     const auto n = static_cast<std::uint64_t>(a.seconds * a.rate_hz);
     for (std::uint64_t i = 0; i < n; ++i) {
       pacer.wait_next();
-      rig.send(frames.at(pacer.now_s()));
+      rig.send(frames.now());
     }
     pacer.wait_next();
     const auto cpu1 = gazed::bench::process_cpu_s(rig.pid());
@@ -391,7 +430,7 @@ int run_rss(const Common& c, const RssArgs& a, const std::string& cmd) {
   const auto n = static_cast<std::uint64_t>(a.duration_s * a.rate_hz);
   for (std::uint64_t i = 0; i < n; ++i) {
     pacer.wait_next();
-    rig.send(frames.at(pacer.now_s()));
+    rig.send(frames.now());
     const double t = static_cast<double>(monotonic_ns() - w0) * 1e-9;
     if (t >= next_sample) {
       next_sample += a.sample_every_s;

@@ -2,7 +2,7 @@
 # exit status 0, the JSON parses, and each program answered every measured frame with a
 # command line. No latency figure is checked (that is the benchmark's job, not CI's).
 set(frames 300)
-execute_process(COMMAND ${HARNESS} latency --frames ${frames} --rate 200 --settle 50 --json ${OUT}
+execute_process(COMMAND ${HARNESS} latency --frames ${frames} --rate 100 --settle 50 --json ${OUT}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 50)
 message("${out}${err}")
 if(NOT rc EQUAL 0)

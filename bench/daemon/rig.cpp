@@ -130,11 +130,13 @@ void PromptController::on_bytes(std::string_view bytes, double t_s, std::string&
 // --- FrameSource -----------------------------------------------------------------------------
 
 FrameSource::FrameSource(const std::string& scenario, double rate_hz, int decimals)
-    : scenario_(sim::make_scenario(scenario, 1)), rate_hz_(rate_hz), decimals_(decimals) {
+    : scenario_(sim::make_scenario(scenario, 1)), rate_hz_(rate_hz), decimals_(decimals), epoch_ns_(monotonic_ns()) {
   if (!scenario_) throw std::runtime_error("unknown scenario " + scenario);
 }
 
 std::string FrameSource::frame(std::uint64_t k) const { return at(static_cast<double>(k) / rate_hz_); }
+
+std::string FrameSource::now() const { return at(static_cast<double>(monotonic_ns() - epoch_ns_) * 1e-9); }
 
 std::string FrameSource::at(double t_s) const {
   const sim::ArmPose pose = scenario_->arm(t_s);

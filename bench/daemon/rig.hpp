@@ -58,11 +58,14 @@ class FrameSource {
   std::string frame(std::uint64_t k) const;
   /// The frame of the pose at scenario time t_s.
   std::string at(double t_s) const;
+  /// The frame of the pose now: scenario time is the time since construction.
+  std::string now() const;
 
  private:
   std::unique_ptr<sim::Scenario> scenario_;
   double rate_hz_;
   int decimals_;
+  std::int64_t epoch_ns_;
 };
 
 enum class Program : std::uint8_t { gazed, echo };
