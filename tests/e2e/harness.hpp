@@ -1,0 +1,288 @@
+#pragma once
+// End-to-end harness: the real binaries (gazesim-serve, gazed, gazectl) as child processes,
+// talking over ptys and the control socket, on the real clock. docs/testing.md says what the
+// tests prove and where each bound comes from.
+//
+// Paths of the binaries come from the build (GAZED_E2E_* compile definitions). Every wait has
+// a timeout; a child still running when its Process is destroyed is killed (SIGKILL), so a
+// failing test leaves nothing behind.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace gazed::e2e {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+inline void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A folder under /tmp for one test: devices, config, socket, outputs. Kept when the test
+/// failed (its path is printed), removed otherwise.
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = "/tmp/gazed-e2e-XXXXXX";
+    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path_ = tmpl;
+  }
+  ~TempDir() {
+    if (::testing::Test::HasFailure()) {
+      std::fprintf(stderr, "e2e: outputs kept in %s\n", path_.c_str());
+      return;
+    }
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  const std::string& path() const { return path_; }
+  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+/// A child process with stdout and stderr sent to files.
+class Process {
+ public:
+  Process(std::vector<std::string> argv, const std::string& out_path, const std::string& err_path)
+      : out_path_(out_path), err_path_(err_path) {
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<char*> args;
+    for (auto& a : argv) args.push_back(a.data());
+    args.push_back(nullptr);
+    const int rc = ::posix_spawn(&pid_, args[0], &fa, nullptr, args.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    if (rc != 0) throw std::runtime_error("cannot spawn " + argv[0] + ": " + std::strerror(rc));
+  }
+  ~Process() {
+    if (pid_ > 0 && !status_) {
+      ::kill(pid_, SIGKILL);
+      int st = 0;
+      ::waitpid(pid_, &st, 0);
+    }
+  }
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+
+  pid_t pid() const { return pid_; }
+  void signal(int sig) const {
+    if (!status_) ::kill(pid_, sig);
+  }
+  /// Still running (reaps it if it ended).
+  bool running() {
+    if (status_) return false;
+    int st = 0;
+    if (::waitpid(pid_, &st, WNOHANG) == pid_) status_ = st;
+    return !status_;
+  }
+  /// Waits up to timeout_s; the exit code, or nullopt if still running (or killed by a signal:
+  /// then -signal).
+  std::optional<int> wait(double timeout_s) {
+    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+    while (running() && Clock::now() < end) sleep_s(0.005);
+    if (!status_) return std::nullopt;
+    return WIFEXITED(*status_) ? WEXITSTATUS(*status_) : -WTERMSIG(*status_);
+  }
+  std::string out() const { return read_text(out_path_); }
+  std::string err() const { return read_text(err_path_); }
+
+ private:
+  pid_t pid_ = -1;
+  std::optional<int> status_;
+  std::string out_path_, err_path_;
+};
+
+/// Polls `cond` every 5 ms until it holds or timeout_s passes.
+inline bool eventually(double timeout_s, const std::function<bool()>& cond) {
+  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (Clock::now() < end) {
+    if (cond()) return true;
+    sleep_s(0.005);
+  }
+  return cond();
+}
+
+/// gazesim-serve with its devices in dir/dev. `t()` is the world time as the test sees it:
+/// the server's clock starts as it prints its paths, which the test notices within ~5 ms.
+class Sim {
+ public:
+  Sim(const TempDir& dir, std::vector<std::string> args)
+      : proc_(make_argv(dir, std::move(args)), dir / "sim.out", dir / "sim.err") {
+    const bool up = eventually(10.0, [&] { return proc_.out().find("motor: ") != std::string::npos || !proc_.running(); });
+    start_ = Clock::now();
+    if (!up || !proc_.running()) throw std::runtime_error("gazesim-serve did not start: " + proc_.err());
+    std::istringstream in(proc_.out());
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("val: ", 0) == 0) val_ = line.substr(5);
+      if (line.rfind("motor: ", 0) == 0) motor_ = line.substr(7);
+    }
+  }
+  const std::string& val() const { return val_; }
+  const std::string& motor() const { return motor_; }
+  double t() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  void wait_until(double world_s) const {
+    if (const double d = world_s - t(); d > 0) sleep_s(d);
+  }
+  Process& process() { return proc_; }
+  /// Stops the server (SIGTERM) and returns its ground-truth JSON summary (its last stdout line).
+  json finish(double timeout_s = 10.0) {
+    proc_.signal(SIGTERM);
+    const auto rc = proc_.wait(timeout_s);
+    EXPECT_EQ(rc, std::optional<int>(0)) << "gazesim-serve: " << proc_.err();
+    const std::string out = proc_.out();
+    const auto last = out.rfind("\n{");
+    const auto j = last == std::string::npos ? json() : json::parse(out.substr(last + 1), nullptr, false);
+    if (!j.is_object()) {
+      ADD_FAILURE() << "no JSON summary from gazesim-serve: " << out;
+      return json::object();
+    }
+    return j;
+  }
+
+ private:
+  static std::vector<std::string> make_argv(const TempDir& dir, std::vector<std::string> args) {
+    std::vector<std::string> argv{GAZED_E2E_SIM, "--dir", dir / "dev", "--status-every", "0.5"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
+  }
+  Process proc_;
+  Clock::time_point start_;
+  std::string val_, motor_;
+};
+
+/// A configuration for the test: the circle's target, the control socket and calibration in
+/// the test's folder, and whatever YAML the test adds (top-level sections, merged by the test
+/// writing whole sections it needs).
+inline std::string write_config(const TempDir& dir, const std::string& extra_yaml, const std::string& name = "gazed.yaml") {
+  const std::string path = dir / name;
+  std::ofstream out(path, std::ios::trunc);
+  out << "control:\n  socket: " << (dir / "control.sock") << "\n"
+      << "calibration:\n  path: " << (dir / "calibration.yaml") << "\n"
+      << "log:\n  level: info\n  status_interval_s: 0\n"
+      << extra_yaml;
+  return path;
+}
+
+/// gazed on the simulator's ptys.
+class Gazed {
+ public:
+  Gazed(const TempDir& dir, const std::string& config, const Sim& sim)
+      : socket_(dir / "control.sock"),
+        proc_({GAZED_E2E_GAZED, "--config", config, "--val-device", sim.val(), "--motor-device", sim.motor()},
+              dir / "gazed.out", dir / "gazed.err") {}
+  Process& process() { return proc_; }
+  const std::string& socket() const { return socket_; }
+
+  /// `gazectl --socket S --json <args>`: its reply, or nullopt (the failure is reported).
+  std::optional<json> ctl(const std::vector<std::string>& args) const {
+    static int n = 0;
+    const std::string out = socket_ + ".ctl" + std::to_string(++n);
+    std::vector<std::string> argv{GAZED_E2E_GAZECTL, "--socket", socket_, "--json"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    Process p(argv, out, out + ".err");
+    const auto rc = p.wait(10.0);
+    const std::string text = p.out();
+    if (rc != 0) {
+      ADD_FAILURE() << "gazectl " << args.at(0) << " exited " << (rc ? std::to_string(*rc) : "late") << ": " << text
+                    << p.err();
+      return std::nullopt;
+    }
+    const auto j = json::parse(text, nullptr, false);
+    if (j.is_discarded()) {
+      ADD_FAILURE() << "gazectl " << args.at(0) << " printed no JSON: " << text;
+      return std::nullopt;
+    }
+    return j;
+  }
+  json status() const { return ctl({"status"}).value_or(json::object()); }
+  std::string state() const { return status().value("state", std::string("?")); }
+  /// Waits for the control socket (gazed creates it at start).
+  bool wait_socket(double timeout_s = 10.0) {
+    return eventually(timeout_s, [&] { return std::filesystem::exists(socket_) || !proc_.running(); }) && proc_.running();
+  }
+  /// SIGTERM and the exit code (nullopt: still running after timeout_s).
+  std::optional<int> terminate(double timeout_s = 5.0) {
+    proc_.signal(SIGTERM);
+    return proc_.wait(timeout_s);
+  }
+
+ private:
+  std::string socket_;
+  Process proc_;
+};
+
+/// One test's run: its folder, the simulator with `sim_args`, gazed on its ptys with the
+/// configuration write_config() makes of `yaml`, started (its control socket is there).
+struct Rig {
+  TempDir dir;
+  Sim sim;
+  Gazed gazed;
+  Rig(std::vector<std::string> sim_args, const std::string& yaml)
+      : sim(dir, std::move(sim_args)), gazed(dir, write_config(dir, yaml), sim) {
+    if (!gazed.wait_socket()) throw std::runtime_error("gazed did not start: " + gazed.process().err());
+  }
+};
+
+/// Sum of the numbers of a JSON object (a counter group).
+inline std::uint64_t sum_of(const json& o) {
+  std::uint64_t n = 0;
+  if (o.is_object())
+    for (const auto& [k, v] : o.items())
+      if (v.is_number_unsigned() || v.is_number_integer()) n += v.get<std::uint64_t>();
+  return n;
+}
+
+/// One change of a commanded velocity at the controller (gazesim-serve --command-log).
+struct Change {
+  double t_s;
+  int axis;
+  double from, to;
+};
+inline std::vector<Change> read_command_log(const std::string& path) {
+  std::vector<Change> out;
+  std::ifstream in(path);
+  Change c{};
+  while (in >> c.t_s >> c.axis >> c.from >> c.to) out.push_back(c);
+  return out;
+}
+/// The largest |to - from| of the changes in [t0, t1).
+inline double largest_step(const std::vector<Change>& log, double t0, double t1) {
+  double m = 0;
+  for (const auto& c : log)
+    if (c.t_s >= t0 && c.t_s < t1) m = std::max(m, std::abs(c.to - c.from));
+  return m;
+}
+
+}  // namespace gazed::e2e
