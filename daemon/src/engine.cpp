@@ -206,13 +206,21 @@ void Engine::on_val_bytes(double t_s, std::string_view bytes) {
   if (finished()) return;
   const double bit_s = config_.val.bits_per_byte() / static_cast<double>(config_.val.baud);
   if (robotalk_) {
-    robotalk_->feed(bytes, [&](const drivers::ValSample& s) {
+    for (std::size_t i = 0; i < bytes.size(); ++i) {
+      const auto s = robotalk_->push(bytes[i]);
+      if (!s) continue;
       // The host stamps the frame at its LF; VAL took the pose about one frame's wire time
       // earlier (the frame as VAL prints it, one decimal).
-      const auto line = drivers::encode_robotalk(s, 1);
+      const auto line = drivers::encode_robotalk(*s, 1);
       const double age = line ? static_cast<double>(line->size()) * bit_s : 0.0;
-      handle_sample(s, t_s, age, t_s);
-    });
+      // A read that returns more than one frame (the loop was late: a loaded machine) stamps
+      // each LF by the bytes behind it at the line's rate, not all at the read's time: two
+      // samples with one stamp looked like an impossible jump to the plausibility gate and the
+      // filter (found by the e2e tests). Never earlier than the previous sample.
+      double t_lf = t_s - static_cast<double>(bytes.size() - 1 - i) * bit_s;
+      if (last_sample_) t_lf = std::max(t_lf, last_sample_->t_s);
+      handle_sample(*s, t_lf, age, t_s);
+    }
   } else if (poller_) {
     poller_->on_bytes(bytes, t_s, [&](const drivers::ProbocomSample& s) {
       // PROTOCOLS.md: stamped at the reply's arrival minus half the round trip.
