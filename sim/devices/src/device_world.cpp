@@ -111,6 +111,7 @@ void DeviceWorld::flood_now(double t_s, int n) {
   std::vector<TimedReply> theirs;
   for (int i = 0; i < n; ++i) controller_.receive(c, t_s, theirs);
   stats_.flood_overflows += controller_.counters().overflows - overflows;
+  flood_in_queue_ = controller_.queued() > 0;
 }
 
 void DeviceWorld::motor_byte_arrives(char byte, double t_s) {
@@ -137,7 +138,9 @@ void DeviceWorld::motor_byte_arrives(char byte, double t_s) {
   }
   const std::uint64_t overflows = controller_.counters().overflows;
   controller_.receive(c, t_s, replies_);
-  stats_.host_overflows += controller_.counters().overflows - overflows;
+  // A host command meeting a buffer that a flood filled is the flood's overflow, not the host's
+  // (the host cannot count commands it did not send).
+  (flood_in_queue_ ? stats_.flood_overflows : stats_.host_overflows) += controller_.counters().overflows - overflows;
 }
 
 void DeviceWorld::deliver_replies(std::vector<TimedReply>& replies) {
@@ -184,8 +187,12 @@ void DeviceWorld::emit_val(const ValFrame& frame) {
 
 void DeviceWorld::emit_flood_frame(double t_s) {
   const FaultConfig& f = config_.faults;
-  next_val_flood_s_ = t_s + 1.0 / f.val_flood_hz;
-  if (next_val_flood_s_ >= f.val_flood_at_s + f.val_flood_ms / 1000.0) next_val_flood_s_ = kNever;
+  // Frame k at val_flood_at_s + k / val_flood_hz (no accumulated rounding), k < ms * hz / 1000.
+  ++val_flood_sent_;
+  const double n = std::floor(f.val_flood_ms / 1000.0 * f.val_flood_hz + 1e-9);
+  next_val_flood_s_ = static_cast<double>(val_flood_sent_) < n
+                          ? f.val_flood_at_s + static_cast<double>(val_flood_sent_) / f.val_flood_hz
+                          : kNever;
   if (val_closed_) return;
   std::string text = format_val_location(config_.val.protocol, true_loc(t_s).to_val(), config_.val.field_width);
   ++stats_.flood_frames;
@@ -328,6 +335,7 @@ void DeviceWorld::advance(double t_s) {
     }
     deliver_replies(replies_);
     observe_commands(next);
+    if (flood_in_queue_ && controller_.queued() == 0) flood_in_queue_ = false;
   }
   controller_.advance(std::max(t_s, controller_.time_s()), replies_);
   deliver_replies(replies_);

@@ -103,7 +103,7 @@ struct WorldStats {
   std::uint64_t val_frames = 0;
   std::uint64_t commands_received = 0;  ///< motor command lines the controller got
   std::uint64_t velocity_commands = 0;
-  std::uint64_t faults = 0;             ///< FAULT entries (buffer overflows)
+  std::uint64_t faults = 0;             ///< commands that overflowed the buffer (each enters or renews FAULT)
   std::uint64_t range_errors = 0;
   std::uint64_t syntax_errors = 0;      ///< E1 answered
   std::uint64_t garbage_bursts = 0;
@@ -119,8 +119,11 @@ struct WorldStats {
   std::array<double, 3> final_commanded_dps{};  ///< the controller's commanded velocities now (filled by summary())
   std::array<double, 3> max_abs_commanded_dps{};  ///< the largest |value| of a V the host sent (E2 ones too)
   std::uint64_t non_finite_commands = 0;  ///< commands whose value decoded to a non-finite number
-  std::uint64_t host_overflows = 0;       ///< overflows a host command caused (faults minus a flood's)
-  std::uint64_t flood_overflows = 0;      ///< overflows flood_controller() caused
+  /// Commands that overflowed the buffer (each one counts; `faults` counts them all): those a
+  /// host command caused in a buffer holding only host commands, and the others (the flood's
+  /// own beyond 8, and host commands meeting a buffer a flood filled, until it drains).
+  std::uint64_t host_overflows = 0;
+  std::uint64_t flood_overflows = 0;
   std::uint64_t flooded_commands = 0;
   std::uint64_t command_changes = 0;      ///< CommandChange events
   /// Stall: from stall_at_s to every commanded velocity 0 (0 if already), and from the stall's
@@ -227,6 +230,8 @@ class DeviceWorld {
   double val_close_until_s_ = 0;
   int val_closes_done_ = 0;
   bool flood_done_ = false;
+  bool flood_in_queue_ = false;  // commands of a flood_controller() still in the buffer
+  std::uint64_t val_flood_sent_ = 0;
   double next_val_flood_s_ = kNeverS;
 
   // Observation (observe_commands).
