@@ -59,6 +59,29 @@ bool implausible_motion(const kin::Loc& a, double t_a, const kin::Loc& b, double
   return moved_mm > kMaxArmSpeedMmS * dt + kGateSlackMm || turned_deg > kMaxArmRateDegS * dt + kGateSlackDeg;
 }
 
+bool implausible_acceleration(const kin::Loc& a0, double t0, const kin::Loc& a1, double t1, const kin::Loc& b,
+                              double t2) {
+  const double dt1 = t1 - t0, dt2 = t2 - t1;
+  if (!(dt1 > 0) || !(dt2 >= 0)) return false;
+  const double r = dt2 / dt1;
+  const double allowed = dt2 * (dt1 + dt2) / 2.0;  // the residual per unit of acceleration
+  const kin::Vec3 p0(a0.x, a0.y, a0.z), p1(a1.x, a1.y, a1.z), pb(b.x, b.y, b.z);
+  const kin::Vec3 predicted = p1 + (p1 - p0) * r;
+  const double slack_mm = kAccelSlackMm + 0.05 * std::sqrt(3.0) * (2.0 + 2.0 * r);
+  if ((pb - predicted).norm() > kMaxArmAccelMmS2 * allowed + slack_mm) return true;
+  // Orientation: the last turn (in the TOOL frame), continued for r of its length.
+  const kin::Mat3 r0 = kin::lab_from_tool_rotation(a0.o, a0.a, a0.t);
+  const kin::Mat3 r1 = kin::lab_from_tool_rotation(a1.o, a1.a, a1.t);
+  const kin::Mat3 rb = kin::lab_from_tool_rotation(b.o, b.a, b.t);
+  const Eigen::AngleAxisd turn(r0.transpose() * r1);
+  const kin::Mat3 predicted_r = r1 * Eigen::AngleAxisd(turn.angle() * r, turn.axis()).toRotationMatrix();
+  const kin::Mat3 off = predicted_r.transpose() * rb;
+  const double off_deg = kin::rad_to_deg(std::acos(std::clamp((off.trace() - 1.0) / 2.0, -1.0, 1.0)));
+  // O, A, T each off by up to 0.05 deg turn the frame by up to 0.05 sqrt(3) deg.
+  const double slack_deg = kAccelSlackDeg + 0.05 * std::sqrt(3.0) * (2.0 + 2.0 * r);
+  return off_deg > kMaxArmAngularAccelDegS2 * allowed + slack_deg;
+}
+
 control::StabilizerConfig stabilizer_config(const config::Config& c) {
   control::StabilizerConfig s;
   const auto& st = c.stabilization;
@@ -237,14 +260,29 @@ void Engine::handle_sample(const drivers::ValSample& raw, double t_stamp_s, doub
     log(LogEvent::Level::warn, "VAL sample gives a non-finite location: ignored");
     return;
   }
-  if (last_sample_ && t_stamp_s - last_sample_->t_s < config_.stabilization.restart_gap_ms / 1000.0 &&
-      implausible_motion(last_sample_->loc, last_sample_->t_s, *loc, t_stamp_s) &&
-      ++consecutive_implausible_ < kImplausibleRun) {
-    ++implausible_;
-    return;
+  // The plausibility gates (docs/daemon.md "Line noise"): speed against the last accepted
+  // sample, acceleration against the two last; the kImplausibleRun-th refusal in a row is taken
+  // (the arm really is there) and restarts the acceleration gate's history.
+  const double gap_s = config_.stabilization.restart_gap_ms / 1000.0;
+  const bool recent = last_sample_ && t_stamp_s - last_sample_->t_s < gap_s;
+  if (!recent) previous_sample_.reset();
+  if (recent) {
+    const bool too_fast = implausible_motion(last_sample_->loc, last_sample_->t_s, *loc, t_stamp_s);
+    const bool too_sudden = !too_fast && previous_sample_ &&
+                            implausible_acceleration(previous_sample_->loc, previous_sample_->t_s, last_sample_->loc,
+                                                     last_sample_->t_s, *loc, t_stamp_s);
+    if (too_fast || too_sudden) {
+      if (++consecutive_implausible_ < kImplausibleRun) {
+        ++(too_fast ? implausible_ : implausible_acceleration_);
+        return;
+      }
+      previous_sample_.reset();
+      last_sample_.reset();
+    }
   }
   consecutive_implausible_ = 0;
   ++samples_;
+  previous_sample_ = last_sample_;
   last_sample_ = LastSample{t_stamp_s, *loc, raw};
   last_valid_s_ = t_now_s;
   const control::PoseSample sample{t_stamp_s, age_s, *loc};
@@ -764,7 +802,8 @@ nlohmann::json Engine::status(double t_s) const {
   s["stabilizer_status"] = control::to_string(stabilizer_.last().status);
 
   json counters;
-  json val{{"frames", samples_}, {"ignored_non_finite", samples_ignored_}, {"implausible_motion", implausible_}};
+  json val{{"frames", samples_}, {"ignored_non_finite", samples_ignored_}, {"implausible_motion", implausible_},
+            {"implausible_acceleration", implausible_acceleration_}};
   json rejects;
   const drivers::ValLineRejectCounters* rej = robotalk_ ? &robotalk_->rejections() : &poller_->rejections();
   for (std::size_t i = 0; i < drivers::kValLineRejectCount; ++i)

@@ -448,3 +448,90 @@ TEST(EngineReload, ANonReloadableChangeAppliesNothing) {
 
 }  // namespace
 }  // namespace gazed::daemon
+
+// The acceleration gate (engine.hpp, docs/daemon.md "Line noise"). Expectations from the
+// kinematics of a constant acceleration: a straight-line extrapolation over intervals dt1, dt2
+// misses a motion of constant acceleration a by exactly a dt2 (dt1 + dt2) / 2.
+namespace gazed::daemon {
+namespace {
+
+kin::Loc val_loc(double x, double y, double z, double o, double a, double t) {
+  return kin::Loc::from_val({x, y, z, o, a, t});
+}
+
+TEST(AccelerationGate, ConstantVelocityAndTheFastestScenarioReversalPass) {
+  const double dt = 0.038;  // a 37-byte frame at 9600 baud
+  // 100 mm/s along Y and 5 deg/s of O: no acceleration at all.
+  EXPECT_FALSE(implausible_acceleration(val_loc(1300, -98, 780, -6.4, -90, 0), 0, val_loc(1300, -94.2, 780, -6.21, -90, 0),
+                                        dt, val_loc(1300, -90.4, 780, -6.02, -90, 0), 2 * dt));
+  // sweep-y's reversal: 10 m/s^2, residual 10000 * 0.038 * 0.076 / 2 = 14.4 mm, under the
+  // 20 m/s^2 limit's 28.9 mm.
+  auto y = [](double t, double a) { return 500.0 + 1000.0 * t - a * t * t / 2.0; };
+  EXPECT_FALSE(implausible_acceleration(val_loc(1300, y(0, 1e4), 780, 0, -90, 0), 0, val_loc(1300, y(dt, 1e4), 780, 0, -90, 0),
+                                        dt, val_loc(1300, y(2 * dt, 1e4), 780, 0, -90, 0), 2 * dt));
+  // Three times that (43 mm off the line) is beyond it.
+  EXPECT_TRUE(implausible_acceleration(val_loc(1300, y(0, 3e4), 780, 0, -90, 0), 0, val_loc(1300, y(dt, 3e4), 780, 0, -90, 0),
+                                       dt, val_loc(1300, y(2 * dt, 3e4), 780, 0, -90, 0), 2 * dt));
+  // Times that do not increase: no verdict.
+  EXPECT_FALSE(implausible_acceleration(val_loc(0, 0, 0, 0, -90, 0), 1.0, val_loc(0, 0, 0, 0, -90, 0), 1.0,
+                                        val_loc(500, 0, 0, 0, -90, 0), 1.1));
+}
+
+TEST(AccelerationGate, AFlippedUnitsDigitOfAnAngleIsRefused) {
+  const double dt = 0.038;
+  const kin::Loc a0 = val_loc(1300, -98, 780, -6.4, -90, 0), a1 = val_loc(1300, -94.2, 780, -6.2, -90, 0);
+  // `T 0.0` read as `T 4.0` (bit 2 of the digit): a 4 deg turn about the approach axis, while
+  // the limit allows 360 * 0.038 * 0.076 / 2 = 0.52 deg plus 0.65 deg of VAL's rounding.
+  EXPECT_TRUE(implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 780, -6.0, -90, 4.0), 2 * dt));
+  // `T 2.0` too (bit 1), but a rounding's worth (0.1 deg) is not.
+  EXPECT_TRUE(implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 780, -6.0, -90, 2.0), 2 * dt));
+  EXPECT_FALSE(implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 780, -6.0, -90, 0.1), 2 * dt));
+  // `Z 780.0` read as `Z 788.0` (bit 3): 8 mm is within the 28.9 mm allowed (the speed gate
+  // does not catch it either); `Z 740.0` (tens digit, bit 2) is caught by the speed gate.
+  EXPECT_FALSE(implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 788, -6.0, -90, 0), 2 * dt));
+  EXPECT_TRUE(implausible_motion(a1, dt, val_loc(1300, -90.4, 740, -6.0, -90, 0), 2 * dt));
+}
+
+std::string c_frame(const std::array<double, 6>& v) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "C %.1f %.1f %.1f %.1f %.1f %.1f\r\n", v[0], v[1], v[2], v[3], v[4], v[5]);
+  return buf;
+}
+
+TEST(AccelerationGate, TheEngineRefusesAFlippedFrameAndTakesARealSuddenMoveOnTheThird) {
+  const config::LoadResult r = config::parse_config("log: {level: info}\n", "gate.yaml");
+  ASSERT_TRUE(r.ok()) << ::testing::PrintToString(r.messages());
+  Engine e(EngineSetup{*r.config, kin::HeadGeometry{}, {}}, 0.0);
+  e.on_line_up(kValPort, 0.0);
+  e.on_val_bytes(0.0, "\n");
+  const double dt = 0.038;
+  double t = 0;
+  auto send = [&](double y, double tt) {
+    t += dt;
+    e.on_val_bytes(t, c_frame({1300, y, 780, -6.4, -90, tt}));
+  };
+  // Ten frames at 100 mm/s, one with T flipped to 4.0, ten more.
+  for (int i = 0; i < 10; ++i) send(-98 + 3.8 * i, 0);
+  send(-98 + 3.8 * 10, 4.0);
+  for (int i = 11; i < 21; ++i) send(-98 + 3.8 * i, 0);
+  auto s = e.status(t);
+  EXPECT_EQ(s["counters"]["val"]["implausible_acceleration"].get<int>(), 1);
+  EXPECT_EQ(s["counters"]["val"]["implausible_motion"].get<int>(), 0);
+  EXPECT_NEAR(s["last_sample"]["loc"][1].get<double>(), -98 + 3.8 * 20, 1e-9);
+  // The arm really turns 6 deg about its approach axis within one interval (158 deg/s: under
+  // the speed gate) and stays there: off the extrapolation by 6 deg each time while the
+  // allowance grows with the gap (1.2, 2.4, 4.1 deg after one, two, three intervals): refused
+  // twice, taken the third time (kImplausibleRun), and every frame after it is accepted.
+  for (int i = 21; i < 31; ++i) send(-98 + 3.8 * i, 6.0);
+  s = e.status(t);
+  EXPECT_EQ(s["counters"]["val"]["implausible_acceleration"].get<int>(), 1 + 2);
+  EXPECT_EQ(s["counters"]["val"]["implausible_motion"].get<int>(), 0);
+  EXPECT_NEAR(s["last_sample"]["loc"][1].get<double>(), -98 + 3.8 * 30, 1e-9);
+  const kin::Loc last = kin::Loc::from_val(s["last_sample"]["loc"].get<std::array<double, 6>>());
+  const kin::Mat3 turned = kin::lab_from_tool_rotation(0, kin::deg_to_rad(-90), 0).transpose() *
+                           kin::lab_from_tool_rotation(last.o - kin::deg_to_rad(-6.4), last.a, last.t);
+  EXPECT_NEAR(kin::rad_to_deg(Eigen::AngleAxisd(turned).angle()), 6.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace gazed::daemon

@@ -123,8 +123,14 @@ TEST(E2E, GarbageAndTenPercentCorruptedFramesAreRejectedAndStabilizationHolds) {
   // Still on target: within a fraction of TR394's own error (about 1.4°), as the virtual-clock
   // test CorruptedFramesAreCountedAndStabilizationHolds bounds it; digit flips that survive
   // every check move a sample by up to a few mm.
-  EXPECT_LE(s["rms_deg"].get<double>(), 0.25) << s.dump();
-  EXPECT_LE(s["p95_deg"].get<double>(), 0.5) << s.dump();
+  RecordProperty("rms_deg", std::to_string(s["rms_deg"].get<double>()));
+  RecordProperty("p95_deg", std::to_string(s["p95_deg"].get<double>()));
+  // With the acceleration gate (docs/daemon.md "Line noise") the flips that survive the codec
+  // are mostly tenths and small mm digits: three runs gave rms 0.038-0.040°, p95 0.057-0.058°
+  // (a clean run: 0.034°). The bounds leave 2.5x of margin for a loaded machine and are still
+  // a fifth of what the speed gate alone allowed through (up to 2.2° rms).
+  EXPECT_LE(s["rms_deg"].get<double>(), 0.10) << s.dump();
+  EXPECT_LE(s["p95_deg"].get<double>(), 0.20) << s.dump();
   expect_clean_commands(s);
   EXPECT_EQ(s["faults"].get<int>(), 0);
 }

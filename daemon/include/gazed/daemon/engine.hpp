@@ -80,6 +80,25 @@ inline constexpr int kImplausibleRun = 3;
 /// Whether going from `a` (at t_a) to `b` (at t_b) is beyond the gate above.
 bool implausible_motion(const kin::Loc& a, double t_a, const kin::Loc& b, double t_b);
 
+/// The second gate (docs/daemon.md "Line noise"): the arm cannot change its velocity faster
+/// than these. A digit flipped in the units of an angle (`T 0.0` -> `T 4.0`) keeps the frame
+/// valid and slower than kMaxArmRateDegS, but it is a jump of the angular velocity no arm
+/// makes in one sample interval. The new sample is compared with the straight-line
+/// extrapolation of the two accepted samples before it; the residual allowed is the one a
+/// constant acceleration at the limit leaves, a (t2 - t1)(t2 - t0) / 2, plus the slack of VAL's
+/// one decimal (each of the three samples off by up to 0.05). The limits are twice the
+/// fastest reversal of the simulator's scenarios (sweep-y: 1000 mm/s reversed in 0.2 s,
+/// 10 m/s^2; sweep-o: 5.73 deg/s in 0.2 s, 57 deg/s^2) and above what the lab's Puma does
+/// carrying the head; a real, faster move is refused at most kImplausibleRun - 1 times.
+inline constexpr double kMaxArmAccelMmS2 = 20000.0;
+inline constexpr double kMaxArmAngularAccelDegS2 = 360.0;
+inline constexpr double kAccelSlackMm = 0.5;
+inline constexpr double kAccelSlackDeg = 0.3;
+/// Whether `b` at t2 departs from the extrapolation of `a0` (t0) and `a1` (t1) by more than
+/// the acceleration limits allow. False when the times are not increasing.
+bool implausible_acceleration(const kin::Loc& a0, double t0, const kin::Loc& a1, double t1, const kin::Loc& b,
+                              double t2);
+
 /// The stabilizer's configuration from the daemon's (docs/daemon.md "Config to controller").
 control::StabilizerConfig stabilizer_config(const config::Config& c);
 /// The motor links' configuration from the daemon's.
@@ -188,10 +207,14 @@ class Engine {
   double target_t_s_ = 0;
 
   std::optional<LastSample> last_sample_;
+  /// The accepted sample before last_sample_ (the acceleration gate's second point); empty
+  /// after a restart gap or a sample taken because the gate refused kImplausibleRun in a row.
+  std::optional<LastSample> previous_sample_;
   double last_valid_s_ = 0;
   std::uint64_t samples_ = 0;
   std::uint64_t samples_ignored_ = 0;
-  std::uint64_t implausible_ = 0;       ///< samples refused by the plausibility gate
+  std::uint64_t implausible_ = 0;       ///< samples refused by the plausibility gate (speed)
+  std::uint64_t implausible_acceleration_ = 0;  ///< samples refused by the acceleration gate
   int consecutive_implausible_ = 0;
   std::uint64_t motor_faults_ = 0;
   std::uint64_t aims_ = 0;
