@@ -38,11 +38,16 @@ kin::Mat3 reorthonormalize(const kin::Mat3& r) {
   return 0.5 * r * (3.0 * kin::Mat3::Identity() - r.transpose() * r);
 }
 
+bool finite(const PoseEstimate& e) {
+  return e.position_lab.allFinite() && e.velocity_lab.allFinite() && e.acceleration_lab.allFinite() &&
+         e.lab_from_tool.allFinite() && e.angular_velocity_lab.allFinite() && e.angular_acceleration_lab.allFinite();
+}
+
 }  // namespace
 
 bool PoseFilter::update(double t_s, const kin::Vec3& p, const kin::Mat3& r) {
   if (!std::isfinite(t_s) || !p.allFinite() || !r.allFinite()) return false;
-  if (count_ > 0 && !(t_s > state_.t_s)) return false;
+  if (count_ > 0 && !(t_s - state_.t_s >= kMinUpdateIntervalS)) return false;
   PoseEstimate& s = state_;
   if (count_ == 0) {
     s = PoseEstimate{};
@@ -86,6 +91,10 @@ bool PoseFilter::update(double t_s, const kin::Vec3& p, const kin::Mat3& r) {
   }
   s.t_s = t_s;
   ++count_;
+  if (!finite(s)) {
+    count_ = 0;
+    return update(t_s, p, r);
+  }
   return true;
 }
 

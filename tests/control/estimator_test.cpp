@@ -110,5 +110,24 @@ TEST(PoseFilter, RejectsOutOfOrderAndNonFiniteSamples) {
   EXPECT_EQ(f.count(), 1U);
 }
 
+TEST(PoseFilter, StampsCloserThanAMillisecondAreRefusedAndTheEstimateStaysSane) {
+  // A busy host reads two frames in one chunk: the second arrives 1 µs after the first, half a
+  // VAL decimal away. Those are refused (beta/dt would turn 0.05 mm into 10^4 mm/s), and the
+  // filter keeps tracking the true motion: 100 mm/s along Y, sampled at 25 Hz.
+  PoseFilter f(AbgGains::fading_memory(0.6), AbgGains::fading_memory(0.6));
+  const kin::Mat3 r = kin::Mat3::Identity();
+  int refused = 0;
+  for (int i = 0; i < 200; ++i) {
+    const double t = 0.04 * i;
+    EXPECT_TRUE(f.update(t, kin::Vec3(1300, 100.0 * t, 780), r)) << i;
+    if (!f.update(t + 1e-6, kin::Vec3(1300, 100.0 * t + 0.05, 780), r)) ++refused;
+  }
+  EXPECT_EQ(refused, 200);
+  EXPECT_NEAR(f.state().velocity_lab.y(), 100.0, 1e-6);
+  EXPECT_NEAR(f.state().position_lab.y(), 100.0 * 0.04 * 199, 1e-6);
+  // 1 ms apart is accepted.
+  EXPECT_TRUE(f.update(0.04 * 199 + 1e-3, kin::Vec3(1300, 100.0 * (0.04 * 199 + 1e-3), 780), r));
+}
+
 }  // namespace
 }  // namespace gazed::control

@@ -39,6 +39,12 @@ struct PoseEstimate {
   kin::Vec3 angular_acceleration_lab = kin::Vec3::Zero();  ///< rad/s^2
 };
 
+/// Two stamps closer than this carry no velocity, only the noise of the stamps and of VAL's
+/// decimals: the gains' beta/dt and gamma/dt^2 would turn that noise into rates of 10^6 and
+/// more (a busy host reads several frames in one chunk). 1 ms is 40 times less than one frame
+/// at 9600 baud (PROTOCOLS.md) and a tenth of the interval of the fastest pty feeds tested.
+inline constexpr double kMinUpdateIntervalS = 1e-3;
+
 class PoseFilter {
  public:
   explicit PoseFilter(const AbgGains& position = AbgGains{}, const AbgGains& rotation = AbgGains{})
@@ -47,8 +53,10 @@ class PoseFilter {
   void reset() { count_ = 0; }
   /// Incorporates a pose measured at t_s. The first sample sets the pose (rates zero), the
   /// second the velocities by a two-point difference; filtering starts with the third.
-  /// Returns false and changes nothing when t_s is not after the previous sample or a value is
-  /// not finite.
+  /// Returns false and changes nothing when t_s is not at least kMinUpdateIntervalS after the
+  /// previous sample or a value is not finite. Should the state ever become non-finite (it
+  /// cannot from finite inputs at those intervals, but nothing may hold the head forever),
+  /// the filter starts afresh from this sample.
   bool update(double t_s, const kin::Vec3& position_lab, const kin::Mat3& lab_from_tool);
 
   std::size_t count() const { return count_; }
