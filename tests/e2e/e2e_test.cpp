@@ -287,13 +287,11 @@ TEST(E2E, AModeSwitchByReloadIsBumplessAtTheControllerAndSigtermStops) {
   auto& [dir, sim, gazed] = run;
   sim.wait_until(9.0);
   EXPECT_EQ(gazed.state(), "stabilizing");
-  // Rewrite the file with another mode and reload (gazectl reload; SIGHUP does the same).
+  // Rewrite the file with another mode and reload with SIGHUP (what ExecReload sends).
   write_config(dir,
                "stabilization:\n  mode: differencing\n  target_lab_mm: [2140, -170, 805]\n");
   const double t_switch = sim.t();
-  const auto reply = gazed.ctl({"reload"});
-  ASSERT_TRUE(reply) << "reload";
-  EXPECT_TRUE(reply->value("ok", false)) << reply->dump();
+  gazed.process().signal(SIGHUP);
   // The stabilizer takes the new mode with the next sample (one frame, 40 ms).
   json st;
   EXPECT_TRUE(eventually(2.0, [&] { return (st = gazed.status()).value("mode", "") == "differencing"; }));
@@ -301,6 +299,25 @@ TEST(E2E, AModeSwitchByReloadIsBumplessAtTheControllerAndSigtermStops) {
   EXPECT_EQ(st["config"]["generation"].get<int>(), 2) << st["config"].dump();
   sim.wait_until(15.0);
   EXPECT_EQ(gazed.state(), "stabilizing");
+  // An invalid file is refused (gazectl reload): the reply names the key, the old
+  // configuration stays (generation 2, differencing), status shows the refusal, and gazed
+  // goes on stabilizing. Then a valid one (back to predictive) is taken: generation 3.
+  write_config(dir, "stabilization:\n  mode: sideways\n  target_lab_mm: [2140, -170, 805]\n");
+  const auto refused = gazed.ctl({"reload"}, 1);  // gazectl exits 1 on a refusal
+  ASSERT_TRUE(refused) << "reload";
+  EXPECT_FALSE(refused->value("ok", true)) << refused->dump();
+  EXPECT_NE(refused->value("error", "").find("stabilization.mode"), std::string::npos) << refused->dump();
+  st = gazed.status();
+  EXPECT_EQ(st["config"]["generation"].get<int>(), 2) << st["config"].dump();
+  EXPECT_EQ(st["config"]["last_reload"].get<std::string>().rfind("refused", 0), 0u) << st["config"].dump();
+  EXPECT_EQ(st.value("mode", ""), "differencing");
+  EXPECT_EQ(st.value("state", ""), "stabilizing");
+  write_config(dir, "stabilization:\n  mode: predictive\n  target_lab_mm: [2140, -170, 805]\n");
+  const auto taken = gazed.ctl({"reload"});
+  ASSERT_TRUE(taken) << "reload";
+  EXPECT_TRUE(taken->value("ok", false)) << taken->dump();
+  EXPECT_EQ(taken->value("generation", 0), 3) << taken->dump();
+  EXPECT_TRUE(eventually(2.0, [&] { return gazed.status().value("mode", "") == "predictive"; }));
   EXPECT_EQ(gazed.terminate(5.0), std::optional<int>(0)) << gazed.process().err();
   sleep_s(0.3);
   const json s = sim.finish();

@@ -206,7 +206,8 @@ class Gazed {
   const std::string& socket() const { return socket_; }
 
   /// `gazectl --socket S --json <args>`: its reply, or nullopt (the failure is reported).
-  std::optional<json> ctl(const std::vector<std::string>& args) const {
+  /// `expect_rc`: gazectl's exit status expected (1: a refused request, the reply still JSON).
+  std::optional<json> ctl(const std::vector<std::string>& args, int expect_rc = 0) const {
     static int n = 0;
     const std::string out = socket_ + ".ctl" + std::to_string(++n);
     std::vector<std::string> argv{GAZED_E2E_GAZECTL, "--socket", socket_, "--json"};
@@ -214,7 +215,7 @@ class Gazed {
     Process p(argv, out, out + ".err");
     const auto rc = p.wait(10.0);
     const std::string text = p.out();
-    if (rc != 0) {
+    if (rc != expect_rc) {
       ADD_FAILURE() << "gazectl " << args.at(0) << " exited " << (rc ? std::to_string(*rc) : "late") << ": " << text
                     << p.err();
       return std::nullopt;
