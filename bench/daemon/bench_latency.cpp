@@ -387,7 +387,7 @@ int run_cpu(const Common& c, const CpuArgs& a, const std::string& cmd) {
     const double pct = 100.0 * (*cpu1 - *cpu0) / wall;
     std::printf("%-6s %10.3f %10.2f %12.2f\n", name.c_str(), pct, *cpu1 - *cpu0, per_frame);
     json r{{"cpu_percent_of_one_core", pct}, {"cpu_s", *cpu1 - *cpu0}, {"wall_s", wall}, {"frames", n},
-           {"command_lines_per_frame", per_frame}, {"late_frames", pacer.late()}};
+           {"command_lines_per_frame", per_frame}, {"late_wakeups", pacer.late()}};
     if (status) r["state"] = (*status).value("state", "");
     if (p == Program::gazed && r.value("state", "") != "stabilizing") ok = false;
     if (per_frame < 0.99) ok = false;
@@ -427,11 +427,13 @@ int run_rss(const Common& c, const RssArgs& a, const std::string& cmd) {
   json samples = json::array();
   std::vector<std::pair<double, double>> pts;
   double next_sample = 0;
-  const auto n = static_cast<std::uint64_t>(a.duration_s * a.rate_hz);
-  for (std::uint64_t i = 0; i < n; ++i) {
+  // Until the wall time is up (slots a busy machine made the pacer skip are not made up).
+  std::uint64_t n = 0;
+  for (double t = 0; t < a.duration_s;) {
     pacer.wait_next();
     rig.send(frames.now());
-    const double t = static_cast<double>(monotonic_ns() - w0) * 1e-9;
+    const std::uint64_t i = n++;
+    t = static_cast<double>(monotonic_ns() - w0) * 1e-9;
     if (t >= next_sample) {
       next_sample += a.sample_every_s;
       const auto rss = gazed::bench::process_rss_kb(rig.pid());
@@ -487,7 +489,8 @@ int run_rss(const Common& c, const RssArgs& a, const std::string& cmd) {
            {"slope_kb_per_hour", slope},
            {"cpu_percent_of_one_core", cpu0 && cpu1 ? 100.0 * (*cpu1 - *cpu0) / wall : -1.0},
            {"command_lines_per_frame", per_frame},
-           {"late_frames", pacer.late() - late0},
+           {"frames", n},
+           {"late_wakeups", pacer.late() - late0},
            {"write_stalls", rig.write_stalls()},
            {"samples_t_s_rss_kb", samples},
            {"targets", {{"flat", flat}, {"allowed_growth_kb", allowed}, {"pass", flat}}}};
