@@ -164,7 +164,7 @@ struct LatencyArgs {
   std::uint64_t settle = 200;
 };
 
-constexpr std::int64_t kAnswerTimeoutNs = 500'000'000;  // a frame not answered by then is unanswered
+constexpr std::int64_t kAnswerTimeoutNs = 100'000'000;  // well under gazed's VAL watchdog (250 ms)
 constexpr std::int64_t kQuietNs = 2'000'000;
 
 void sleep_ns(long ns) {

@@ -1,8 +1,8 @@
-# BenchLatencySmoke: runs `bench_latency latency` for 300 frames and checks that it worked:
+# BenchLatencySmoke: runs `bench_latency latency` for 200 frames at 20 Hz (VAL's own rate) and checks that it worked:
 # exit status 0, the JSON parses, and each program answered every measured frame with a
 # command line. No latency figure is checked (that is the benchmark's job, not CI's).
-set(frames 300)
-execute_process(COMMAND ${HARNESS} latency --frames ${frames} --rate 100 --settle 50 --json ${OUT}
+set(frames 200)
+execute_process(COMMAND ${HARNESS} latency --frames ${frames} --rate 20 --settle 20 --json ${OUT}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 50)
 message("${out}${err}")
 if(NOT rc EQUAL 0)
