@@ -67,7 +67,9 @@ bool implausible_acceleration(const kin::Loc& a0, double t0, const kin::Loc& a1,
   const double allowed = dt2 * (dt1 + dt2) / 2.0;  // the residual per unit of acceleration
   const kin::Vec3 p0(a0.x, a0.y, a0.z), p1(a1.x, a1.y, a1.z), pb(b.x, b.y, b.z);
   const kin::Vec3 predicted = p1 + (p1 - p0) * r;
-  const double slack_mm = kAccelSlackMm + 0.05 * std::sqrt(3.0) * (2.0 + 2.0 * r);
+  const double spread = 2.0 + 2.0 * r;  // how the three samples' errors add up in the residual
+  const double speed_mm_s = (p1 - p0).norm() / dt1;
+  const double slack_mm = kAccelSlackMm + (0.05 * std::sqrt(3.0) + speed_mm_s * kStampJitterS) * spread;
   if ((pb - predicted).norm() > kMaxArmAccelMmS2 * allowed + slack_mm) return true;
   // Orientation: the last turn (in the TOOL frame), continued for r of its length.
   const kin::Mat3 r0 = kin::lab_from_tool_rotation(a0.o, a0.a, a0.t);
@@ -78,7 +80,8 @@ bool implausible_acceleration(const kin::Loc& a0, double t0, const kin::Loc& a1,
   const kin::Mat3 off = predicted_r.transpose() * rb;
   const double off_deg = kin::rad_to_deg(std::acos(std::clamp((off.trace() - 1.0) / 2.0, -1.0, 1.0)));
   // O, A, T each off by up to 0.05 deg turn the frame by up to 0.05 sqrt(3) deg.
-  const double slack_deg = kAccelSlackDeg + 0.05 * std::sqrt(3.0) * (2.0 + 2.0 * r);
+  const double rate_deg_s = kin::rad_to_deg(turn.angle()) / dt1;
+  const double slack_deg = kAccelSlackDeg + (0.05 * std::sqrt(3.0) + rate_deg_s * kStampJitterS) * spread;
   return off_deg > kMaxArmAngularAccelDegS2 * allowed + slack_deg;
 }
 

@@ -465,13 +465,20 @@ TEST(AccelerationGate, ConstantVelocityAndTheFastestScenarioReversalPass) {
   EXPECT_FALSE(implausible_acceleration(val_loc(1300, -98, 780, -6.4, -90, 0), 0, val_loc(1300, -94.2, 780, -6.21, -90, 0),
                                         dt, val_loc(1300, -90.4, 780, -6.02, -90, 0), 2 * dt));
   // sweep-y's reversal: 10 m/s^2, residual 10000 * 0.038 * 0.076 / 2 = 14.4 mm, under the
-  // 20 m/s^2 limit's 28.9 mm.
+  // 20 m/s^2 limit's 28.9 mm (plus, at 1000 mm/s, 4 x 5 mm of stamp jitter: 49.8 mm).
   auto y = [](double t, double a) { return 500.0 + 1000.0 * t - a * t * t / 2.0; };
   EXPECT_FALSE(implausible_acceleration(val_loc(1300, y(0, 1e4), 780, 0, -90, 0), 0, val_loc(1300, y(dt, 1e4), 780, 0, -90, 0),
                                         dt, val_loc(1300, y(2 * dt, 1e4), 780, 0, -90, 0), 2 * dt));
-  // Three times that (43 mm off the line) is beyond it.
-  EXPECT_TRUE(implausible_acceleration(val_loc(1300, y(0, 3e4), 780, 0, -90, 0), 0, val_loc(1300, y(dt, 3e4), 780, 0, -90, 0),
-                                       dt, val_loc(1300, y(2 * dt, 3e4), 780, 0, -90, 0), 2 * dt));
+  // Five times that (72 mm off the line) is beyond it.
+  EXPECT_TRUE(implausible_acceleration(val_loc(1300, y(0, 5e4), 780, 0, -90, 0), 0, val_loc(1300, y(dt, 5e4), 780, 0, -90, 0),
+                                       dt, val_loc(1300, y(2 * dt, 5e4), 780, 0, -90, 0), 2 * dt));
+  // At 100 Hz on a busy host: 600 mm/s, no acceleration, the middle stamp 4 ms late (the
+  // pose is where the arm was at the true time 10 ms): stamps 0, 14, 20 ms, positions 0, 6, 12.
+  // The line through the first two gives 8.57 at 20 ms, 3.43 mm off, beyond the acceleration
+  // allowance (20000 x 0.006 x 0.020 / 2 = 1.2 mm) plus rounding (0.75 mm); the jitter
+  // allowance (6/0.014 mm/s x 5 ms x 2.86 = 6.1 mm) keeps it.
+  EXPECT_FALSE(implausible_acceleration(val_loc(1300, 0, 780, 0, -90, 0), 0, val_loc(1300, 6, 780, 0, -90, 0), 0.014,
+                                        val_loc(1300, 12, 780, 0, -90, 0), 0.020));
   // Times that do not increase: no verdict.
   EXPECT_FALSE(implausible_acceleration(val_loc(0, 0, 0, 0, -90, 0), 1.0, val_loc(0, 0, 0, 0, -90, 0), 1.0,
                                         val_loc(500, 0, 0, 0, -90, 0), 1.1));

@@ -94,6 +94,10 @@ inline constexpr double kMaxArmAccelMmS2 = 20000.0;
 inline constexpr double kMaxArmAngularAccelDegS2 = 360.0;
 inline constexpr double kAccelSlackMm = 0.5;
 inline constexpr double kAccelSlackDeg = 0.3;
+/// How far a host stamp may be off the frame's true time (a busy host reads late; found by
+/// bench_latency at 100 Hz): each of the three stamps off by this moves the extrapolation by
+/// the speed times it, (2 + 2 dt2/dt1) times in all.
+inline constexpr double kStampJitterS = 0.005;
 /// Whether `b` at t2 departs from the extrapolation of `a0` (t0) and `a1` (t1) by more than
 /// the acceleration limits allow. False when the times are not increasing.
 bool implausible_acceleration(const kin::Loc& a0, double t0, const kin::Loc& a1, double t1, const kin::Loc& b,
