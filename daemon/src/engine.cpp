@@ -1,6 +1,7 @@
 #include "gazed/daemon/engine.hpp"
 
 #include "gazed/config/reload.hpp"
+#include "gazed/control/so3.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -31,6 +32,14 @@ nlohmann::json axes_json(const std::array<double, 3>& v) {
 
 double rad_to_deg(double r) { return kin::rad_to_deg(r); }
 
+kin::Vec3 position_of(const kin::Loc& l) { return {l.x, l.y, l.z}; }
+kin::Mat3 rotation_of(const kin::Loc& l) { return kin::lab_from_tool_rotation(l.o, l.a, l.t); }
+/// The angle of the rotation from `from` to `to` (not the O, A, T differences, which are
+/// meaningless at A = -90°, ERRATA 3), deg.
+double turn_deg(const kin::Mat3& from, const kin::Mat3& to) {
+  return kin::rad_to_deg(control::so3_log(from.transpose() * to).norm());
+}
+
 }  // namespace
 
 const char* to_string(Phase p) {
@@ -51,11 +60,8 @@ const char* to_string(Phase p) {
 
 bool implausible_motion(const kin::Loc& a, double t_a, const kin::Loc& b, double t_b) {
   const double dt = std::abs(t_b - t_a);
-  const double moved_mm = std::sqrt((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y) + (b.z - a.z) * (b.z - a.z));
-  // The rotation between the two orientations (not the O, A, T differences, which are
-  // meaningless at A = -90°, ERRATA 3).
-  const kin::Mat3 r = kin::lab_from_tool_rotation(a.o, a.a, a.t).transpose() * kin::lab_from_tool_rotation(b.o, b.a, b.t);
-  const double turned_deg = kin::rad_to_deg(std::acos(std::clamp((r.trace() - 1.0) / 2.0, -1.0, 1.0)));
+  const double moved_mm = (position_of(b) - position_of(a)).norm();
+  const double turned_deg = turn_deg(rotation_of(a), rotation_of(b));
   return moved_mm > kMaxArmSpeedMmS * dt + kGateSlackMm || turned_deg > kMaxArmRateDegS * dt + kGateSlackDeg;
 }
 
@@ -65,24 +71,22 @@ bool implausible_acceleration(const kin::Loc& a0, double t0, const kin::Loc& a1,
   if (!(dt1 > 0) || !(dt2 >= 0)) return false;
   const double r = dt2 / dt1;
   const double allowed = dt2 * (dt1 + dt2) / 2.0;  // the residual per unit of acceleration
-  const kin::Vec3 p0(a0.x, a0.y, a0.z), p1(a1.x, a1.y, a1.z), pb(b.x, b.y, b.z);
+  const double spread = 2.0 + 2.0 * r;             // how the three samples' errors add up in the residual
+  // O, A, T each off by up to 0.05 deg turn the frame by up to 0.05 sqrt(3) deg; X, Y, Z each
+  // off by 0.05 mm move it by up to 0.05 sqrt(3) mm.
+  const double rounding = 0.05 * std::sqrt(3.0);
+  const kin::Vec3 p0 = position_of(a0), p1 = position_of(a1);
   const kin::Vec3 predicted = p1 + (p1 - p0) * r;
-  const double spread = 2.0 + 2.0 * r;  // how the three samples' errors add up in the residual
   const double speed_mm_s = (p1 - p0).norm() / dt1;
-  const double slack_mm = kAccelSlackMm + (0.05 * std::sqrt(3.0) + speed_mm_s * kStampJitterS) * spread;
-  if ((pb - predicted).norm() > kMaxArmAccelMmS2 * allowed + slack_mm) return true;
+  const double slack_mm = kAccelSlackMm + (rounding + speed_mm_s * kStampJitterS) * spread;
+  if ((position_of(b) - predicted).norm() > kMaxArmAccelMmS2 * allowed + slack_mm) return true;
   // Orientation: the last turn (in the TOOL frame), continued for r of its length.
-  const kin::Mat3 r0 = kin::lab_from_tool_rotation(a0.o, a0.a, a0.t);
-  const kin::Mat3 r1 = kin::lab_from_tool_rotation(a1.o, a1.a, a1.t);
-  const kin::Mat3 rb = kin::lab_from_tool_rotation(b.o, b.a, b.t);
-  const Eigen::AngleAxisd turn(r0.transpose() * r1);
-  const kin::Mat3 predicted_r = r1 * Eigen::AngleAxisd(turn.angle() * r, turn.axis()).toRotationMatrix();
-  const kin::Mat3 off = predicted_r.transpose() * rb;
-  const double off_deg = kin::rad_to_deg(std::acos(std::clamp((off.trace() - 1.0) / 2.0, -1.0, 1.0)));
-  // O, A, T each off by up to 0.05 deg turn the frame by up to 0.05 sqrt(3) deg.
-  const double rate_deg_s = kin::rad_to_deg(turn.angle()) / dt1;
-  const double slack_deg = kAccelSlackDeg + (0.05 * std::sqrt(3.0) + rate_deg_s * kStampJitterS) * spread;
-  return off_deg > kMaxArmAngularAccelDegS2 * allowed + slack_deg;
+  const kin::Mat3 r0 = rotation_of(a0), r1 = rotation_of(a1);
+  const kin::Vec3 turn = control::so3_log(r0.transpose() * r1);
+  const kin::Mat3 predicted_r = r1 * control::so3_exp(turn * r);
+  const double rate_deg_s = kin::rad_to_deg(turn.norm()) / dt1;
+  const double slack_deg = kAccelSlackDeg + (rounding + rate_deg_s * kStampJitterS) * spread;
+  return turn_deg(predicted_r, rotation_of(b)) > kMaxArmAngularAccelDegS2 * allowed + slack_deg;
 }
 
 control::StabilizerConfig stabilizer_config(const config::Config& c) {
