@@ -6,6 +6,12 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# Debian's ccache, when installed (scripts/install-deps installs it), speeds rebuilds.
+find_program(GAZED_CCACHE ccache)
+if(GAZED_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${GAZED_CCACHE})
+endif()
+
 option(GAZED_WERROR "Treat warnings as errors" OFF)
 option(GAZED_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GAZED_BUILD_TESTS "Build the GoogleTest suites" ON)

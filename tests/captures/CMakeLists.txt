@@ -22,6 +22,9 @@ endforeach()
 # (docs/replay.md "Real time").
 add_test(NAME Replay.Realtime.robotalk-predictive
          COMMAND gazereplay --realtime --gazed $<TARGET_FILE:gazed> --compare-until 3 ${probe})
-set_tests_properties(Replay.Realtime.robotalk-predictive PROPERTIES LABELS e2e TIMEOUT 60)
+# RUN_SERIAL like every e2e test: its timing (±40 ms) must not share the cores with a parallel
+# ctest's other tests (it failed in one of two fresh-clone runs under `ctest -j` without it).
+set_tests_properties(Replay.Realtime.robotalk-predictive PROPERTIES LABELS e2e TIMEOUT 60
+                     RUN_SERIAL TRUE)
 
 gazed_add_gtest(replay_tests SOURCES compare_test.cpp LIBS gazed::replay)
