@@ -1,6 +1,7 @@
-// The parameter table: every key of gazed.yaml declared once, with its type, default, bounds or
-// allowed values, unit, description, reloadability and the Config field it sets. docs/config.md
-// explains each choice; its table is markdown_table() of this one.
+// The parameter table: every key of gazed.yaml declared once, with its type,
+// default, bounds or allowed values, unit, description, reloadability and the
+// Config field it sets. docs/config.md explains each choice; its table is
+// markdown_table() of this one.
 
 #include "param_table.hpp"
 
@@ -19,8 +20,10 @@
 namespace gazed::config::detail {
 namespace {
 
-constexpr bool kReload = true;    // a SIGHUP reload may change it
-constexpr bool kRestart = false;  // changing it needs a restart: a line, a link or the process
+// What a reload of a field retunes (params.hpp); kRestart: it needs a restart
+// (a line, a link or the process).
+constexpr Retunes kRestart = kRestartOnly;
+constexpr Retunes kStabilizer = kRetuneStabilizer;
 
 // ---------------------------------------------------------------------------------------------
 // Reading scalars
@@ -37,14 +40,16 @@ std::string describe(const YAML::Node& n) {
   return "'" + n.Scalar() + "'";
 }
 
-// A plain (unquoted) scalar, or one explicitly tagged with one of `tags` (e.g. !!int).
+// A plain (unquoted) scalar, or one explicitly tagged with one of `tags` (e.g.
+// !!int).
 bool is_plain_or_tagged(const YAML::Node& n, std::initializer_list<std::string_view> tags) {
   if (!n.IsScalar()) return false;
   if (n.Tag() == "?") return true;
   return std::find(tags.begin(), tags.end(), n.Tag()) != tags.end();
 }
 
-// Shortest text that reads back to the same double; whole numbers without an exponent.
+// Shortest text that reads back to the same double; whole numbers without an
+// exponent.
 std::string number_text(double v) {
   if (std::abs(v) < 1e15 && v == std::trunc(v)) return std::to_string(static_cast<std::int64_t>(v));
   std::array<char, 32> buf{};
@@ -56,14 +61,16 @@ std::string number_text(int v) { return std::to_string(v); }
 
 bool is_non_finite_spelling(std::string_view s) {
   std::string lower;
-  for (char ch : s) lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(ch))));
+  for (char ch : s)
+    lower.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(ch))));
   if (!lower.empty() && (lower.front() == '+' || lower.front() == '-')) lower.erase(0, 1);
   return lower == ".inf" || lower == ".nan" || lower == "inf" || lower == "nan" ||
          lower == "infinity";
 }
 
-// Reads a number of type T (an integer type or double) from a node; reports and returns nullopt
-// when the node is not one. `key` and `what` ("" or "y: ") label the message.
+// Reads a number of type T (an integer type or double) from a node; reports and
+// returns nullopt when the node is not one. `key` and `what` ("" or "y: ")
+// label the message.
 template <class T>
 std::optional<T> read_number(const YAML::Node& n, const YAML::Mark& mark, Reporter& r,
                              const std::string& key, const std::string& what) {
@@ -133,14 +140,17 @@ bool check_bounds(T v, const Bounds<T>& b, const YAML::Mark& mark, Reporter& r,
   }
   if (b.max_exclusive ? !(v < b.max) : v > b.max) {
     r.error(mark, key,
-            what + number_text(v) + (b.max_exclusive ? " must be less than " : " is above the maximum ") +
+            what + number_text(v) +
+                (b.max_exclusive ? " must be less than " : " is above the maximum ") +
                 number_text(b.max));
     return false;
   }
   return true;
 }
 
-std::string count_text(std::size_t n) { return std::to_string(n) + (n == 1 ? " number" : " numbers"); }
+std::string count_text(std::size_t n) {
+  return std::to_string(n) + (n == 1 ? " number" : " numbers");
+}
 
 // A string value: any scalar; an empty value reads as "".
 std::optional<std::string> read_string(const Place& p, Reporter& r, const std::string& key,
@@ -184,17 +194,19 @@ std::string list_text(const std::array<T, N>& v) {
   return s + "]";
 }
 
-// A flow list of exactly N numbers of type T: a wrong shape is "expected <expected>, got ...";
-// each element is read wide (int64 or double, so nothing wraps), checked against its bounds and
-// reported at its own column, then narrowed.
+// A flow list of exactly N numbers of type T: a wrong shape is "expected
+// <expected>, got ..."; each element is read wide (int64 or double, so nothing
+// wraps), checked against its bounds and reported at its own column, then
+// narrowed.
 template <class T, std::size_t N>
 std::optional<std::array<T, N>> read_list(const Place& p, Reporter& r, const std::string& key,
                                           const std::string& expected,
                                           const std::array<const char*, N>& names,
                                           const std::array<Bounds<double>, N>& bounds) {
   if (!p.value.IsSequence() || p.value.size() != N) {
-    r.error(p.mark(), key, "expected " + expected + ", got " +
-                               (p.value.IsSequence() ? count_text(p.value.size()) : describe(p.value)));
+    r.error(p.mark(), key,
+            "expected " + expected + ", got " +
+                (p.value.IsSequence() ? count_text(p.value.size()) : describe(p.value)));
     return std::nullopt;
   }
   using Wide = std::conditional_t<std::is_integral_v<T>, std::int64_t, double>;
@@ -224,24 +236,32 @@ std::array<Bounds<double>, N> same_bounds(const Bounds<double>& b) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Builders, one per kind of value. `at` is a generic lambda giving the field of a Config.
+// Builders, one per kind of value. `at` is a generic lambda giving the field of
+// a Config.
 
 template <class Access>
 using FieldOf = std::remove_cvref_t<decltype(std::declval<Access>()(std::declval<Config&>()))>;
 
 Decl info(std::string path, std::string type, std::string allowed, std::string unit,
-          bool reloadable, std::string description) {
+          Retunes reloadable, std::string description) {
   Decl d;
-  d.info = ParamInfo{std::move(path), std::move(type), {}, std::move(allowed), std::move(unit),
-                     std::move(description), reloadable};
+  d.info = ParamInfo{std::move(path),
+                     std::move(type),
+                     {},
+                     std::move(allowed),
+                     std::move(unit),
+                     std::move(description),
+                     reloadable != kRestartOnly,
+                     reloadable};
   return d;
 }
 
 template <class Access>
 Decl integer(std::string path, std::int64_t def, Bounds<std::int64_t> b, std::string unit,
-             bool reloadable, std::string description, Access at) {
+             Retunes reloadable, std::string description, Access at) {
   using T = FieldOf<Access>;
-  Decl d = info(path, "integer", bounds_text(b), std::move(unit), reloadable, std::move(description));
+  Decl d =
+      info(path, "integer", bounds_text(b), std::move(unit), reloadable, std::move(description));
   d.set_default = [at, def](Config& c) { at(c) = static_cast<T>(def); };
   d.parse = [at, b, path](const Place& p, Config& c, Reporter& r) {
     const auto v = read_number<std::int64_t>(p.value, p.mark(), r, path, "");
@@ -256,9 +276,10 @@ Decl integer(std::string path, std::int64_t def, Bounds<std::int64_t> b, std::st
 // An integer from a fixed set (baud rates, data bits, stop bits).
 template <class Access>
 Decl integer_of(std::string path, int def, std::vector<int> allowed, std::string unit,
-                bool reloadable, std::string description, Access at) {
+                Retunes reloadable, std::string description, Access at) {
   std::string text;
-  for (std::size_t i = 0; i < allowed.size(); ++i) text += (i ? ", " : "") + std::to_string(allowed[i]);
+  for (std::size_t i = 0; i < allowed.size(); ++i)
+    text += (i ? ", " : "") + std::to_string(allowed[i]);
   Decl d = info(path, "integer", text, std::move(unit), reloadable, std::move(description));
   d.set_default = [at, def](Config& c) { at(c) = def; };
   d.parse = [at, allowed, text, path](const Place& p, Config& c, Reporter& r) {
@@ -276,9 +297,10 @@ Decl integer_of(std::string path, int def, std::vector<int> allowed, std::string
 }
 
 template <class Access>
-Decl real(std::string path, double def, Bounds<double> b, std::string unit, bool reloadable,
+Decl real(std::string path, double def, Bounds<double> b, std::string unit, Retunes reloadable,
           std::string description, Access at) {
-  Decl d = info(path, "number", bounds_text(b), std::move(unit), reloadable, std::move(description));
+  Decl d =
+      info(path, "number", bounds_text(b), std::move(unit), reloadable, std::move(description));
   d.set_default = [at, def](Config& c) { at(c) = def; };
   d.parse = [at, b, path](const Place& p, Config& c, Reporter& r) {
     const auto v = read_number<double>(p.value, p.mark(), r, path, "");
@@ -291,7 +313,7 @@ Decl real(std::string path, double def, Bounds<double> b, std::string unit, bool
 }
 
 template <class Access>
-Decl boolean(std::string path, bool def, bool reloadable, std::string description, Access at) {
+Decl boolean(std::string path, bool def, Retunes reloadable, std::string description, Access at) {
   Decl d = info(path, "boolean", "true, false", "", reloadable, std::move(description));
   d.set_default = [at, def](Config& c) { at(c) = def; };
   d.parse = [at, path](const Place& p, Config& c, Reporter& r) {
@@ -312,7 +334,7 @@ Decl boolean(std::string path, bool def, bool reloadable, std::string descriptio
 }
 
 template <class E, std::size_t N, class Access>
-Decl choice(std::string path, E def, std::array<E, N> all, bool reloadable,
+Decl choice(std::string path, E def, std::array<E, N> all, Retunes reloadable,
             std::string description, Access at) {
   std::vector<std::string> names;
   for (E e : all) names.emplace_back(to_string(e));
@@ -322,7 +344,8 @@ Decl choice(std::string path, E def, std::array<E, N> all, bool reloadable,
   d.set_default = [at, def](Config& c) { at(c) = def; };
   d.parse = [at, all, names, path](const Place& p, Config& c, Reporter& r) {
     if (!p.value.IsScalar()) {
-      r.error(p.mark(), path, "expected one of " + names.front() + ", ..., got " + describe(p.value));
+      r.error(p.mark(), path,
+              "expected one of " + names.front() + ", ..., got " + describe(p.value));
       return false;
     }
     for (std::size_t i = 0; i < N; ++i) {
@@ -345,10 +368,11 @@ struct PathRules {
 };
 
 template <class Access>
-Decl path_value(std::string path, std::string def, PathRules rules, bool reloadable,
+Decl path_value(std::string path, std::string def, PathRules rules, Retunes reloadable,
                 std::string description, Access at) {
-  std::string allowed = rules.allow_empty ? std::string("empty (") + rules.empty_means + ") or a path"
-                                          : std::string("a path");
+  std::string allowed = rules.allow_empty
+                            ? std::string("empty (") + rules.empty_means + ") or a path"
+                            : std::string("a path");
   if (rules.max_bytes < 4095) allowed += ", at most " + std::to_string(rules.max_bytes) + " bytes";
   Decl d = info(path, "path", allowed, "", reloadable, std::move(description));
   d.set_default = [at, def](Config& c) { at(c) = def; };
@@ -365,9 +389,9 @@ Decl path_value(std::string path, std::string def, PathRules rules, bool reloada
     }
     std::string full = join_path(r.base_dir(), *s);
     if (full.size() > rules.max_bytes) {
-      r.error(p.mark(), path, quote(full) + " is " + std::to_string(full.size()) +
-                                  " bytes long, more than the " + std::to_string(rules.max_bytes) +
-                                  " it may have");
+      r.error(p.mark(), path,
+              quote(full) + " is " + std::to_string(full.size()) + " bytes long, more than the " +
+                  std::to_string(rules.max_bytes) + " it may have");
       return false;
     }
     at(c) = std::move(full);
@@ -380,7 +404,7 @@ Decl path_value(std::string path, std::string def, PathRules rules, bool reloada
 // A fixed-length list of numbers, e.g. [x, y, z].
 template <std::size_t N, class Access>
 Decl real_list(std::string path, std::array<double, N> def, std::array<const char*, N> names,
-               Bounds<double> b, std::string unit, bool reloadable, std::string description,
+               Bounds<double> b, std::string unit, Retunes reloadable, std::string description,
                Access at) {
   const std::string shape = shape_text(names);
   Decl d = info(path, "list " + shape, "each in " + bounds_text(b), std::move(unit), reloadable,
@@ -399,14 +423,16 @@ Decl real_list(std::string path, std::array<double, N> def, std::array<const cha
 // [low, high] with low < high (strict) or low <= high.
 template <class Access>
 Decl interval(std::string path, Interval<double> def, Bounds<double> b, bool strict,
-              std::array<const char*, 2> names, std::string unit, bool reloadable,
+              std::array<const char*, 2> names, std::string unit, Retunes reloadable,
               std::string description, Access at) {
   using T = decltype(FieldOf<Access>::min);
   const std::string shape = shape_text(names);
-  const std::string type = std::string(std::is_integral_v<T> ? "integer" : "number") + " pair " + shape;
-  Decl d = info(path, type,
-                "each in " + bounds_text(b) + ", " + names[0] + (strict ? " < " : " <= ") + names[1],
-                std::move(unit), reloadable, std::move(description));
+  const std::string type =
+      std::string(std::is_integral_v<T> ? "integer" : "number") + " pair " + shape;
+  Decl d =
+      info(path, type,
+           "each in " + bounds_text(b) + ", " + names[0] + (strict ? " < " : " <= ") + names[1],
+           std::move(unit), reloadable, std::move(description));
   d.set_default = [at, def](Config& c) {
     at(c) = FieldOf<Access>{static_cast<T>(def.min), static_cast<T>(def.max)};
   };
@@ -415,9 +441,9 @@ Decl interval(std::string path, Interval<double> def, Bounds<double> b, bool str
     if (!read) return false;
     const std::array<T, 2>& v = *read;
     if (strict ? !(v[0] < v[1]) : v[0] > v[1]) {
-      r.error(p.mark(), path, std::string(names[0]) + " " + number_text(v[0]) + " must be " +
-                                  (strict ? "below " : "at most ") + names[1] + " " +
-                                  number_text(v[1]));
+      r.error(p.mark(), path,
+              std::string(names[0]) + " " + number_text(v[0]) + " must be " +
+                  (strict ? "below " : "at most ") + names[1] + " " + number_text(v[1]));
       return false;
     }
     at(c) = FieldOf<Access>{v[0], v[1]};
@@ -431,12 +457,13 @@ Decl interval(std::string path, Interval<double> def, Bounds<double> b, bool str
 
 // File permission bits written in octal: 0660 (or 0o660, or quoted "0660").
 template <class Access>
-Decl octal_mode(std::string path, int def, bool reloadable, std::string description, Access at) {
+Decl octal_mode(std::string path, int def, Retunes reloadable, std::string description, Access at) {
   Decl d = info(path, "octal mode", "0000 .. 0777, with a leading 0", "", reloadable,
                 std::move(description));
   d.set_default = [at, def](Config& c) { at(c) = def; };
   d.parse = [at, path](const Place& p, Config& c, Reporter& r) {
-    std::string_view s = p.value.IsScalar() ? std::string_view(p.value.Scalar()) : std::string_view();
+    std::string_view s =
+        p.value.IsScalar() ? std::string_view(p.value.Scalar()) : std::string_view();
     const bool prefixed = s.starts_with("0o") || s.starts_with("0");
     if (s.starts_with("0o")) s.remove_prefix(2);
     int v = 0;
@@ -463,12 +490,14 @@ Decl octal_mode(std::string path, int def, bool reloadable, std::string descript
   return d;
 }
 
-// head.profile: a built-in name, or a path (contains '/' or ends in .yaml / .yml).
-Decl head_profile(std::string path, std::string def, bool reloadable, std::string description) {
+// head.profile: a built-in name, or a path (contains '/' or ends in .yaml /
+// .yml).
+Decl head_profile(std::string path, std::string def, Retunes reloadable, std::string description) {
   std::vector<std::string> names = kin::head_profile_names();
   std::string text;
   for (const auto& n : names) text += n + ", ";
-  Decl d = info(path, "profile", text + "or a head file path", "", reloadable, std::move(description));
+  Decl d =
+      info(path, "profile", text + "or a head file path", "", reloadable, std::move(description));
   d.set_default = [def](Config& c) { c.head.profile = def; };
   d.parse = [names, path](const Place& p, Config& c, Reporter& r) {
     const auto s = read_string(p, r, path, "a profile name or a path");
@@ -495,9 +524,12 @@ Decl head_profile(std::string path, std::string def, bool reloadable, std::strin
   return d;
 }
 
-// head.tool: nulltool | flange_tool | [X, Y, Z, O, A, T] (mm, deg; TR394 2.1, ERRATA conventions).
-Decl head_tool(std::string path, bool reloadable, std::string description) {
-  Decl d = info(path, "tool", "nulltool, flange_tool, or [X, Y, Z, O, A, T] with |X|,|Y|,|Z| <= 3000, O, A, T in [-360, 360]",
+// head.tool: nulltool | flange_tool | [X, Y, Z, O, A, T] (mm, deg; TR394 2.1,
+// ERRATA conventions).
+Decl head_tool(std::string path, Retunes reloadable, std::string description) {
+  Decl d = info(path, "tool",
+                "nulltool, flange_tool, or [X, Y, Z, O, A, T] with |X|,|Y|,|Z| "
+                "<= 3000, O, A, T in [-360, 360]",
                 "mm, deg", reloadable, std::move(description));
   d.set_default = [](Config& c) {
     c.head.tool_kind = ToolKind::nulltool;
@@ -516,12 +548,14 @@ Decl head_tool(std::string path, bool reloadable, std::string description) {
         c.head.tool_val = kFlangeToolVal;
         return true;
       }
-      r.error(p.mark(), path, not_one_of(p.value.Scalar(), names) + ", nor a list [X, Y, Z, O, A, T]");
+      r.error(p.mark(), path,
+              not_one_of(p.value.Scalar(), names) + ", nor a list [X, Y, Z, O, A, T]");
       return false;
     }
     const Bounds<double> mm{-3000, 3000}, deg{-360, 360};  // PROTOCOLS.md's ranges of a location
-    const auto v = read_list<double, 6>(p, r, path, "nulltool, flange_tool or 6 numbers [X, Y, Z, O, A, T]",
-                                        {"X", "Y", "Z", "O", "A", "T"}, {mm, mm, mm, deg, deg, deg});
+    const auto v =
+        read_list<double, 6>(p, r, path, "nulltool, flange_tool or 6 numbers [X, Y, Z, O, A, T]",
+                             {"X", "Y", "Z", "O", "A", "T"}, {mm, mm, mm, deg, deg, deg});
     if (!v) return false;
     c.head.tool_kind = ToolKind::custom;
     c.head.tool_val = *v;
@@ -534,11 +568,12 @@ Decl head_tool(std::string path, bool reloadable, std::string description) {
   return d;
 }
 
-// arm.dh: absent or ~ (the model's table), or 6 rows [d_mm, a_mm, alpha_deg, offset_deg, sign],
-// each element checked and reported at its own place.
-Decl arm_dh(std::string path, bool reloadable, std::string description) {
+// arm.dh: absent or ~ (the model's table), or 6 rows [d_mm, a_mm, alpha_deg,
+// offset_deg, sign], each element checked and reported at its own place.
+Decl arm_dh(std::string path, Retunes reloadable, std::string description) {
   Decl d = info(path, "DH table",
-                "~ (the model's), or 6 rows [d_mm, a_mm, alpha_deg, offset_deg, sign]: |d|, |a| <= 5000, "
+                "~ (the model's), or 6 rows [d_mm, a_mm, alpha_deg, "
+                "offset_deg, sign]: |d|, |a| <= 5000, "
                 "alpha, offset in [-360, 360], sign 1 or -1",
                 "mm, deg", reloadable, std::move(description));
   d.set_default = [](Config& c) { c.arm.dh.reset(); };
@@ -551,8 +586,9 @@ Decl arm_dh(std::string path, bool reloadable, std::string description) {
     if (!p.value.IsSequence() || p.value.size() != 6) {
       r.error(p.mark(), path,
               "expected " + rows + ", got " +
-                  (p.value.IsSequence() ? std::to_string(p.value.size()) + (p.value.size() == 1 ? " row" : " rows")
-                                        : describe(p.value)));
+                  (p.value.IsSequence()
+                       ? std::to_string(p.value.size()) + (p.value.size() == 1 ? " row" : " rows")
+                       : describe(p.value)));
       return false;
     }
     constexpr std::array<const char*, 5> kNames{"d_mm", "a_mm", "alpha_deg", "offset_deg", "sign"};
@@ -567,16 +603,17 @@ Decl arm_dh(std::string path, bool reloadable, std::string description) {
         labels[k] = "joint " + std::to_string(j + 1) + " " + kNames[k];
         names[k] = labels[k].c_str();
       }
-      const auto v = read_list<double, 5>(row, r, path,
-                                          "5 numbers [d_mm, a_mm, alpha_deg, offset_deg, sign] for joint " +
-                                              std::to_string(j + 1),
-                                          names, {mm, mm, deg, deg, any});
+      const auto v = read_list<double, 5>(
+          row, r, path,
+          "5 numbers [d_mm, a_mm, alpha_deg, offset_deg, sign] for joint " + std::to_string(j + 1),
+          names, {mm, mm, deg, deg, any});
       if (!v) {
         ok = false;
         continue;
       }
       if ((*v)[4] != 1.0 && (*v)[4] != -1.0) {
-        r.error(row.value[4].Mark(), path, labels[4] + ": " + number_text((*v)[4]) + " must be 1 or -1");
+        r.error(row.value[4].Mark(), path,
+                labels[4] + ": " + number_text((*v)[4]) + " must be 1 or -1");
         ok = false;
         continue;
       }
@@ -591,17 +628,21 @@ Decl arm_dh(std::string path, bool reloadable, std::string description) {
     std::string s = "[";
     for (std::size_t j = 0; j < 6; ++j) {
       const DhRow& w = (*c.arm.dh)[j];
-      s += (j ? ", " : "") + list_text(std::array<double, 5>{w.d_mm, w.a_mm, w.alpha_deg, w.offset_deg, w.sign});
+      s += (j ? ", " : "") +
+           list_text(std::array<double, 5>{w.d_mm, w.a_mm, w.alpha_deg, w.offset_deg, w.sign});
     }
     return s + "]";
   };
   return d;
 }
 
-// arm.base, arm.t6: absent or ~ (the model's frame), or a relative location [X, Y, Z, O, A, T].
+// arm.base, arm.t6: absent or ~ (the model's frame), or a relative location [X,
+// Y, Z, O, A, T].
 template <class Access>
-Decl arm_frame(std::string path, bool reloadable, std::string description, Access at) {
-  Decl d = info(path, "frame", "~ (the model's), or [X, Y, Z, O, A, T] with |X|,|Y|,|Z| <= 10000, O, A, T in [-360, 360]",
+Decl arm_frame(std::string path, Retunes reloadable, std::string description, Access at) {
+  Decl d = info(path, "frame",
+                "~ (the model's), or [X, Y, Z, O, A, T] with |X|,|Y|,|Z| <= "
+                "10000, O, A, T in [-360, 360]",
                 "mm, deg", reloadable, std::move(description));
   d.set_default = [at](Config& c) { at(c).reset(); };
   d.parse = [at, path](const Place& p, Config& c, Reporter& r) {
@@ -610,8 +651,9 @@ Decl arm_frame(std::string path, bool reloadable, std::string description, Acces
       return true;
     }
     const Bounds<double> mm{-10000, 10000}, deg{-360, 360};
-    const auto v = read_list<double, 6>(p, r, path, "~ or 6 numbers [X, Y, Z, O, A, T]",
-                                        {"X", "Y", "Z", "O", "A", "T"}, {mm, mm, mm, deg, deg, deg});
+    const auto v =
+        read_list<double, 6>(p, r, path, "~ or 6 numbers [X, Y, Z, O, A, T]",
+                             {"X", "Y", "Z", "O", "A", "T"}, {mm, mm, mm, deg, deg, deg});
     if (!v) return false;
     at(c) = *v;
     return true;
@@ -623,12 +665,12 @@ Decl arm_frame(std::string path, bool reloadable, std::string description, Acces
 // ---------------------------------------------------------------------------------------------
 // The table
 
-// The termios rates (Linux <asm-generic/termbits.h>), as the serial lines accept them.
-const std::vector<int> kBaudRates{50,     75,      110,     134,     150,     200,     300,
-                                  600,    1200,    1800,    2400,    4800,    9600,    19200,
-                                  38400,  57600,   115200,  230400,  460800,  500000,  576000,
-                                  921600, 1000000, 1152000, 1500000, 2000000, 2500000, 3000000,
-                                  3500000, 4000000};
+// The termios rates (Linux <asm-generic/termbits.h>), as the serial lines
+// accept them.
+const std::vector<int> kBaudRates{
+    50,     75,     110,     134,     150,     200,     300,     600,     1200,    1800,
+    2400,   4800,   9600,    19200,   38400,   57600,   115200,  230400,  460800,  500000,
+    576000, 921600, 1000000, 1152000, 1500000, 2000000, 2500000, 3000000, 3500000, 4000000};
 
 constexpr std::array kProtocols{Protocol::robotalk, Protocol::probocom};
 constexpr std::array kParities{Parity::none, Parity::even, Parity::odd};
@@ -641,61 +683,82 @@ constexpr std::array kLogLevels{LogLevel::trace, LogLevel::debug,    LogLevel::i
 constexpr std::array kScenarios{Scenario::circle, Scenario::sweep_y, Scenario::sweep_o,
                                 Scenario::step,   Scenario::random,  Scenario::moving_target};
 
-// The RS-232 settings of one line (PROTOCOLS.md: 9600 8N1, no flow control). `section` gives
-// the SerialSettings part of a Config.
+// The RS-232 settings of one line (PROTOCOLS.md: 9600 8N1, no flow control).
+// `section` gives the SerialSettings part of a Config.
 template <class Section>
-void add_serial(std::vector<Decl>& t, const std::string& s, const std::string& line, Section section) {
-  t.push_back(integer_of(s + ".baud", 9600, kBaudRates, "bit/s", kRestart,
-                         line + " speed (PROTOCOLS.md: 9600)",
-                         [section](auto& c) -> auto& { return section(c).baud; }));
-  t.push_back(integer_of(s + ".data_bits", 8, {5, 6, 7, 8}, "bits", kRestart,
-                         line + " data bits per character",
-                         [section](auto& c) -> auto& { return section(c).data_bits; }));
-  t.push_back(choice(s + ".parity", Parity::none, kParities, kRestart, line + " parity",
-                     [section](auto& c) -> auto& { return section(c).parity; }));
-  t.push_back(integer_of(s + ".stop_bits", 1, {1, 2}, "bits", kRestart, line + " stop bits",
-                         [section](auto& c) -> auto& { return section(c).stop_bits; }));
-  t.push_back(choice(s + ".flow_control", FlowControl::none, kFlowControls, kRestart,
-                     line + " flow control (rtscts: hardware, xonxoff: software)",
-                     [section](auto& c) -> auto& { return section(c).flow_control; }));
-  t.push_back(interval(s + ".reopen_backoff_ms", {100, 5000}, {10, 600000}, false,
-                       {"first", "longest"}, "ms", kRestart,
-                       "a vanished " + line + " is reopened after `first`, the delay doubling up to `longest`",
-                       [section](auto& c) -> auto& { return section(c).reopen_backoff_ms; }));
+void add_serial(std::vector<Decl>& t, const std::string& s, const std::string& line,
+                Section section) {
+  t.push_back(integer_of(
+      s + ".baud", 9600, kBaudRates, "bit/s", kRestart,
+      line + " speed (PROTOCOLS.md: 9600)", [section](auto& c) -> auto& {
+        return section(c).baud;
+      }));
+  t.push_back(integer_of(
+      s + ".data_bits", 8, {5, 6, 7, 8}, "bits", kRestart,
+      line + " data bits per character", [section](auto& c) -> auto& {
+        return section(c).data_bits;
+      }));
+  t.push_back(choice(
+      s + ".parity", Parity::none, kParities, kRestart,
+      line + " parity", [section](auto& c) -> auto& { return section(c).parity; }));
+  t.push_back(integer_of(
+      s + ".stop_bits", 1, {1, 2}, "bits", kRestart,
+      line + " stop bits", [section](auto& c) -> auto& { return section(c).stop_bits; }));
+  t.push_back(choice(
+      s + ".flow_control", FlowControl::none, kFlowControls, kRestart,
+      line + " flow control (rtscts: hardware, xonxoff: software)", [section](auto& c) -> auto& {
+        return section(c).flow_control;
+      }));
+  t.push_back(interval(
+      s + ".reopen_backoff_ms", {100, 5000}, {10, 600000}, false, {"first", "longest"}, "ms",
+      kRestart,
+      "a vanished " + line + " is reopened after `first`, the delay doubling up to `longest`",
+      [section](auto& c) -> auto& { return section(c).reopen_backoff_ms; }));
 }
 
 // The five gains of one TR394 5 PID.
 template <class Gains>
 void add_pid(std::vector<Decl>& t, const std::string& s, const std::string& axis, PidGains def,
              Gains gains) {
-  t.push_back(real(s + ".kp", def.kp, {0, 100}, "", kReload, axis + " proportional gain Kp (TR394 5)",
-                   [gains](auto& c) -> auto& { return gains(c).kp; }));
-  t.push_back(real(s + ".ki", def.ki, {0, 100}, "", kReload,
-                   axis + " integral gain Ki, on the decayed sum of errors (TR394 5)",
-                   [gains](auto& c) -> auto& { return gains(c).ki; }));
-  t.push_back(real(s + ".kd", def.kd, {0, 100}, "s", kReload,
-                   axis + " differential gain Kd, on (e_n - e_(n-1)) / dt (TR394 5)",
-                   [gains](auto& c) -> auto& { return gains(c).kd; }));
-  t.push_back(real(s + ".c", def.c, {0, 1, false, true}, "", kReload,
-                   axis + " integral decay c: the sum is sum_k c^(n-k) e_k (TR394 5)",
-                   [gains](auto& c) -> auto& { return gains(c).c; }));
-  t.push_back(real(s + ".kg", def.kg, {0, 10}, "", kReload, axis + " global gain Kg (TR394 5)",
-                   [gains](auto& c) -> auto& { return gains(c).kg; }));
+  t.push_back(real(
+      s + ".kp", def.kp, {0, 100}, "", kStabilizer,
+      axis + " proportional gain Kp (TR394 5)", [gains](auto& c) -> auto& { return gains(c).kp; }));
+  t.push_back(real(
+      s + ".ki", def.ki, {0, 100}, "", kStabilizer,
+      axis + " integral gain Ki, on the decayed sum of errors (TR394 5)",
+      [gains](auto& c) -> auto& { return gains(c).ki; }));
+  t.push_back(real(
+      s + ".kd", def.kd, {0, 100}, "s", kStabilizer,
+      axis + " differential gain Kd, on (e_n - e_(n-1)) / dt (TR394 5)", [gains](auto& c) -> auto& {
+        return gains(c).kd;
+      }));
+  t.push_back(real(
+      s + ".c", def.c, {0, 1, false, true}, "", kStabilizer,
+      axis + " integral decay c: the sum is sum_k c^(n-k) e_k (TR394 5)",
+      [gains](auto& c) -> auto& { return gains(c).c; }));
+  t.push_back(real(
+      s + ".kg", def.kg, {0, 10}, "", kStabilizer,
+      axis + " global gain Kg (TR394 5)", [gains](auto& c) -> auto& { return gains(c).kg; }));
 }
 
 // The three gains of one g-h-k filter (config.hpp FilterGains).
 template <class Gains>
-void add_filter(std::vector<Decl>& t, const std::string& s, const std::string& what, FilterGains def,
-                Gains gains) {
-  t.push_back(real(s + ".alpha", def.alpha, {0, 1, true}, "", kReload,
-                   "predictive: " + what + " filter gain on the residual",
-                   [gains](auto& c) -> auto& { return gains(c).alpha; }));
-  t.push_back(real(s + ".beta", def.beta, {0, 4, true, true}, "", kReload,
-                   "predictive: " + what + " filter rate gain, on residual / dt",
-                   [gains](auto& c) -> auto& { return gains(c).beta; }));
-  t.push_back(real(s + ".gamma", def.gamma, {0, 4, false, true}, "", kReload,
-                   "predictive: " + what + " filter acceleration gain, on 2 residual / dt^2 (0: alpha-beta)",
-                   [gains](auto& c) -> auto& { return gains(c).gamma; }));
+void add_filter(std::vector<Decl>& t, const std::string& s, const std::string& what,
+                FilterGains def, Gains gains) {
+  t.push_back(real(
+      s + ".alpha", def.alpha, {0, 1, true}, "", kStabilizer,
+      "predictive: " + what + " filter gain on the residual", [gains](auto& c) -> auto& {
+        return gains(c).alpha;
+      }));
+  t.push_back(real(
+      s + ".beta", def.beta, {0, 4, true, true}, "", kStabilizer,
+      "predictive: " + what + " filter rate gain, on residual / dt", [gains](auto& c) -> auto& {
+        return gains(c).beta;
+      }));
+  t.push_back(real(
+      s + ".gamma", def.gamma, {0, 4, false, true}, "", kStabilizer,
+      "predictive: " + what + " filter acceleration gain, on 2 residual / dt^2 (0: alpha-beta)",
+      [gains](auto& c) -> auto& { return gains(c).gamma; }));
 }
 
 std::vector<Decl> build_table() {
@@ -704,188 +767,260 @@ std::vector<Decl> build_table() {
   const auto motors = [](auto& c) -> auto& { return c.motors; };
 
   // --- val: the VAL II line (TR394 4, PROTOCOLS.md robotalk / probocom)
-  t.push_back(path_value("val.device", "", {true, 4095, "the VAL side is simulated"}, kRestart,
-                         "the VAL II serial line",
-                         [](auto& c) -> auto& { return c.val.device; }));
+  t.push_back(path_value(
+      "val.device", "", {true, 4095, "the VAL side is simulated"}, kRestart,
+      "the VAL II serial line", [](auto& c) -> auto& { return c.val.device; }));
   add_serial(t, "val", "VAL line", val);
-  t.push_back(choice("val.protocol", Protocol::robotalk, kProtocols, kRestart,
-                     "robotalk: VAL pushes C lines (0.1 unit); probocom: gazed polls with L (integers)",
-                     [](auto& c) -> auto& { return c.val.protocol; }));
-  t.push_back(real("val.poll_hz", 15, {1, 50}, "Hz", kReload,
-                   "probocom request rate (TR394 4: about 15 Hz); unused with robotalk",
-                   [](auto& c) -> auto& { return c.val.poll_hz; }));
-  t.push_back(integer("val.reply_timeout_ms", 250, {20, 10000}, "ms", kRestart,
-                      "probocom: a request unanswered this long is a timeout (PROTOCOLS.md: 250)",
-                      [](auto& c) -> auto& { return c.val.reply_timeout_ms; }));
+  t.push_back(choice(
+      "val.protocol", Protocol::robotalk, kProtocols, kRestart,
+      "robotalk: VAL pushes C lines (0.1 unit); probocom: gazed polls with L "
+      "(integers)",
+      [](auto& c) -> auto& { return c.val.protocol; }));
+  t.push_back(real(
+      "val.poll_hz", 15, {1, 50}, "Hz", kRetunePoller,
+      "probocom request rate (TR394 4: about 15 Hz); unused with robotalk",
+      [](auto& c) -> auto& { return c.val.poll_hz; }));
+  t.push_back(integer(
+      "val.reply_timeout_ms", 250, {20, 10000}, "ms", kRestart,
+      "probocom: a request unanswered this long is a timeout (PROTOCOLS.md: "
+      "250)",
+      [](auto& c) -> auto& { return c.val.reply_timeout_ms; }));
 
   // --- motors: the head's controller (PROTOCOLS.md "Motor controller")
-  t.push_back(path_value("motors.device", "", {true, 4095, "see motors.tilt/left/right"}, kRestart,
-                         "one controller line for all three axes",
-                         [](auto& c) -> auto& { return c.motors.device; }));
-  t.push_back(path_value("motors.tilt", "", {true, 4095, "no per-axis line"}, kRestart,
-                         "per-axis form: the tilt controller's line (with left and right, instead of device)",
-                         [](auto& c) -> auto& { return c.motors.tilt; }));
-  t.push_back(path_value("motors.left", "", {true, 4095, "no per-axis line"}, kRestart,
-                         "per-axis form: the left pan controller's line",
-                         [](auto& c) -> auto& { return c.motors.left; }));
-  t.push_back(path_value("motors.right", "", {true, 4095, "no per-axis line"}, kRestart,
-                         "per-axis form: the right pan controller's line",
-                         [](auto& c) -> auto& { return c.motors.right; }));
+  t.push_back(path_value(
+      "motors.device", "", {true, 4095, "see motors.tilt/left/right"}, kRestart,
+      "one controller line for all three axes", [](auto& c) -> auto& { return c.motors.device; }));
+  t.push_back(path_value(
+      "motors.tilt", "", {true, 4095, "no per-axis line"}, kRestart,
+      "per-axis form: the tilt controller's line (with left and right, instead "
+      "of device)",
+      [](auto& c) -> auto& { return c.motors.tilt; }));
+  t.push_back(path_value(
+      "motors.left", "", {true, 4095, "no per-axis line"}, kRestart,
+      "per-axis form: the left pan controller's line",
+      [](auto& c) -> auto& { return c.motors.left; }));
+  t.push_back(path_value(
+      "motors.right", "", {true, 4095, "no per-axis line"}, kRestart,
+      "per-axis form: the right pan controller's line",
+      [](auto& c) -> auto& { return c.motors.right; }));
   add_serial(t, "motors", "motor line", motors);
-  t.push_back(integer("motors.buffer_size", 8, {1, 64}, "commands", kRestart,
-                      "the controller's input buffer; one more command overflows it (PROTOCOLS.md: 8)",
-                      [](auto& c) -> auto& { return c.motors.buffer_size; }));
-  t.push_back(integer("motors.in_flight", 2, {1, 64}, "commands", kRestart,
-                      "unanswered commands gazed allows itself per controller, at most buffer_size",
-                      [](auto& c) -> auto& { return c.motors.in_flight; }));
-  t.push_back(real("motors.readback_hz", 5, {0, 50}, "Hz", kReload,
-                   "rate of P angle read-backs per axis; 0: none (angles dead-reckoned from commands)",
-                   [](auto& c) -> auto& { return c.motors.readback_hz; }));
-  t.push_back(integer("motors.reply_timeout_ms", 250, {20, 10000}, "ms", kRestart,
-                      "a command unanswered this long: the controller is queried and the window reset",
-                      [](auto& c) -> auto& { return c.motors.reply_timeout_ms; }));
-  t.push_back(interval("motors.limits.tilt_deg", {-40, 40}, {-90, 90}, true, {"min", "max"}, "deg",
-                       kReload, "tilt range commanded (PROTOCOLS.md: ±40)",
-                       [](auto& c) -> auto& { return c.motors.limits.tilt_deg; }));
-  t.push_back(interval("motors.limits.pan_deg", {-60, 60}, {-180, 180}, true, {"min", "max"}, "deg",
-                       kReload, "range of each pan commanded (PROTOCOLS.md: ±60)",
-                       [](auto& c) -> auto& { return c.motors.limits.pan_deg; }));
-  t.push_back(real("motors.limits.velocity_dps", 90, {0, 360, true}, "deg/s", kReload,
-                   "|velocity| commanded to any axis (PROTOCOLS.md: 90)",
-                   [](auto& c) -> auto& { return c.motors.limits.velocity_dps; }));
-  t.push_back(real("motors.limits.acceleration_dps2", 1000, {0, 100000, true}, "deg/s^2", kReload,
-                   "|change of commanded velocity| per second, any axis",
-                   [](auto& c) -> auto& { return c.motors.limits.acceleration_dps2; }));
-  t.push_back(real("motors.delay_ms", 20, {0, 500}, "ms", kReload,
-                   "motor delay (TR394 8): the axes' first-order velocity-lag time constant that prediction compensates",
-                   [](auto& c) -> auto& { return c.motors.delay_ms; }));
+  t.push_back(integer(
+      "motors.buffer_size", 8, {1, 64}, "commands", kRestart,
+      "the controller's input buffer; one more command overflows it "
+      "(PROTOCOLS.md: 8)",
+      [](auto& c) -> auto& { return c.motors.buffer_size; }));
+  t.push_back(integer(
+      "motors.in_flight", 2, {1, 64}, "commands", kRestart,
+      "unanswered commands gazed allows itself per controller, at most "
+      "buffer_size",
+      [](auto& c) -> auto& { return c.motors.in_flight; }));
+  t.push_back(real(
+      "motors.readback_hz", 5, {0, 50}, "Hz", kRetuneMotorLinks | kRetuneSupervisor,
+      "rate of P angle read-backs per axis; 0: none (angles dead-reckoned from "
+      "commands)",
+      [](auto& c) -> auto& { return c.motors.readback_hz; }));
+  t.push_back(integer(
+      "motors.reply_timeout_ms", 250, {20, 10000}, "ms", kRestart,
+      "a command unanswered this long: the controller is queried and the "
+      "window reset",
+      [](auto& c) -> auto& { return c.motors.reply_timeout_ms; }));
+  t.push_back(interval(
+      "motors.limits.tilt_deg", {-40, 40}, {-90, 90}, true, {"min", "max"}, "deg",
+      kStabilizer | kRetuneMotorLinks, "tilt range commanded (PROTOCOLS.md: ±40)",
+      [](auto& c) -> auto& { return c.motors.limits.tilt_deg; }));
+  t.push_back(interval(
+      "motors.limits.pan_deg", {-60, 60}, {-180, 180}, true, {"min", "max"}, "deg",
+      kStabilizer | kRetuneMotorLinks, "range of each pan commanded (PROTOCOLS.md: ±60)",
+      [](auto& c) -> auto& { return c.motors.limits.pan_deg; }));
+  t.push_back(real(
+      "motors.limits.velocity_dps", 90, {0, 360, true}, "deg/s", kStabilizer | kRetuneMotorLinks,
+      "|velocity| commanded to any axis (PROTOCOLS.md: 90)",
+      [](auto& c) -> auto& { return c.motors.limits.velocity_dps; }));
+  t.push_back(real(
+      "motors.limits.acceleration_dps2", 1000, {0, 100000, true}, "deg/s^2", kStabilizer,
+      "|change of commanded velocity| per second, any axis",
+      [](auto& c) -> auto& { return c.motors.limits.acceleration_dps2; }));
+  t.push_back(real(
+      "motors.delay_ms", 20, {0, 500}, "ms", kStabilizer,
+      "motor delay (TR394 8): the axes' first-order velocity-lag time constant "
+      "that prediction compensates",
+      [](auto& c) -> auto& { return c.motors.delay_ms; }));
 
   // --- head: geometry and TOOL
   t.push_back(head_profile("head.profile", "tr394", kRestart,
-                           "head constants: a built-in set (ERRATA.md \"Constant sets\") or a head file"));
+                           "head constants: a built-in set (ERRATA.md "
+                           "\"Constant sets\") or a head file"));
   t.push_back(head_tool("head.tool", kRestart,
-                        "the TOOL VAL is set to, relative to T6 (TR394 2.1; VAL's TOOL command)"));
+                        "the TOOL VAL is set to, relative to T6 (TR394 2.1; "
+                        "VAL's TOOL command)"));
 
-  // --- arm: forward kinematics of VAL precision points (TR259 13.3, shared/reference/puma-dh.md)
-  t.push_back(choice("arm.model", ArmModel::rochester_lab, kArmModels, kRestart,
-                     "the Puma's DH table for P frames: rochester-lab (inferred from TR259 13.3), puma560 (Corke), custom (arm.dh)",
-                     [](auto& c) -> auto& { return c.arm.model; }));
+  // --- arm: forward kinematics of VAL precision points (TR259 13.3,
+  // shared/reference/puma-dh.md)
+  t.push_back(choice(
+      "arm.model", ArmModel::rochester_lab, kArmModels, kRestart,
+      "the Puma's DH table for P frames: rochester-lab (inferred from TR259 "
+      "13.3), puma560 (Corke), custom (arm.dh)",
+      [](auto& c) -> auto& { return c.arm.model; }));
   t.push_back(arm_dh("arm.dh", kRestart,
-                     "arm.model custom: the table, theta_i = sign q_i + offset (standard DH); required with custom, refused otherwise"));
-  t.push_back(arm_frame("arm.base", kRestart,
-                        "LAB from the DH base frame, as a relative location (zeros: identity); ~: the model's (identity)",
-                        [](auto& c) -> auto& { return c.arm.base; }));
-  t.push_back(arm_frame("arm.t6", kRestart,
-                        "the DH end frame relative to T6, as a TOOL setting; ~: the model's (rochester-lab: NULLTOOL, else identity)",
-                        [](auto& c) -> auto& { return c.arm.t6; }));
+                     "arm.model custom: the table, theta_i = sign q_i + offset "
+                     "(standard DH); required with custom, refused otherwise"));
+  t.push_back(arm_frame(
+      "arm.base", kRestart,
+      "LAB from the DH base frame, as a relative location (zeros: identity); "
+      "~: the model's (identity)",
+      [](auto& c) -> auto& { return c.arm.base; }));
+  t.push_back(arm_frame(
+      "arm.t6", kRestart,
+      "the DH end frame relative to T6, as a TOOL setting; ~: the model's "
+      "(rochester-lab: NULLTOOL, else identity)",
+      [](auto& c) -> auto& { return c.arm.t6; }));
 
   // --- stabilization (TR394 5-7)
-  t.push_back(choice("stabilization.mode", Mode::predictive, kModes, kReload,
-                     "predictive (default), differencing (TR394 5, eq. 6) or jacobian (TR394 6.1); switches bumplessly",
-                     [](auto& c) -> auto& { return c.stabilization.mode; }));
-  t.push_back(real_list<3>("stabilization.target_lab_mm", {2140, -170, 805}, {"x", "y", "z"},
-                           {-100000, 100000}, "mm", kReload,
-                           "the LAB point both cameras fix (default: TR394 7's target)",
-                           [](auto& c) -> auto& { return c.stabilization.target_lab_mm; }));
-  t.push_back(real_list<3>("stabilization.target_velocity_lab_mm_s", {0, 0, 0}, {"x", "y", "z"},
-                           {-10000, 10000}, "mm/s", kReload,
-                           "the target's LAB velocity (a moving target)",
-                           [](auto& c) -> auto& { return c.stabilization.target_velocity_lab_mm_s; }));
-  t.push_back(integer("stabilization.window", 10, {2, 255}, "samples", kReload,
-                      "distance in samples between the two differenced locations (TR394 6.2: 10; the history holds 256)",
-                      [](auto& c) -> auto& { return c.stabilization.window; }));
-  t.push_back(integer("stabilization.send_every", 4, {1, 100}, "samples", kReload,
-                      "differencing/jacobian: a velocity command every n samples (TR394 6.2 \"threshold\": 4)",
-                      [](auto& c) -> auto& { return c.stabilization.send_every; }));
-  t.push_back(choice("stabilization.pid_input", PidInput::desired_velocity, kPidInputs, kReload,
-                     "differencing/jacobian: the PID is fed the desired rate, or desired minus commanded rate",
-                     [](auto& c) -> auto& { return c.stabilization.pid_input; }));
-  add_pid(t, "stabilization.pid.tilt", "tilt", {1.5, 0.1, 0.5, 0.46, 0.58},
-          [](auto& c) -> auto& { return c.stabilization.pid.tilt; });
-  add_pid(t, "stabilization.pid.pan", "pan", {1.0, 0.1, 0.5, 0.46, 0.58},
-          [](auto& c) -> auto& { return c.stabilization.pid.pan; });
-  t.push_back(real("stabilization.bumpless_tau_ms", 200, {0, 10000}, "ms", kReload,
-                   "after a mode switch the command moves to the new mode's with this time constant",
-                   [](auto& c) -> auto& { return c.stabilization.bumpless_tau_ms; }));
-  t.push_back(real("stabilization.restart_gap_ms", 500, {0, 60000, true}, "ms", kReload,
-                   "a gap this long between VAL samples restarts the history and the filter",
-                   [](auto& c) -> auto& { return c.stabilization.restart_gap_ms; }));
-  t.push_back(real("stabilization.range_margin_deg", 1, {0, 20}, "deg", kReload,
-                   "the stabilizer slows to a stop this far inside motors.limits' angle ranges",
-                   [](auto& c) -> auto& { return c.stabilization.range_margin_deg; }));
-  // The predictive method (control/tuning.hpp): g-h-k filters of docs/config.md, defaults the
-  // fading-memory gains of theta = 0.6: 1 - theta^3, 1.5 (1 - theta)^2 (1 + theta), (1 - theta)^3 / 2.
-  add_filter(t, "stabilization.predictive.position", "position", {0.784, 0.384, 0.032},
-             [](auto& c) -> auto& { return c.stabilization.predictive.position; });
-  add_filter(t, "stabilization.predictive.rotation", "orientation", {0.784, 0.384, 0.032},
-             [](auto& c) -> auto& { return c.stabilization.predictive.rotation; });
-  t.push_back(real("stabilization.predictive.feedback_gain_per_s", 10, {0, 1000}, "1/s", kReload,
-                   "predictive: rate added per radian of angle error (aim at predicted pose - motor angle)",
-                   [](auto& c) -> auto& { return c.stabilization.predictive.feedback_gain_per_s; }));
-  t.push_back(real("stabilization.predictive.readback_gain", 1, {0, 1}, "", kReload,
-                   "predictive: share of a read-back's disagreement with the dead-reckoned angle taken at once",
-                   [](auto& c) -> auto& { return c.stabilization.predictive.readback_gain; }));
-  t.push_back(integer("stabilization.predictive.send_every", 1, {1, 100}, "samples", kReload,
-                      "predictive: a velocity command every n samples",
-                      [](auto& c) -> auto& { return c.stabilization.predictive.send_every; }));
+  t.push_back(choice(
+      "stabilization.mode", Mode::predictive, kModes, kStabilizer,
+      "predictive (default), differencing (TR394 5, eq. 6) or jacobian (TR394 "
+      "6.1); switches bumplessly",
+      [](auto& c) -> auto& { return c.stabilization.mode; }));
+  t.push_back(real_list<3>(
+      "stabilization.target_lab_mm", {2140, -170, 805}, {"x", "y", "z"}, {-100000, 100000}, "mm",
+      kRetuneTarget, "the LAB point both cameras fix (default: TR394 7's target)",
+      [](auto& c) -> auto& { return c.stabilization.target_lab_mm; }));
+  t.push_back(real_list<3>(
+      "stabilization.target_velocity_lab_mm_s", {0, 0, 0}, {"x", "y", "z"}, {-10000, 10000}, "mm/s",
+      kRetuneTarget, "the target's LAB velocity (a moving target)",
+      [](auto& c) -> auto& { return c.stabilization.target_velocity_lab_mm_s; }));
+  t.push_back(integer(
+      "stabilization.window", 10, {2, 255}, "samples", kStabilizer,
+      "distance in samples between the two differenced locations (TR394 6.2: "
+      "10; the history holds 256)",
+      [](auto& c) -> auto& { return c.stabilization.window; }));
+  t.push_back(integer(
+      "stabilization.send_every", 4, {1, 100}, "samples", kStabilizer,
+      "differencing/jacobian: a velocity command every n samples (TR394 6.2 "
+      "\"threshold\": 4)",
+      [](auto& c) -> auto& { return c.stabilization.send_every; }));
+  t.push_back(choice(
+      "stabilization.pid_input", PidInput::desired_velocity, kPidInputs, kStabilizer,
+      "differencing/jacobian: the PID is fed the desired rate, or desired "
+      "minus commanded rate",
+      [](auto& c) -> auto& { return c.stabilization.pid_input; }));
+  add_pid(
+      t, "stabilization.pid.tilt", "tilt", {1.5, 0.1, 0.5, 0.46, 0.58},
+      [](auto& c) -> auto& { return c.stabilization.pid.tilt; });
+  add_pid(
+      t, "stabilization.pid.pan", "pan", {1.0, 0.1, 0.5, 0.46, 0.58},
+      [](auto& c) -> auto& { return c.stabilization.pid.pan; });
+  t.push_back(real(
+      "stabilization.bumpless_tau_ms", 200, {0, 10000}, "ms", kStabilizer,
+      "after a mode switch the command moves to the new mode's with this time "
+      "constant",
+      [](auto& c) -> auto& { return c.stabilization.bumpless_tau_ms; }));
+  t.push_back(real(
+      "stabilization.restart_gap_ms", 500, {0, 60000, true}, "ms", kStabilizer | kRetuneSupervisor,
+      "a gap this long between VAL samples restarts the history and the filter",
+      [](auto& c) -> auto& { return c.stabilization.restart_gap_ms; }));
+  t.push_back(real(
+      "stabilization.range_margin_deg", 1, {0, 20}, "deg", kStabilizer,
+      "the stabilizer slows to a stop this far inside motors.limits' angle "
+      "ranges",
+      [](auto& c) -> auto& { return c.stabilization.range_margin_deg; }));
+  // The predictive method (control/tuning.hpp): g-h-k filters of
+  // docs/config.md, defaults the fading-memory gains of theta = 0.6: 1 -
+  // theta^3, 1.5 (1 - theta)^2 (1 + theta), (1 - theta)^3 / 2.
+  add_filter(
+      t, "stabilization.predictive.position", "position", {0.784, 0.384, 0.032},
+      [](auto& c) -> auto& { return c.stabilization.predictive.position; });
+  add_filter(
+      t, "stabilization.predictive.rotation", "orientation", {0.784, 0.384, 0.032},
+      [](auto& c) -> auto& { return c.stabilization.predictive.rotation; });
+  t.push_back(real(
+      "stabilization.predictive.feedback_gain_per_s", 10, {0, 1000}, "1/s", kStabilizer,
+      "predictive: rate added per radian of angle error (aim at predicted pose "
+      "- motor angle)",
+      [](auto& c) -> auto& { return c.stabilization.predictive.feedback_gain_per_s; }));
+  t.push_back(real(
+      "stabilization.predictive.readback_gain", 1, {0, 1}, "", kStabilizer,
+      "predictive: share of a read-back's disagreement with the dead-reckoned "
+      "angle taken at once",
+      [](auto& c) -> auto& { return c.stabilization.predictive.readback_gain; }));
+  t.push_back(integer(
+      "stabilization.predictive.send_every", 1, {1, 100}, "samples", kStabilizer,
+      "predictive: a velocity command every n samples",
+      [](auto& c) -> auto& { return c.stabilization.predictive.send_every; }));
 
   // --- watchdog
-  t.push_back(integer("watchdog.stream_timeout_ms", 250, {20, 60000}, "ms", kReload,
-                      "no VAL sample for this long: every axis is stopped until samples return",
-                      [](auto& c) -> auto& { return c.watchdog.stream_timeout_ms; }));
+  t.push_back(integer(
+      "watchdog.stream_timeout_ms", 250, {20, 60000}, "ms", kStabilizer | kRetuneSupervisor,
+      "no VAL sample for this long: every axis is stopped until samples return",
+      [](auto& c) -> auto& { return c.watchdog.stream_timeout_ms; }));
 
   // --- control socket
-  t.push_back(path_value("control.socket", "/run/gazed/gazed.sock", {false, 107}, kRestart,
-                         "the control socket gazectl talks to (a Unix socket path holds 107 bytes)",
-                         [](auto& c) -> auto& { return c.control.socket; }));
-  t.push_back(octal_mode("control.socket_mode", 0660, kRestart, "permission bits of the socket",
-                         [](auto& c) -> auto& { return c.control.socket_mode; }));
-  t.push_back(integer("control.max_line_bytes", 65536, {256, 16777216}, "bytes", kRestart,
-                      "longest request line; a longer one closes the connection",
-                      [](auto& c) -> auto& { return c.control.max_line_bytes; }));
-  t.push_back(integer("control.max_clients", 16, {1, 256}, "connections", kRestart,
-                      "simultaneous control connections; more are refused",
-                      [](auto& c) -> auto& { return c.control.max_clients; }));
-  t.push_back(real("control.max_watch_hz", 50, {0.1, 1000}, "Hz", kRestart,
-                   "highest rate a watch client may ask for; faster requests are capped",
-                   [](auto& c) -> auto& { return c.control.max_watch_hz; }));
+  t.push_back(path_value(
+      "control.socket", "/run/gazed/gazed.sock", {false, 107}, kRestart,
+      "the control socket gazectl talks to (a Unix socket path holds 107 "
+      "bytes)",
+      [](auto& c) -> auto& { return c.control.socket; }));
+  t.push_back(octal_mode(
+      "control.socket_mode", 0660, kRestart, "permission bits of the socket",
+      [](auto& c) -> auto& { return c.control.socket_mode; }));
+  t.push_back(integer(
+      "control.max_line_bytes", 65536, {256, 16777216}, "bytes", kRestart,
+      "longest request line; a longer one closes the connection",
+      [](auto& c) -> auto& { return c.control.max_line_bytes; }));
+  t.push_back(integer(
+      "control.max_clients", 16, {1, 256}, "connections", kRestart,
+      "simultaneous control connections; more are refused",
+      [](auto& c) -> auto& { return c.control.max_clients; }));
+  t.push_back(real(
+      "control.max_watch_hz", 50, {0.1, 1000}, "Hz", kRestart,
+      "highest rate a watch client may ask for; faster requests are capped",
+      [](auto& c) -> auto& { return c.control.max_watch_hz; }));
 
   // --- record
-  t.push_back(path_value("record.path", "", {true, 4095, "no capture"}, kRestart,
-                         "gazecap file of every byte on the serial lines (PROTOCOLS.md \"Captures\")",
-                         [](auto& c) -> auto& { return c.record.path; }));
+  t.push_back(path_value(
+      "record.path", "", {true, 4095, "no capture"}, kRestart,
+      "gazecap file of every byte on the serial lines (PROTOCOLS.md "
+      "\"Captures\")",
+      [](auto& c) -> auto& { return c.record.path; }));
 
   // --- log
-  t.push_back(choice("log.level", LogLevel::info, kLogLevels, kRestart, "least severe level logged",
-                     [](auto& c) -> auto& { return c.log.level; }));
-  t.push_back(real("log.status_interval_s", 60, {0, 86400}, "s", kRestart,
-                   "a status line (rates, errors, counters) in the log this often; 0: never",
-                   [](auto& c) -> auto& { return c.log.status_interval_s; }));
+  t.push_back(choice(
+      "log.level", LogLevel::info, kLogLevels, kRestart, "least severe level logged",
+      [](auto& c) -> auto& { return c.log.level; }));
+  t.push_back(real(
+      "log.status_interval_s", 60, {0, 86400}, "s", kRestart,
+      "a status line (rates, errors, counters) in the log this often; 0: never",
+      [](auto& c) -> auto& { return c.log.status_interval_s; }));
 
   // --- calibration
-  t.push_back(path_value("calibration.path", "/var/lib/gazed/calibration.yaml",
-                         {true, 4095, "no offsets"}, kRestart,
-                         "motor zero offsets written by `gazectl zero`, applied at start",
-                         [](auto& c) -> auto& { return c.calibration.path; }));
+  t.push_back(path_value(
+      "calibration.path", "/var/lib/gazed/calibration.yaml", {true, 4095, "no offsets"}, kRestart,
+      "motor zero offsets written by `gazectl zero`, applied at start",
+      [](auto& c) -> auto& { return c.calibration.path; }));
 
   // --- realtime
-  t.push_back(integer("realtime.sched_fifo_priority", 0, {0, 99}, "", kRestart,
-                      "SCHED_FIFO priority of the control loop; 0: normal scheduling",
-                      [](auto& c) -> auto& { return c.realtime.sched_fifo_priority; }));
-  t.push_back(boolean("realtime.lock_memory", false, kRestart,
-                      "lock all memory (mlockall) so the loop never waits for a page",
-                      [](auto& c) -> auto& { return c.realtime.lock_memory; }));
+  t.push_back(integer(
+      "realtime.sched_fifo_priority", 0, {0, 99}, "", kRestart,
+      "SCHED_FIFO priority of the control loop; 0: normal scheduling",
+      [](auto& c) -> auto& { return c.realtime.sched_fifo_priority; }));
+  t.push_back(boolean(
+      "realtime.lock_memory", false, kRestart,
+      "lock all memory (mlockall) so the loop never waits for a page",
+      [](auto& c) -> auto& { return c.realtime.lock_memory; }));
 
   // --- simulator
-  t.push_back(choice("simulator.scenario", Scenario::circle, kScenarios, kRestart,
-                     "the simulated arm's motion when val.device is empty (circle: TR394 7)",
-                     [](auto& c) -> auto& { return c.simulator.scenario; }));
-  t.push_back(integer("simulator.seed", 1, {0, 2147483647}, "", kRestart,
-                      "seed of the simulator's noise; the same seed gives the same run",
-                      [](auto& c) -> auto& { return c.simulator.seed; }));
-  t.push_back(real("simulator.motor_lag_ms", 20, {0, 1000}, "ms", kRestart,
-                   "time constant of the simulated motors' first-order velocity lag",
-                   [](auto& c) -> auto& { return c.simulator.motor_lag_ms; }));
+  t.push_back(choice(
+      "simulator.scenario", Scenario::circle, kScenarios, kRestart,
+      "the simulated arm's motion when val.device is empty (circle: TR394 7)",
+      [](auto& c) -> auto& { return c.simulator.scenario; }));
+  t.push_back(integer(
+      "simulator.seed", 1, {0, 2147483647}, "", kRestart,
+      "seed of the simulator's noise; the same seed gives the same run",
+      [](auto& c) -> auto& { return c.simulator.seed; }));
+  t.push_back(real(
+      "simulator.motor_lag_ms", 20, {0, 1000}, "ms", kRestart,
+      "time constant of the simulated motors' first-order velocity lag",
+      [](auto& c) -> auto& { return c.simulator.motor_lag_ms; }));
 
   // The defaults as YAML text, for the docs, from the bindings themselves.
   Config d{};

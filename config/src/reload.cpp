@@ -1,4 +1,5 @@
-// SIGHUP reload rules: a field-by-field diff from the parameter table, and the verdict.
+// SIGHUP reload rules: a field-by-field diff from the parameter table, and the
+// verdict.
 
 #include "gazed/config/reload.hpp"
 
@@ -12,7 +13,8 @@ std::vector<FieldChange> diff(const Config& running, const Config& candidate) {
     std::string before = d.format(running);
     std::string after = d.format(candidate);
     if (before != after)
-      changes.push_back(FieldChange{d.info.path, std::move(before), std::move(after), d.info.reloadable});
+      changes.push_back(FieldChange{d.info.path, std::move(before), std::move(after),
+                                    d.info.reloadable, d.info.retunes});
   }
   return changes;
 }

@@ -4,7 +4,7 @@
 #include "gazed/config/head_file.hpp"
 #include "gazed/config/load.hpp"
 #include "gazed/daemon/app.hpp"
-#include "gazed/daemon/latency.hpp"
+#include "gazed/daemon/realtime.hpp"
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
@@ -121,8 +121,8 @@ int main(int argc, char** argv) {
   }
 
   boost::asio::io_context io;
-  gazed::daemon::App app(io, options, [&](gazed::daemon::LogEvent::Level level, const std::string& m) {
-    using L = gazed::daemon::LogEvent::Level;
+  gazed::daemon::App app(io, options, [&](gazed::engine::LogEvent::Level level, const std::string& m) {
+    using L = gazed::engine::LogEvent::Level;
     switch (level) {
       case L::debug: logger->debug("{}", m); break;
       case L::info: logger->info("{}", m); break;

@@ -2,13 +2,13 @@
 // The daemon's Engine against the simulated devices at the byte level, on a virtual clock:
 // the same bytes the ptys carry, without the ptys. Deterministic.
 #include "gazed/config/config.hpp"
-#include "gazed/daemon/engine.hpp"
+#include "gazed/engine/engine.hpp"
 #include "gazed/sim/device_world.hpp"
 
 #include <functional>
 #include <memory>
 
-namespace gazed::daemon::testing {
+namespace gazed::engine::testing {
 
 struct LoopOptions {
   config::Config config = config::defaults();
@@ -85,4 +85,4 @@ inline LoopOptions circle_options() {
   return o;
 }
 
-}  // namespace gazed::daemon::testing
+}  // namespace gazed::engine::testing

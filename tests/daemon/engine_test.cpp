@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-namespace gazed::daemon {
+namespace gazed::engine {
 namespace {
 
 using testing::circle_options;
@@ -237,9 +237,9 @@ TEST(Engine, SameInputsSameBytes) {
 }
 
 }  // namespace
-}  // namespace gazed::daemon
+}  // namespace gazed::engine
 
-namespace gazed::daemon {
+namespace gazed::engine {
 namespace {
 
 // A robotalk P frame (PROTOCOLS.md: "P <J1> ... <J6>\r\n", joint angles in deg) through a
@@ -277,9 +277,9 @@ TEST(Engine, APrecisionPointGoesThroughTheConfiguredArmTable) {
 }
 
 }  // namespace
-}  // namespace gazed::daemon
+}  // namespace gazed::engine
 
-namespace gazed::daemon {
+namespace gazed::engine {
 namespace {
 
 using testing::circle_options;
@@ -447,12 +447,12 @@ TEST(EngineReload, ANonReloadableChangeAppliesNothing) {
 }
 
 }  // namespace
-}  // namespace gazed::daemon
+}  // namespace gazed::engine
 
 // The acceleration gate (engine.hpp, docs/daemon.md "Line noise"). Expectations from the
 // kinematics of a constant acceleration: a straight-line extrapolation over intervals dt1, dt2
 // misses a motion of constant acceleration a by exactly a dt2 (dt1 + dt2) / 2.
-namespace gazed::daemon {
+namespace gazed::engine {
 namespace {
 
 kin::Loc val_loc(double x, double y, double z, double o, double a, double t) {
@@ -541,4 +541,4 @@ TEST(AccelerationGate, TheEngineRefusesAFlippedFrameAndTakesARealSuddenMoveOnThe
 }
 
 }  // namespace
-}  // namespace gazed::daemon
+}  // namespace gazed::engine

@@ -1,10 +1,10 @@
-#include "gazed/daemon/latency.hpp"
+#include "gazed/engine/latency.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace gazed::daemon {
+namespace gazed::engine {
 namespace {
 
 TEST(LatencyHistogram, EmptyHasNoQuantiles) {
@@ -51,4 +51,4 @@ TEST(LatencyHistogram, NanAndNegativeCountAsZeroAndHugeAsOverflow) {
 }
 
 }  // namespace
-}  // namespace gazed::daemon
+}  // namespace gazed::engine

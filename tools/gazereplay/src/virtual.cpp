@@ -2,7 +2,7 @@
 // (daemon/src/app.cpp) makes, at the capture's times instead of the clock's.
 
 #include "gazed/config/head_file.hpp"
-#include "gazed/daemon/engine.hpp"
+#include "gazed/engine/engine.hpp"
 #include "gazed/replay/replay.hpp"
 
 #include <algorithm>
@@ -24,7 +24,7 @@ constexpr double kMaxTickLatencyS = 0.050;
 std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config& config,
                                        const std::array<double, 3>& calibration_offsets_deg,
                                        const Progress& progress, bool align_ticks) {
-  daemon::EngineSetup setup{config, {}, calibration_offsets_deg};
+  engine::EngineSetup setup{config, {}, calibration_offsets_deg};
   {
     const auto g = config::resolve_head_profile(config.head.profile);
     if (!g.ok()) throw std::runtime_error("head.profile: " + g.error_message());
@@ -36,7 +36,7 @@ std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config&
   if (const std::string h = input.header_value("start_us"); !h.empty()) start_us = std::stoll(h);
   const auto abs_of = [&](double t_rel) { return static_cast<double>(start_us + std::llround(t_rel * 1e6)) / 1e6; };
   const auto rel_of = [&](double t_abs) { return static_cast<double>(std::llround(t_abs * 1e6) - start_us) / 1e6; };
-  daemon::Engine engine(setup, abs_of(0.0));
+  engine::Engine engine(setup, abs_of(0.0));
   if (engine.motor_ports() != 1)
     throw std::runtime_error(
         "the configuration has one motor line per axis; gazecap 1 has a single motor port, so such a "
@@ -46,7 +46,7 @@ std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config&
   const auto flush = [&](double t) {
     for (auto& w : engine.take_writes()) {
       if (w.bytes.empty()) continue;
-      out.push_back(TimedChunk{rel_of(t), w.port == daemon::kValPort ? drivers::CapturePort::val : drivers::CapturePort::motor,
+      out.push_back(TimedChunk{rel_of(t), w.port == engine::kValPort ? drivers::CapturePort::val : drivers::CapturePort::motor,
                                std::move(w.bytes)});
       engine.on_written(w.port, t);
     }

@@ -4,7 +4,7 @@
 
 #include "gazed/config/config.hpp"
 #include "gazed/daemon/control_server.hpp"
-#include "gazed/daemon/engine.hpp"
+#include "gazed/engine/engine.hpp"
 #include "gazed/daemon/notify.hpp"
 #include "gazed/serial/byte_stream.hpp"
 #include "gazed/serial/clock.hpp"
@@ -22,6 +22,15 @@
 #include <vector>
 
 namespace gazed::daemon {
+
+// The engine's vocabulary, as the shell speaks it.
+using engine::Engine;
+using engine::EngineSetup;
+using engine::LogEvent;
+using engine::Phase;
+using engine::Port;
+using engine::Write;
+using engine::kValPort;
 
 /// Calibration offsets (`gazectl zero`), kept in calibration.path as YAML:
 /// `offsets_deg: {tilt: ., pan_left: ., pan_right: .}`. A missing file is all zeros.

@@ -1,6 +1,6 @@
 #pragma once
 // gazereplay (docs/replay.md): a capture's rx records played into the daemon, on a virtual
-// clock through daemon::Engine or in real time through ptys into the gazed binary, and what
+// clock through engine::Engine or in real time through ptys into the gazed binary, and what
 // the daemon sent compared with the capture's tx records (what the live daemon sent when the
 // capture was made).
 //

@@ -1,4 +1,6 @@
-#include "gazed/daemon/engine.hpp"
+#include "gazed/engine/engine.hpp"
+
+#include "gazed/engine/config_binding.hpp"
 
 #include "gazed/config/reload.hpp"
 #include "gazed/control/so3.hpp"
@@ -7,16 +9,18 @@
 #include <cmath>
 #include <limits>
 
-namespace gazed::daemon {
+namespace gazed::engine {
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// PROTOCOLS.md: `A` slews at 30 °/s.
 constexpr double kSlewDps = 30.0;
-/// A slew is done when every read-back is this close to its target (P reports to 0.001°).
+/// A slew is done when every read-back is this close to its target (P reports
+/// to 0.001°).
 constexpr double kAimToleranceDeg = 0.01;
-/// How long S may take to be answered at shutdown or after a fault before we go on.
+/// How long S may take to be answered at shutdown or after a fault before we go
+/// on.
 constexpr double kStopTimeoutS = 0.5;
 
 using control::Axis;
@@ -34,8 +38,8 @@ double rad_to_deg(double r) { return kin::rad_to_deg(r); }
 
 kin::Vec3 position_of(const kin::Loc& l) { return {l.x, l.y, l.z}; }
 kin::Mat3 rotation_of(const kin::Loc& l) { return kin::lab_from_tool_rotation(l.o, l.a, l.t); }
-/// The angle of the rotation from `from` to `to` (not the O, A, T differences, which are
-/// meaningless at A = -90°, ERRATA 3), deg.
+/// The angle of the rotation from `from` to `to` (not the O, A, T differences,
+/// which are meaningless at A = -90°, ERRATA 3), deg.
 double turn_deg(const kin::Mat3& from, const kin::Mat3& to) {
   return kin::rad_to_deg(control::so3_log(from.transpose() * to).norm());
 }
@@ -62,84 +66,33 @@ bool implausible_motion(const kin::Loc& a, double t_a, const kin::Loc& b, double
   const double dt = std::abs(t_b - t_a);
   const double moved_mm = (position_of(b) - position_of(a)).norm();
   const double turned_deg = turn_deg(rotation_of(a), rotation_of(b));
-  return moved_mm > kMaxArmSpeedMmS * dt + kGateSlackMm || turned_deg > kMaxArmRateDegS * dt + kGateSlackDeg;
+  return moved_mm > kMaxArmSpeedMmS * dt + kGateSlackMm ||
+         turned_deg > kMaxArmRateDegS * dt + kGateSlackDeg;
 }
 
-bool implausible_acceleration(const kin::Loc& a0, double t0, const kin::Loc& a1, double t1, const kin::Loc& b,
-                              double t2) {
+bool implausible_acceleration(const kin::Loc& a0, double t0, const kin::Loc& a1, double t1,
+                              const kin::Loc& b, double t2) {
   const double dt1 = t1 - t0, dt2 = t2 - t1;
   if (!(dt1 > 0) || !(dt2 >= 0)) return false;
   const double r = dt2 / dt1;
   const double allowed = dt2 * (dt1 + dt2) / 2.0;  // the residual per unit of acceleration
-  const double spread = 2.0 + 2.0 * r;             // how the three samples' errors add up in the residual
-  // O, A, T each off by up to 0.05 deg turn the frame by up to 0.05 sqrt(3) deg; X, Y, Z each
-  // off by 0.05 mm move it by up to 0.05 sqrt(3) mm.
+  const double spread = 2.0 + 2.0 * r;  // how the three samples' errors add up in the residual
+  // O, A, T each off by up to 0.05 deg turn the frame by up to 0.05 sqrt(3)
+  // deg; X, Y, Z each off by 0.05 mm move it by up to 0.05 sqrt(3) mm.
   const double rounding = 0.05 * std::sqrt(3.0);
   const kin::Vec3 p0 = position_of(a0), p1 = position_of(a1);
   const kin::Vec3 predicted = p1 + (p1 - p0) * r;
   const double speed_mm_s = (p1 - p0).norm() / dt1;
   const double slack_mm = kAccelSlackMm + (rounding + speed_mm_s * kStampJitterS) * spread;
   if ((position_of(b) - predicted).norm() > kMaxArmAccelMmS2 * allowed + slack_mm) return true;
-  // Orientation: the last turn (in the TOOL frame), continued for r of its length.
+  // Orientation: the last turn (in the TOOL frame), continued for r of its
+  // length.
   const kin::Mat3 r0 = rotation_of(a0), r1 = rotation_of(a1);
   const kin::Vec3 turn = control::so3_log(r0.transpose() * r1);
   const kin::Mat3 predicted_r = r1 * control::so3_exp(turn * r);
   const double rate_deg_s = kin::rad_to_deg(turn.norm()) / dt1;
   const double slack_deg = kAccelSlackDeg + (rounding + rate_deg_s * kStampJitterS) * spread;
   return turn_deg(predicted_r, rotation_of(b)) > kMaxArmAngularAccelDegS2 * allowed + slack_deg;
-}
-
-control::StabilizerConfig stabilizer_config(const config::Config& c) {
-  control::StabilizerConfig s;
-  const auto& st = c.stabilization;
-  switch (st.mode) {
-    case config::Mode::predictive: s.method = control::Method::predictive; break;
-    case config::Mode::differencing: s.method = control::Method::differencing; break;
-    case config::Mode::jacobian: s.method = control::Method::jacobian; break;
-  }
-  s.window = static_cast<std::size_t>(st.window);
-  s.send_every = st.send_every;
-  s.predictive_send_every = st.predictive.send_every;
-  auto gains = [](const config::PidGains& g) { return control::PidGains{g.kp, g.ki, g.kd, g.c, g.kg}; };
-  s.tilt_pid = gains(st.pid.tilt);
-  s.pan_pid = gains(st.pid.pan);
-  s.pid_input = st.pid_input == config::PidInput::desired_velocity ? control::PidInput::desired_velocity
-                                                                   : control::PidInput::velocity_error;
-  auto abg = [](const config::FilterGains& g) { return control::AbgGains{g.alpha, g.beta, g.gamma}; };
-  s.predictive.position = abg(st.predictive.position);
-  s.predictive.rotation = abg(st.predictive.rotation);
-  s.predictive.feedback_gain_per_s = st.predictive.feedback_gain_per_s;
-  s.predictive.readback_gain = st.predictive.readback_gain;
-  s.history_capacity = std::max<std::size_t>(256, 2 * s.window + 8);
-  const auto& lim = c.motors.limits;
-  const double margin = st.range_margin_deg;
-  auto axis_limits = [&](const config::Interval<double>& range) {
-    return control::AxisLimits{kin::deg_to_rad(range.min + margin), kin::deg_to_rad(range.max - margin),
-                               kin::deg_to_rad(lim.velocity_dps), kin::deg_to_rad(lim.acceleration_dps2)};
-  };
-  s.tilt_limits = axis_limits(lim.tilt_deg);
-  s.pan_limits = axis_limits(lim.pan_deg);
-  s.motor_baud = c.motors.baud;
-  s.motor_bits_per_byte = c.motors.bits_per_byte();
-  // motors.delay_ms is the motor's velocity lag (first-order time constant, PROTOCOLS.md).
-  s.motor_lag_s = c.motors.delay_ms / 1000.0;
-  s.stale_after_s = c.watchdog.stream_timeout_ms / 1000.0;
-  s.restart_gap_s = st.restart_gap_ms / 1000.0;
-  s.bumpless_tau_s = st.bumpless_tau_ms / 1000.0;
-  return s;
-}
-
-drivers::MotorLinkConfig motor_link_config(const config::Config& c) {
-  drivers::MotorLinkConfig m;
-  m.buffer_size = c.motors.buffer_size;
-  m.window = c.motors.in_flight;
-  m.reply_timeout_s = c.motors.reply_timeout_ms / 1000.0;
-  m.position_period_s = c.motors.readback_hz > 0 ? 1.0 / c.motors.readback_hz : 0.0;
-  const auto& lim = c.motors.limits;
-  m.limits.tilt_deg = std::min(std::abs(lim.tilt_deg.min), std::abs(lim.tilt_deg.max));
-  m.limits.pan_deg = std::min(std::abs(lim.pan_deg.min), std::abs(lim.pan_deg.max));
-  m.limits.velocity_dps = lim.velocity_dps;
-  return m;
 }
 
 Engine::Engine(const EngineSetup& setup, double t_s)
@@ -221,7 +174,8 @@ std::optional<kin::Loc> Engine::to_loc(const drivers::ValSample& raw) const {
   if (raw.kind == drivers::ValSample::Kind::compound) {
     loc = kin::Loc::from_val(raw.values);
   } else {
-    // Precision point: joint angles through the arm's forward kinematics (TR259 13.3 datum).
+    // Precision point: joint angles through the arm's forward kinematics
+    // (TR259 13.3 datum).
     std::array<double, 6> q{};
     for (std::size_t i = 0; i < 6; ++i) q[i] = kin::deg_to_rad(raw.values[i]);
     loc = puma_.loc_from_joints(q, config_.head.tool());
@@ -230,7 +184,8 @@ std::optional<kin::Loc> Engine::to_loc(const drivers::ValSample& raw) const {
   return loc;
 }
 
-// --- Inputs ----------------------------------------------------------------------------------
+// --- Inputs
+// ----------------------------------------------------------------------------------
 
 void Engine::on_val_bytes(double t_s, std::string_view bytes) {
   if (finished()) return;
@@ -239,14 +194,15 @@ void Engine::on_val_bytes(double t_s, std::string_view bytes) {
     for (std::size_t i = 0; i < bytes.size(); ++i) {
       const auto s = robotalk_->push(bytes[i]);
       if (!s) continue;
-      // The host stamps the frame at its LF; VAL took the pose about one frame's wire time
-      // earlier (the frame as VAL prints it, one decimal).
+      // The host stamps the frame at its LF; VAL took the pose about one
+      // frame's wire time earlier (the frame as VAL prints it, one decimal).
       const auto line = drivers::encode_robotalk(*s, 1);
       const double age = line ? static_cast<double>(line->size()) * bit_s : 0.0;
-      // A read that returns more than one frame (the loop was late: a loaded machine) stamps
-      // each LF by the bytes behind it at the line's rate, not all at the read's time: two
-      // samples with one stamp looked like an impossible jump to the plausibility gate and the
-      // filter (found by the e2e tests). Never earlier than the previous sample.
+      // A read that returns more than one frame (the loop was late: a loaded
+      // machine) stamps each LF by the bytes behind it at the line's rate, not
+      // all at the read's time: two samples with one stamp looked like an
+      // impossible jump to the plausibility gate and the filter (found by the
+      // e2e tests). Never earlier than the previous sample.
       double t_lf = t_s - static_cast<double>(bytes.size() - 1 - i) * bit_s;
       if (last_sample_) t_lf = std::max(t_lf, last_sample_->t_s);
       handle_sample(*s, t_lf, age, t_s);
@@ -260,24 +216,27 @@ void Engine::on_val_bytes(double t_s, std::string_view bytes) {
   pump(t_s);
 }
 
-void Engine::handle_sample(const drivers::ValSample& raw, double t_stamp_s, double age_s, double t_now_s) {
+void Engine::handle_sample(const drivers::ValSample& raw, double t_stamp_s, double age_s,
+                           double t_now_s) {
   const auto loc = to_loc(raw);
   if (!loc) {
     ++samples_ignored_;
     log(LogEvent::Level::warn, "VAL sample gives a non-finite location: ignored");
     return;
   }
-  // The plausibility gates (docs/daemon.md "Line noise"): speed against the last accepted
-  // sample, acceleration against the two last; the kImplausibleRun-th refusal in a row is taken
-  // (the arm really is there) and restarts the acceleration gate's history.
+  // The plausibility gates (docs/daemon.md "Line noise"): speed against the
+  // last accepted sample, acceleration against the two last; the
+  // kImplausibleRun-th refusal in a row is taken (the arm really is there) and
+  // restarts the acceleration gate's history.
   const double gap_s = config_.stabilization.restart_gap_ms / 1000.0;
   const bool recent = last_sample_ && t_stamp_s - last_sample_->t_s < gap_s;
   if (!recent) previous_sample_.reset();
   if (recent) {
     const bool too_fast = implausible_motion(last_sample_->loc, last_sample_->t_s, *loc, t_stamp_s);
-    const bool too_sudden = !too_fast && previous_sample_ &&
-                            implausible_acceleration(previous_sample_->loc, previous_sample_->t_s, last_sample_->loc,
-                                                     last_sample_->t_s, *loc, t_stamp_s);
+    const bool too_sudden =
+        !too_fast && previous_sample_ &&
+        implausible_acceleration(previous_sample_->loc, previous_sample_->t_s, last_sample_->loc,
+                                 last_sample_->t_s, *loc, t_stamp_s);
     if (too_fast || too_sudden) {
       if (++consecutive_implausible_ < kImplausibleRun) {
         ++(too_fast ? implausible_ : implausible_acceleration_);
@@ -296,17 +255,16 @@ void Engine::handle_sample(const drivers::ValSample& raw, double t_stamp_s, doub
 
   switch (phase_) {
     case Phase::starting:
-      if (motors_up() && links_.line(0).state() == drivers::MotorLinkState::ok) begin_aim(t_now_s, true);
+      if (motors_up() && links_.line(0).state() == drivers::MotorLinkState::ok)
+        begin_aim(t_now_s, true);
       return;
-    case Phase::no_data:
-      enter(Phase::stabilizing, "VAL samples again", t_now_s);
-      break;
+    case Phase::no_data: enter(Phase::stabilizing, "VAL samples again", t_now_s); break;
     case Phase::unreachable:
     case Phase::stabilizing:
-    case Phase::holding:
-      break;
+    case Phase::holding: break;
     default:
-      return;  // aiming, motor fault, stopping: the sample only updates the last pose
+      return;  // aiming, motor fault, stopping: the sample only updates the last
+               // pose
   }
   step_stabilizer(sample, t_now_s);
 }
@@ -342,7 +300,8 @@ void Engine::apply(const control::StepResult& r, double t_sample_s) {
 
 void Engine::on_motor_bytes(Port port, double t_s, std::string_view bytes) {
   if (port < 1 || port > links_.line_count()) return;
-  links_.line(port - 1).on_bytes(bytes, t_s, [&](const drivers::MotorLinkReport& r) { handle_motor_report(r); });
+  links_.line(port - 1).on_bytes(
+      bytes, t_s, [&](const drivers::MotorLinkReport& r) { handle_motor_report(r); });
   check_links(t_s);
   if (phase_ == Phase::aiming) check_aim_done(t_s);
   pump(t_s);
@@ -354,30 +313,28 @@ void Engine::handle_motor_report(const drivers::MotorLinkReport& r) {
     case K::angle: {
       const std::size_t i = drivers::axis_index(r.reply.axis);
       readback_deg_[i] = r.reply.value;
-      // The angle was measured when the controller executed P, about one reply's wire time
+      // The angle was measured when the controller executed P, about one reply's
+      // wire time
       // ("PT -12.345\r\n", 12 bytes) before it arrived.
       const double measured_s =
           r.received_s - 12.0 * config_.motors.bits_per_byte() / config_.motors.baud;
       readback_s_[i] = measured_s;
       if (phase_ == Phase::stabilizing || phase_ == Phase::unreachable || phase_ == Phase::no_data)
-        stabilizer_.observe_motor_angle(control_axis(i), kin::deg_to_rad(r.reply.value - offsets_deg_[i]),
-                                        measured_s);
+        stabilizer_.observe_motor_angle(
+            control_axis(i), kin::deg_to_rad(r.reply.value - offsets_deg_[i]), measured_s);
       break;
     }
     case K::range_error:
-      log(LogEvent::Level::warn, std::string("motor controller refused a command as out of range (E2): ") +
-                                     drivers::axis_letter(r.command.axis) + " " + std::to_string(r.command.value));
+      log(LogEvent::Level::warn,
+          std::string("motor controller refused a command as out of range (E2): ") +
+              drivers::axis_letter(r.command.axis) + " " + std::to_string(r.command.value));
       break;
     case K::syntax_error:
       log(LogEvent::Level::warn, "motor controller did not understand a command (E1): line noise?");
       break;
-    case K::fault:
-      break;  // check_links() acts on the link's state
-    case K::recovered:
-      log(LogEvent::Level::info, "motor controller answers again");
-      break;
-    case K::state:
-      break;
+    case K::fault: break;  // check_links() acts on the link's state
+    case K::recovered: log(LogEvent::Level::info, "motor controller answers again"); break;
+    case K::state: break;
   }
 }
 
@@ -389,11 +346,14 @@ void Engine::check_links(double t_s) {
     any_stopping |= s == drivers::MotorLinkState::stopping;
     any_silent |= s == drivers::MotorLinkState::unresponsive;
   }
-  if (any_silent && phase_ != Phase::stopping && phase_ != Phase::stopped && phase_ != Phase::motor_fault &&
-      phase_ != Phase::failed) {
-    // A controller that stopped answering may still be moving the axes at their last
-    // velocities: S goes out as soon as it answers the link's probes, then the head is re-aimed.
-    log(LogEvent::Level::error, "motor controller not answering: S when it answers again, then re-aiming");
+  if (any_silent && phase_ != Phase::stopping && phase_ != Phase::stopped &&
+      phase_ != Phase::motor_fault && phase_ != Phase::failed) {
+    // A controller that stopped answering may still be moving the axes at their
+    // last velocities: S goes out as soon as it answers the link's probes, then
+    // the head is re-aimed.
+    log(LogEvent::Level::error,
+        "motor controller not answering: S when it "
+        "answers again, then re-aiming");
     links_.stop();
     stabilizer_.on_motors_stopped(t_s);
     commanded_dps_ = {};
@@ -417,8 +377,8 @@ void Engine::check_links(double t_s) {
     enter(Phase::stopped, "motors stopped", t_s);
     return;
   }
-  if (phase_ == Phase::motor_fault && resume_after_stop_ && !any_stopping && !any_silent && motors_up() &&
-      last_sample_) {
+  if (phase_ == Phase::motor_fault && resume_after_stop_ && !any_stopping && !any_silent &&
+      motors_up() && last_sample_) {
     resume_after_stop_ = false;
     begin_aim(t_s, false);
   }
@@ -431,7 +391,8 @@ void Engine::begin_aim(double t_s, bool at_start) {
   if (!aim.ok()) {
     const std::string why = std::string("the head cannot aim at the target (") +
                             std::to_string(target.x()) + ", " + std::to_string(target.y()) + ", " +
-                            std::to_string(target.z()) + ") mm from here: " + kin::to_string(aim.status);
+                            std::to_string(target.z()) +
+                            ") mm from here: " + kin::to_string(aim.status);
     if (at_start) {
       fatal_error_ = why;
       stop_motors(t_s);
@@ -449,7 +410,8 @@ void Engine::begin_aim(double t_s, bool at_start) {
   for (std::size_t i = 0; i < 3; ++i) {
     aim_deg_[i] = kin_deg[i] + offsets_deg_[i];
     links_.slew_to(motor_axis(i), aim_deg_[i]);
-    longest = std::max(longest, std::isfinite(present[i]) ? std::abs(aim_deg_[i] - present[i]) : 120.0);
+    longest =
+        std::max(longest, std::isfinite(present[i]) ? std::abs(aim_deg_[i] - present[i]) : 120.0);
   }
   ++aims_;
   aim_at_start_ = at_start;
@@ -463,13 +425,16 @@ void Engine::check_aim_done(double t_s) {
   bool done = true;
   if (config_.motors.readback_hz > 0) {
     for (std::size_t i = 0; i < 3; ++i)
-      done &= readback_s_[i] > aim_started_s_ && std::abs(readback_deg_[i] - aim_deg_[i]) <= kAimToleranceDeg;
+      done &= readback_s_[i] > aim_started_s_ &&
+              std::abs(readback_deg_[i] - aim_deg_[i]) <= kAimToleranceDeg;
   } else {
     done = false;  // dead reckoning: the deadline says when the slew is over
   }
   if (!done && t_s < aim_deadline_s_) return;
   if (!done && config_.motors.readback_hz > 0)
-    log(LogEvent::Level::warn, "slew not confirmed by read-back in time: stabilizing from the commanded angles");
+    log(LogEvent::Level::warn,
+        "slew not confirmed by read-back in time: "
+        "stabilizing from the commanded angles");
   kin::HeadAngles angles{kin::deg_to_rad(aim_deg_[0] - offsets_deg_[0]),
                          kin::deg_to_rad(aim_deg_[1] - offsets_deg_[1]),
                          kin::deg_to_rad(aim_deg_[2] - offsets_deg_[2])};
@@ -492,8 +457,8 @@ void Engine::on_line_up(Port port, double t_s) {
     if (robotalk_) robotalk_->restart();
     log(LogEvent::Level::info, "VAL line open");
   } else {
-    // A fresh link: nothing is in flight on a reopened line. S first (clears any fault), then
-    // the first sample aims the head.
+    // A fresh link: nothing is in flight on a reopened line. S first (clears
+    // any fault), then the first sample aims the head.
     links_.line(port - 1) = make_link(port - 1);
     links_.line(port - 1).stop();
     log(LogEvent::Level::info, port_name(port) + " line open");
@@ -513,9 +478,11 @@ void Engine::on_line_down(Port port, double t_s, const std::string& why) {
   if (port == kValPort) {
     log(LogEvent::Level::error, "VAL line lost (" + why + "): motors stopped until it returns");
     stop_motors(t_s);
-    if (phase_ == Phase::stabilizing || phase_ == Phase::unreachable) enter(Phase::no_data, "VAL line lost", t_s);
+    if (phase_ == Phase::stabilizing || phase_ == Phase::unreachable)
+      enter(Phase::no_data, "VAL line lost", t_s);
   } else {
-    log(LogEvent::Level::error, port_name(port) + " line lost (" + why + "): re-aiming when it returns");
+    log(LogEvent::Level::error,
+        port_name(port) + " line lost (" + why + "): re-aiming when it returns");
     if (motors_up() || links_.line_count() > 1) stop_motors(t_s);
     stabilizer_.on_motors_stopped(t_s);
     if (phase_ != Phase::starting && phase_ != Phase::failed) {
@@ -534,13 +501,14 @@ void Engine::on_written(Port port, double t_s) {
 
 void Engine::on_tick(double t_s) {
   if (finished()) return;
-  // Watchdog: no valid sample for stream_timeout_ms stops the motors (S: 2 bytes, executed
-  // within 5 ms, quicker than three V 0 commands).
+  // Watchdog: no valid sample for stream_timeout_ms stops the motors (S: 2
+  // bytes, executed within 5 ms, quicker than three V 0 commands).
   const double timeout_s = config_.watchdog.stream_timeout_ms / 1000.0;
   if ((phase_ == Phase::stabilizing || phase_ == Phase::unreachable) && last_sample_ &&
       t_s - last_valid_s_ >= timeout_s) {
     stop_motors(t_s);
-    enter(Phase::no_data, "no valid VAL sample for " + std::to_string(config_.watchdog.stream_timeout_ms) + " ms",
+    enter(Phase::no_data,
+          "no valid VAL sample for " + std::to_string(config_.watchdog.stream_timeout_ms) + " ms",
           t_s);
   }
   if (phase_ == Phase::aiming) check_aim_done(t_s);
@@ -615,7 +583,8 @@ std::array<double, 3> Engine::present_motor_deg(double t_s) const {
   return out;
 }
 
-// --- Control socket -------------------------------------------------------------------------
+// --- Control socket
+// -------------------------------------------------------------------------
 
 nlohmann::json Engine::command(const nlohmann::json& req, double t_s) {
   using nlohmann::json;
@@ -646,11 +615,12 @@ nlohmann::json Engine::command(const nlohmann::json& req, double t_s) {
     const kin::Vec3 target(p[0], p[1], p[2]);
     const kin::AimResult aim = head_.aim(last_sample_->loc, target);
     const bool dry = req.value("dry_run", false);
-    json reply{{"ok", aim.ok() || dry},
-               {"reachable", aim.ok()},
-               {"dry_run", dry},
-               {"angles_deg", axes_json({rad_to_deg(aim.angles.tilt), rad_to_deg(aim.angles.pan_left),
-                                         rad_to_deg(aim.angles.pan_right)})}};
+    json reply{
+        {"ok", aim.ok() || dry},
+        {"reachable", aim.ok()},
+        {"dry_run", dry},
+        {"angles_deg", axes_json({rad_to_deg(aim.angles.tilt), rad_to_deg(aim.angles.pan_left),
+                                  rad_to_deg(aim.angles.pan_right)})}};
     if (!aim.ok()) {
       reply["reason"] = kin::to_string(aim.status);
       if (!dry) reply["error"] = std::string("target refused: ") + kin::to_string(aim.status);
@@ -660,9 +630,10 @@ nlohmann::json Engine::command(const nlohmann::json& req, double t_s) {
     target_velocity_ = kin::Vec3(v[0], v[1], v[2]);
     target_t_s_ = t_s;
     stabilizer_.set_target(target_lab_, target_velocity_, t_s);
-    log(LogEvent::Level::info, "target set to (" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " +
-                                   std::to_string(p[2]) + ") mm");
-    if (phase_ == Phase::stabilizing || phase_ == Phase::unreachable || phase_ == Phase::holding) begin_aim(t_s, false);
+    log(LogEvent::Level::info, "target set to (" + std::to_string(p[0]) + ", " +
+                                   std::to_string(p[1]) + ", " + std::to_string(p[2]) + ") mm");
+    if (phase_ == Phase::stabilizing || phase_ == Phase::unreachable || phase_ == Phase::holding)
+      begin_aim(t_s, false);
     pump(t_s);
     reply["message"] = "target set";
     return reply;
@@ -671,7 +642,8 @@ nlohmann::json Engine::command(const nlohmann::json& req, double t_s) {
     const auto m = control::method_from_string(req.value("mode", std::string()));
     if (!m) return refuse("mode: expected predictive, differencing or jacobian");
     stabilizer_.set_method(*m);
-    log(LogEvent::Level::info, std::string("mode switched to ") + control::to_string(*m) + " (bumpless)");
+    log(LogEvent::Level::info,
+        std::string("mode switched to ") + control::to_string(*m) + " (bumpless)");
     return json{{"ok", true}, {"message", std::string("mode ") + control::to_string(*m)}};
   }
   if (cmd == "hold") {
@@ -683,7 +655,8 @@ nlohmann::json Engine::command(const nlohmann::json& req, double t_s) {
     return json{{"ok", true}, {"message", "holding: motors stopped"}};
   }
   if (cmd == "resume") {
-    if (phase_ != Phase::holding) return refuse(std::string("resume: not holding (state ") + to_string(phase_) + ")");
+    if (phase_ != Phase::holding)
+      return refuse(std::string("resume: not holding (state ") + to_string(phase_) + ")");
     stabilizer_.resume();
     begin_aim(t_s, false);
     pump(t_s);
@@ -703,7 +676,8 @@ nlohmann::json Engine::command(const nlohmann::json& req, double t_s) {
     const double to = present[i] + req["deg"].get<double>();
     links_.slew_to(motor_axis(i), to);
     pump(t_s);
-    return json{{"ok", true}, {"message", axis + " slewing to " + std::to_string(to) + " deg (holding)"}};
+    return json{{"ok", true},
+                {"message", axis + " slewing to " + std::to_string(to) + " deg (holding)"}};
   }
   if (cmd == "zero") {
     const auto present = present_motor_deg(t_s);
@@ -712,19 +686,22 @@ nlohmann::json Engine::command(const nlohmann::json& req, double t_s) {
     offsets_deg_ = present;
     calibration_change_ = offsets_deg_;
     log(LogEvent::Level::info, "calibration: present angles are now straight ahead and parallel");
-    return json{{"ok", true}, {"message", "calibration saved: offsets " + std::to_string(present[0]) + ", " +
-                                              std::to_string(present[1]) + ", " + std::to_string(present[2]) +
-                                              " deg"}};
+    return json{
+        {"ok", true},
+        {"message", "calibration saved: offsets " + std::to_string(present[0]) + ", " +
+                        std::to_string(present[1]) + ", " + std::to_string(present[2]) + " deg"}};
   }
-  return refuse("unknown command \"" + cmd + "\" (status, watch, target, mode, hold, resume, reload, jog, zero)");
+  return refuse("unknown command \"" + cmd +
+                "\" (status, watch, target, mode, hold, resume, reload, jog, zero)");
 }
 
 std::vector<std::string> Engine::reload(const config::Config& next, double t_s) {
   // Every reloadable field is applied here, at this sample boundary, or none is
-  // (docs/daemon.md "Reload"): the stabilizer takes its whole configuration (gains, filter,
-  // window, cadence, limits, lag, timeouts, mode) bumplessly, the motor links their read-back
-  // period and limits, the probocom poller its rate; the watchdog timeout, the restart gap and
-  // the read-back rate of the aim check are read from config_ where they are used.
+  // (docs/daemon.md "Reload"): the stabilizer takes its whole configuration
+  // (gains, filter, window, cadence, limits, lag, timeouts, mode) bumplessly,
+  // the motor links their read-back period and limits, the probocom poller its
+  // rate; the watchdog timeout, the restart gap and the read-back rate of the
+  // aim check are read from config_ where they are used.
   const std::vector<config::FieldChange> changes = config::diff(config_, next);
   std::vector<std::string> applied;
   if (changes.empty()) return applied;
@@ -734,15 +711,15 @@ std::vector<std::string> Engine::reload(const config::Config& next, double t_s) 
       return applied;
     }
   }
-  const auto starts = [](const std::string& path, std::string_view prefix) { return path.rfind(prefix, 0) == 0; };
+  // Each field declares what it retunes (config/params.hpp); supervisor fields
+  // (the watchdog timeout, the restart gap, the aim check's read-back rate) are
+  // read from config_ where used.
   bool target = false, stabilizer = false, links = false, poll_rate = false;
   for (const config::FieldChange& c : changes) {
-    target |= starts(c.path, "stabilization.target");
-    stabilizer |= (starts(c.path, "stabilization.") && !starts(c.path, "stabilization.target")) ||
-                  starts(c.path, "motors.limits.") || c.path == "motors.delay_ms" ||
-                  c.path == "watchdog.stream_timeout_ms";
-    links |= c.path == "motors.readback_hz" || starts(c.path, "motors.limits.");
-    poll_rate |= c.path == "val.poll_hz";
+    target |= (c.retunes & config::kRetuneTarget) != 0;
+    stabilizer |= (c.retunes & config::kRetuneStabilizer) != 0;
+    links |= (c.retunes & config::kRetuneMotorLinks) != 0;
+    poll_rate |= (c.retunes & config::kRetunePoller) != 0;
   }
   // Checked before anything changes.
   const drivers::MotorLinkConfig link_config = motor_link_config(next);
@@ -756,11 +733,11 @@ std::vector<std::string> Engine::reload(const config::Config& next, double t_s) 
     return applied;
   }
   const control::Method method_before = stabilizer_.method();
-  if (const control::ConfigError e = stabilizer ? stabilizer_.reconfigure(stabilizer_config(next))
-                                                : control::ConfigError{};
+  if (const control::ConfigError e =
+          stabilizer ? stabilizer_.reconfigure(stabilizer_config(next)) : control::ConfigError{};
       !e.ok()) {
-    log(LogEvent::Level::error, std::string("reload: stabilizer configuration: ") + e.field + ": " + e.problem +
-                                    ": nothing applied");
+    log(LogEvent::Level::error, std::string("reload: stabilizer configuration: ") + e.field + ": " +
+                                    e.problem + ": nothing applied");
     return applied;
   }
   if (links) links_.retune(link_config.position_period_s, link_config.limits);
@@ -768,7 +745,8 @@ std::vector<std::string> Engine::reload(const config::Config& next, double t_s) 
   config_ = next;
   ++reloads_;
   if (stabilizer_config(next).method != method_before)
-    log(LogEvent::Level::info, std::string("mode switching to ") + control::to_string(stabilizer_config(next).method) +
+    log(LogEvent::Level::info, std::string("mode switching to ") +
+                                   control::to_string(stabilizer_config(next).method) +
                                    " (bumpless)");
   if (target) {
     set_target(next.stabilization, t_s);
@@ -787,12 +765,15 @@ nlohmann::json Engine::status(double t_s) const {
   s["mode"] = control::to_string(stabilizer_.method());
   const kin::Vec3 target = target_lab_ + target_velocity_ * (t_s - target_t_s_);
   s["target_lab_mm"] = {target.x(), target.y(), target.z()};
-  s["target_velocity_lab_mm_s"] = {target_velocity_.x(), target_velocity_.y(), target_velocity_.z()};
+  s["target_velocity_lab_mm_s"] = {target_velocity_.x(), target_velocity_.y(),
+                                   target_velocity_.z()};
   if (last_sample_) {
     const auto val = last_sample_->loc.to_val();
-    s["last_sample"] = {{"loc", val},
-                        {"kind", last_sample_->raw.kind == drivers::ValSample::Kind::compound ? "compound" : "precision"},
-                        {"age_ms", (t_s - last_sample_->t_s) * 1000.0}};
+    s["last_sample"] = {
+        {"loc", val},
+        {"kind",
+         last_sample_->raw.kind == drivers::ValSample::Kind::compound ? "compound" : "precision"},
+        {"age_ms", (t_s - last_sample_->t_s) * 1000.0}};
   } else {
     s["last_sample"] = nullptr;
   }
@@ -809,21 +790,27 @@ nlohmann::json Engine::status(double t_s) const {
   s["stabilizer_status"] = control::to_string(stabilizer_.last().status);
 
   json counters;
-  json val{{"frames", samples_}, {"ignored_non_finite", samples_ignored_}, {"implausible_motion", implausible_},
-            {"implausible_acceleration", implausible_acceleration_}};
+  json val{{"frames", samples_},
+           {"ignored_non_finite", samples_ignored_},
+           {"implausible_motion", implausible_},
+           {"implausible_acceleration", implausible_acceleration_}};
   json rejects;
-  const drivers::ValLineRejectCounters* rej = robotalk_ ? &robotalk_->rejections() : &poller_->rejections();
+  const drivers::ValLineRejectCounters* rej =
+      robotalk_ ? &robotalk_->rejections() : &poller_->rejections();
   for (std::size_t i = 0; i < drivers::kValLineRejectCount; ++i)
-    rejects[std::string(drivers::kValLineRejectNames[i])] = (*rej)[static_cast<drivers::ValLineReject>(i)];
+    rejects[std::string(drivers::kValLineRejectNames[i])] =
+        (*rej)[static_cast<drivers::ValLineReject>(i)];
   val["rejects"] = rejects;
   if (robotalk_) val["skipped_bytes"] = robotalk_->skipped_bytes();
   if (poller_)
     for (std::size_t i = 0; i < drivers::kProbocomEventCount; ++i)
-      val[std::string(drivers::kProbocomEventNames[i])] = poller_->events()[static_cast<drivers::ProbocomEvent>(i)];
+      val[std::string(drivers::kProbocomEventNames[i])] =
+          poller_->events()[static_cast<drivers::ProbocomEvent>(i)];
   counters["val"] = val;
   for (std::size_t line = 0; line < links_.line_count(); ++line) {
     const auto& link = links_.line(line);
-    json m{{"frames", link.events()[drivers::MotorLinkEvent::ack] + link.events()[drivers::MotorLinkEvent::position_reply] +
+    json m{{"frames", link.events()[drivers::MotorLinkEvent::ack] +
+                          link.events()[drivers::MotorLinkEvent::position_reply] +
                           link.events()[drivers::MotorLinkEvent::state_reply]},
            {"state", std::string(drivers::name(link.state()))},
            {"unanswered", link.unanswered()}};
@@ -833,7 +820,8 @@ nlohmann::json Engine::status(double t_s) const {
           link.reply_rejections()[static_cast<drivers::MotorReplyReject>(i)];
     m["rejects"] = mrejects;
     for (std::size_t i = 0; i < drivers::kMotorLinkEventCount; ++i)
-      m[std::string(drivers::kMotorLinkEventNames[i])] = link.events()[static_cast<drivers::MotorLinkEvent>(i)];
+      m[std::string(drivers::kMotorLinkEventNames[i])] =
+          link.events()[static_cast<drivers::MotorLinkEvent>(i)];
     counters[port_name(line + 1)] = m;
   }
   s["counters"] = counters;
@@ -850,4 +838,4 @@ nlohmann::json Engine::status(double t_s) const {
   return s;
 }
 
-}  // namespace gazed::daemon
+}  // namespace gazed::engine

@@ -1,14 +1,11 @@
-#include "gazed/daemon/latency.hpp"
-
-#include <sched.h>
-#include <sys/mman.h>
+#include "gazed/engine/latency.hpp"
 
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <string>
 
-namespace gazed::daemon {
+namespace gazed::engine {
 
 double LatencyHistogram::upper_edge(int bucket) {
   if (bucket >= kBuckets - 1) return INFINITY;
@@ -42,24 +39,9 @@ std::vector<std::pair<double, std::uint64_t>> LatencyHistogram::buckets() const 
   std::vector<std::pair<double, std::uint64_t>> out;
   for (int b = 0; b < kBuckets; ++b)
     if (counts_[static_cast<std::size_t>(b)] > 0)
-      out.emplace_back(b == kBuckets - 1 ? max_ : upper_edge(b), counts_[static_cast<std::size_t>(b)]);
+      out.emplace_back(b == kBuckets - 1 ? max_ : upper_edge(b),
+                       counts_[static_cast<std::size_t>(b)]);
   return out;
 }
 
-std::vector<std::string> apply_realtime(int priority, bool lock_memory) {
-  std::vector<std::string> warnings;
-  if (priority > 0) {
-    sched_param param{};
-    param.sched_priority = priority;
-    if (sched_setscheduler(0, SCHED_FIFO, &param) != 0)
-      warnings.push_back("realtime.sched_fifo_priority " + std::to_string(priority) +
-                         " refused (" + std::strerror(errno) +
-                         "); running with normal scheduling (grant LimitRTPRIO in the unit)");
-  }
-  if (lock_memory && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-    warnings.push_back(std::string("realtime.lock_memory refused (") + std::strerror(errno) +
-                       "); memory stays pageable (grant LimitMEMLOCK in the unit)");
-  return warnings;
-}
-
-}  // namespace gazed::daemon
+}  // namespace gazed::engine
