@@ -68,7 +68,9 @@ std::optional<std::string> validate(const MotorLinkConfig& c) {
 }
 
 MotorLink::MotorLink(const MotorLinkConfig& config)
-    : config_(config), velocity_limit_thousandths_(limit_thousandths(config.limits.velocity_dps)) {
+    : config_(config),
+      velocity_limit_thousandths_(limit_thousandths(config.limits.velocity_dps)),
+      timing_(config.timing) {
   angle_limit_thousandths_[axis_index(Axis::tilt)] = limit_thousandths(config.limits.tilt_deg);
   angle_limit_thousandths_[axis_index(Axis::left)] = limit_thousandths(config.limits.pan_deg);
   angle_limit_thousandths_[axis_index(Axis::right)] = limit_thousandths(config.limits.pan_deg);
@@ -188,9 +190,10 @@ void MotorLink::forget_velocities() {
   for (auto& v : velocity_) v.known = false;
 }
 
-std::optional<MotorLine> MotorLink::send(const Sent& s) {
+std::optional<MotorLine> MotorLink::send(Sent s) {
   const auto line = encode_motor_command_thousandths(s.kind, s.axis, s.thousandths);
   if (!line) return std::nullopt;  // unreachable: values are clamped within validated limits
+  s.arrival_s = timing_.on_sent(s.sent_s, line->size());
   in_flight_[(in_flight_head_ + in_flight_size_) % in_flight_.size()] = s;
   ++in_flight_size_;
   events_.add(MotorLinkEvent::command_sent);
@@ -280,6 +283,34 @@ std::optional<MotorLine> MotorLink::poll(double now_s) {
   return send(next);
 }
 
+void MotorLink::predict_execution_s(double now_s, const std::array<std::size_t, 3>& bytes,
+                                    std::array<double, 3>& execution_s) const {
+  // The commands in flight run in order; each frees its window slot when its answer is back.
+  // A K is 3 bytes; a P or Q answer is taken at its longest usual length ("PL -12.345\r\n").
+  const double byte_s = config_.timing.byte_s;
+  std::array<double, kMaxBufferSize + 3> answered_s{};
+  std::size_t n = 0;
+  double previous = timing_.last_execution_s();
+  for (std::size_t k = 0; k < in_flight_size_; ++k) {
+    const Sent& s = in_flight_[(in_flight_head_ + k) % in_flight_.size()];
+    previous = timing_.execution_after(s.arrival_s, previous);
+    const bool long_answer = s.kind == MotorCommand::Kind::position || s.kind == MotorCommand::Kind::query;
+    answered_s[n++] = previous + (long_answer ? 12.0 : 3.0) * byte_s;
+  }
+  double line_free = timing_.line_free_s();
+  const std::size_t window = static_cast<std::size_t>(config_.window);
+  for (Axis a : kAxes) {
+    if (!config_.axes.contains(a)) continue;
+    const std::size_t i = axis_index(a);
+    const double slot = n >= window ? answered_s[n - window] : now_s;
+    const double sent = std::max({now_s, line_free, slot});
+    line_free = sent + static_cast<double>(bytes[i]) * byte_s;
+    previous = timing_.execution_after(line_free, previous);
+    execution_s[i] = previous;
+    answered_s[n++] = previous + 3.0 * byte_s;
+  }
+}
+
 double MotorLink::next_deadline_s() const {
   if (!started_) return 0.0;  // due at once, and finite (a timer can be set on it)
   double t = std::numeric_limits<double>::infinity();
@@ -297,9 +328,13 @@ double MotorLink::next_deadline_s() const {
 
 std::optional<MotorLinkReport> MotorLink::push(char byte, double now_s) {
   const auto reply = decoder_.push(byte);
+  ++reply_bytes_;
   if (!decoder_.last_ended_line()) return std::nullopt;
-  if (reply) return handle_reply(*reply, now_s);
+  const std::size_t bytes = std::exchange(reply_bytes_, 0);
+  if (reply) return handle_reply(*reply, now_s, bytes);
   events_.add(MotorLinkEvent::invalid_reply);
+  // Its bytes held the controller's line all the same.
+  timing_.on_reply(now_s, bytes, in_flight_size_ > 0 ? oldest().arrival_s : now_s);
   // A garbled line is taken as the answer of the oldest command (whatever it said), so that
   // the count of unanswered commands stays in step with the controller.
   if (in_flight_size_ > 0 && state_ != MotorLinkState::unresponsive) {
@@ -334,10 +369,12 @@ std::optional<MotorLinkReport> MotorLink::enter_fault(const Sent& answered, cons
   return r;
 }
 
-std::optional<MotorLinkReport> MotorLink::handle_reply(const MotorReply& reply, double now_s) {
+std::optional<MotorLinkReport> MotorLink::handle_reply(const MotorReply& reply, double now_s,
+                                                       std::size_t bytes) {
   using K = MotorReply::Kind;
   if (in_flight_size_ == 0) {
     events_.add(MotorLinkEvent::unsolicited_reply);
+    timing_.on_reply(now_s, bytes, now_s);
     return std::nullopt;
   }
   const Sent answered = oldest();
@@ -346,6 +383,9 @@ std::optional<MotorLinkReport> MotorLink::handle_reply(const MotorReply& reply, 
   report.reply = reply;
   report.sent_s = answered.sent_s;
   report.received_s = now_s;
+  const ControllerTiming::Execution ran = timing_.on_reply(now_s, bytes, answered.arrival_s);
+  report.executed_s = ran.t_s;
+  report.executed_exact = ran.exact;
 
   if (state_ == MotorLinkState::unresponsive) {
     // Only the probe's answer ends a recovery: a Q reply, or E3 from a controller in FAULT
@@ -376,7 +416,9 @@ std::optional<MotorLinkReport> MotorLink::handle_reply(const MotorReply& reply, 
         for (auto& v : velocity_) v = {true, 0};  // S: every axis at velocity 0
         if (state_ == MotorLinkState::stopping) state_ = MotorLinkState::ok;
       }
-      return std::nullopt;
+      if (answered.kind != MotorCommand::Kind::velocity) return std::nullopt;
+      report.kind = MotorLinkReport::Kind::executed;
+      return report;
     case K::position:
       events_.add(MotorLinkEvent::position_reply);
       report.kind = MotorLinkReport::Kind::angle;

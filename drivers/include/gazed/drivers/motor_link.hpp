@@ -4,11 +4,13 @@
 // Time is an argument (seconds, monotonic); bytes go in and out as values. See
 // docs/protocols.md for the choices made where PROTOCOLS.md is silent.
 
+#include "gazed/drivers/controller_timing.hpp"
 #include "gazed/drivers/motor_codec.hpp"
 #include "gazed/drivers/protocol_types.hpp"
 #include "gazed/drivers/wire_text.hpp"
 
 #include <array>
+#include <utility>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -40,6 +42,9 @@ struct MotorLinkConfig {
   /// a slew, a stop or a timeout) is not sent again.
   bool suppress_repeats = true;
   MotorLimits limits;
+  /// The line's and the controller's timing (wire time of a byte, the 5 ms tick): dates each
+  /// reply's execution (MotorLinkReport::executed_s) and predicts when a command would run.
+  ControllerTimingConfig timing;
 };
 /// An error text naming the bad parameter, or nullopt.
 std::optional<std::string> validate(const MotorLinkConfig& config);
@@ -95,12 +100,17 @@ struct MotorLinkReport {
     syntax_error,  ///< E1: `command` was not understood (line noise: the encoder is exact)
     fault,         ///< the controller is in FAULT: call stop()
     recovered,     ///< the controller answers again after a timeout
+    executed,      ///< K to a velocity command: the controller ran it at executed_s
   };
   Kind kind = Kind::angle;
   MotorCommand command;  ///< the command answered (value as sent, deg or deg/s)
   MotorReply reply;
   double sent_s = 0;      ///< when the command was handed out by poll()
   double received_s = 0;  ///< arrival of the reply's LF
+  /// When the controller ran the answered command (ControllerTiming::on_reply): a P's angle
+  /// is the angle then, a velocity took effect then.
+  double executed_s = 0;
+  bool executed_exact = false;  ///< the reply was not queued behind another
 };
 
 /// Result of a request to the link.
@@ -159,6 +169,13 @@ class MotorLink {
 
   MotorLinkState state() const { return state_; }
   int unanswered() const { return static_cast<int>(in_flight_size_); }
+  /// When velocity commands of `bytes[i]` bytes for the axes T, L, R (those this line drives,
+  /// in that order) handed to the link at now_s would run at the controller: behind what is in
+  /// flight, the window and the line (queued read-backs and probes are not counted). The other
+  /// axes' entries are left as they are.
+  void predict_execution_s(double now_s, const std::array<std::size_t, 3>& bytes,
+                           std::array<double, 3>& execution_s) const;
+  const ControllerTiming& timing() const { return timing_; }
   /// Latest read-back of an axis (nullopt before the first P reply).
   std::optional<MotorLinkReport> last_angle(Axis axis) const { return last_angle_[axis_index(axis)]; }
   const MotorLinkConfig& config() const { return config_; }
@@ -175,6 +192,7 @@ class MotorLink {
     std::int64_t thousandths = 0;
     double sent_s = 0;
     bool probe = false;
+    double arrival_s = 0;  // its last byte at the controller (ControllerTiming::on_sent)
   };
   struct Motion {  // the newest unsent velocity or slew of an axis
     bool pending = false;
@@ -191,10 +209,10 @@ class MotorLink {
     std::int64_t thousandths = 0;
   };
 
-  std::optional<MotorLine> send(const Sent& s);
+  std::optional<MotorLine> send(Sent s);
   void check_timeout(double now_s);
   void schedule_read_backs(double now_s);
-  std::optional<MotorLinkReport> handle_reply(const MotorReply& reply, double now_s);
+  std::optional<MotorLinkReport> handle_reply(const MotorReply& reply, double now_s, std::size_t bytes);
   std::optional<MotorLinkReport> enter_fault(const Sent& answered, const MotorReply& reply, double now_s);
   void forget_velocities();
   void resend_stop();
@@ -225,6 +243,8 @@ class MotorLink {
   std::array<double, 3> next_read_back_s_{};
   bool started_ = false;
   std::array<std::optional<MotorLinkReport>, 3> last_angle_{};
+  ControllerTiming timing_;
+  std::size_t reply_bytes_ = 0;  // bytes of the reply line being read
 };
 
 /// The two topologies of PROTOCOLS.md.
