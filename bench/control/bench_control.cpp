@@ -2,9 +2,12 @@
 // bare aim-and-Jacobian of the kinematics as the baseline measured in the same run; and an
 // hour of simulated 20 Hz closed loop.
 //
-//   build/<dir>/bench/control/bench_control --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/<dir>/bench/control/bench_control --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
 #include "gazed/control/stabilizer.hpp"
+#include "gazed/sim/closed_loop.hpp"
 #include "gazed/sim/simulation.hpp"
+#include "gazed/sim/world_config.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -23,7 +26,8 @@ std::vector<kin::Loc> circle_samples() {
   const double w = 2 * kin::kPi / 10.9;
   for (int i = 0; i < 283; ++i) {
     const double t = 0.0385 * i;
-    v.push_back(kin::Loc::from_val(1300, -98 + 150 * std::cos(w * t), 780 + 150 * std::sin(w * t), -6.4, -90, 0));
+    v.push_back(kin::Loc::from_val(1300, -98 + 150 * std::cos(w * t), 780 + 150 * std::sin(w * t),
+                                   -6.4, -90, 0));
   }
   return v;
 }
@@ -77,6 +81,23 @@ void BM_SimulatedHourAt20Hz(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SimulatedHourAt20Hz)->Unit(benchmark::kSecond)->Iterations(1);
+
+void BM_ClosedLoopHourAt20Hz(benchmark::State& state) {
+  // The same world with gazed's Engine as the host (sim/loop/), on gazed's defaults.
+  sim::LoopOptions o;
+  o.config = config::defaults();
+  o.world = sim::world_config(o.config, kin::HeadGeometry{});
+  o.world.val.frame_gap_s = 0.0115;
+  o.world.initial_motor_deg = sim::start_aim_deg(o.world);
+  o.truth_from_ready = true;
+  for (auto _ : state) {
+    const sim::LoopResult r = sim::run_closed_loop(o, 3600.0);
+    benchmark::DoNotOptimize(r.world.rms_deg);
+    state.counters["samples"] = static_cast<double>(r.host.samples);
+    state.counters["rms_deg"] = r.world.rms_deg;
+  }
+}
+BENCHMARK(BM_ClosedLoopHourAt20Hz)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

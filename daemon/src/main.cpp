@@ -6,11 +6,12 @@
 #include "gazed/daemon/app.hpp"
 #include "gazed/daemon/realtime.hpp"
 
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include "gazed/sim/pty_server.hpp"
+#include "gazed/sim/world_config.hpp"
 
 #include <unistd.h>
 
@@ -40,14 +41,17 @@ std::string app_status_line(const gazed::daemon::App& app) { return app.summary_
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App cli{"gazed: keeps the robot head's cameras fixed on a LAB point while the Puma arm moves"};
+  CLI::App cli{
+      "gazed: keeps the robot head's cameras fixed on a LAB point while the Puma arm moves"};
   std::string config_path, check_path, val_device, motor_device;
   double duration_s = 0;
   cli.add_option("--config", config_path, "configuration file (YAML)");
   cli.add_option("--check-config", check_path, "validate a configuration file and exit (0: valid)");
   cli.add_option("--val-device", val_device, "VAL line device, instead of val.device");
-  cli.add_option("--motor-device", motor_device, "motor line device (shared line), instead of motors.device");
-  cli.add_option("--duration", duration_s, "stop (as on SIGTERM) after this many seconds; 0: run until stopped")
+  cli.add_option("--motor-device", motor_device,
+                 "motor line device (shared line), instead of motors.device");
+  cli.add_option("--duration", duration_s,
+                 "stop (as on SIGTERM) after this many seconds; 0: run until stopped")
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(cli, argc, argv);
 
@@ -63,7 +67,8 @@ int main(int argc, char** argv) {
   const auto loaded = gazed::config::load_config_file(config_path);
   if (!loaded.ok()) {
     for (const auto& m : loaded.messages()) std::cerr << m << "\n";
-    std::cerr << "gazed: " << config_path << ": " << loaded.errors.size() << " error(s); not started\n";
+    std::cerr << "gazed: " << config_path << ": " << loaded.errors.size()
+              << " error(s); not started\n";
     return 1;
   }
   const gazed::config::Config& config = *loaded.config;
@@ -76,7 +81,8 @@ int main(int argc, char** argv) {
   auto logger = spdlog::stderr_color_mt("gazed");
   logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
   logger->set_level(spd_level(config.log.level));
-  for (const auto& w : gazed::daemon::apply_realtime(config.realtime.sched_fifo_priority, config.realtime.lock_memory))
+  for (const auto& w : gazed::daemon::apply_realtime(config.realtime.sched_fifo_priority,
+                                                     config.realtime.lock_memory))
     logger->warn("{}", w);
 
   gazed::daemon::AppOptions options;
@@ -84,7 +90,8 @@ int main(int argc, char** argv) {
   options.config = config;
   options.geometry = *geometry.geometry;
   if (!val_device.empty()) options.val_device = val_device;
-  if (!motor_device.empty()) options.motor_devices = std::array<std::string, 3>{motor_device, "", ""};
+  if (!motor_device.empty())
+    options.motor_devices = std::array<std::string, 3>{motor_device, "", ""};
   // No hardware configured: the embedded simulator (docs/daemon.md "The simulator"), the
   // simulated Puma and motor controller on ptys, run on their own thread. gazed opens the ptys
   // exactly as it would open serial ports.
@@ -92,20 +99,15 @@ int main(int argc, char** argv) {
   const bool simulate_val = options.val_device.value_or(config.val.device).empty();
   const bool simulate_motors = !options.motor_devices && config.motors.simulated();
   if (simulate_val != simulate_motors) {
-    std::cerr << "gazed: either both val.device and the motor devices are set, or neither (the embedded "
-                 "simulator plays both)\n";
+    std::cerr
+        << "gazed: either both val.device and the motor devices are set, or neither (the embedded "
+           "simulator plays both)\n";
     return 1;
   }
   if (simulate_val) {
     gazed::sim::PtyServerConfig sc;
     sc.dir = "/tmp/gazed-sim-" + std::to_string(::getpid());
-    sc.world.scenario = std::string(gazed::config::to_string(config.simulator.scenario));
-    sc.world.seed = static_cast<std::uint64_t>(config.simulator.seed);
-    sc.world.motor.lag_s = config.simulator.motor_lag_ms / 1000.0;
-    sc.world.geometry = *geometry.geometry;
-    sc.world.val.protocol = config.val.protocol == gazed::config::Protocol::probocom
-                                ? gazed::sim::ValProtocol::probocom
-                                : gazed::sim::ValProtocol::robotalk;
+    sc.world = gazed::sim::world_config(config, *geometry.geometry);  // simulator.*, the lines
     sc.world.truth_from_s = 5.0;  // the gaze error is counted after the start-up slew
     try {
       simulator = std::make_unique<gazed::sim::PtyServer>(sc);
@@ -121,25 +123,28 @@ int main(int argc, char** argv) {
   }
 
   boost::asio::io_context io;
-  gazed::daemon::App app(io, options, [&](gazed::engine::LogEvent::Level level, const std::string& m) {
-    using L = gazed::engine::LogEvent::Level;
-    switch (level) {
-      case L::debug: logger->debug("{}", m); break;
-      case L::info: logger->info("{}", m); break;
-      case L::warn: logger->warn("{}", m); break;
-      case L::error: logger->error("{}", m); break;
-    }
-  });
+  gazed::daemon::App app(io, options,
+                         [&](gazed::engine::LogEvent::Level level, const std::string& m) {
+                           using L = gazed::engine::LogEvent::Level;
+                           switch (level) {
+                             case L::debug: logger->debug("{}", m); break;
+                             case L::info: logger->info("{}", m); break;
+                             case L::warn: logger->warn("{}", m); break;
+                             case L::error: logger->error("{}", m); break;
+                           }
+                         });
   if (const std::string err = app.start(); !err.empty()) {
     logger->error("{}", err);
     return 1;
   }
   logger->info("gazed started ({}): target ({}, {}, {}) mm, mode {}", config_path,
                config.stabilization.target_lab_mm[0], config.stabilization.target_lab_mm[1],
-               config.stabilization.target_lab_mm[2], gazed::config::to_string(config.stabilization.mode));
+               config.stabilization.target_lab_mm[2],
+               gazed::config::to_string(config.stabilization.mode));
   boost::asio::steady_timer stop_timer(io);
   if (duration_s > 0) {
-    stop_timer.expires_after(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(duration_s)));
+    stop_timer.expires_after(std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(duration_s)));
     stop_timer.async_wait([&](const boost::system::error_code& ec) {
       if (!ec) {
         logger->info("--duration {} s reached", duration_s);
@@ -169,11 +174,17 @@ int main(int argc, char** argv) {
   if (simulator) {
     simulator->stop();
     const auto s = simulator->summary();
-    logger->info("ground truth after the start-up slew: gaze error rms {:.4f}°, p95 {:.4f}°, max {:.4f}°, drift {:.4f}° "
-                 "({} ms samples, both cameras); {} motor commands, {} controller faults",
-                 s.rms_deg, s.p95_deg, s.max_deg, s.drift_deg, s.truth_samples, s.commands_received, s.faults);
-    std::cout << nlohmann::json{{"rms_deg", s.rms_deg}, {"p95_deg", s.p95_deg}, {"max_deg", s.max_deg},
-                                {"drift_deg", s.drift_deg}, {"commands_sent", s.commands_received},
+    logger->info(
+        "ground truth after the start-up slew: gaze error rms {:.4f}°, p95 {:.4f}°, max {:.4f}°, "
+        "drift {:.4f}° "
+        "({} ms samples, both cameras); {} motor commands, {} controller faults",
+        s.rms_deg, s.p95_deg, s.max_deg, s.drift_deg, s.truth_samples, s.commands_received,
+        s.faults);
+    std::cout << nlohmann::json{{"rms_deg", s.rms_deg},
+                                {"p95_deg", s.p95_deg},
+                                {"max_deg", s.max_deg},
+                                {"drift_deg", s.drift_deg},
+                                {"commands_sent", s.commands_received},
                                 {"faults", s.faults}}
                      .dump()
               << std::endl;

@@ -117,8 +117,11 @@ void MotorController::move(double t_s) {
   const double dt = t_s - t_;
   if (dt > 0) {
     // The lag's decay over dt is the same for every axis.
-    const double decay = config_.lag_s > 0 ? std::exp(-dt / config_.lag_s) : 0.0;
-    for (std::size_t i = 0; i < 3; ++i) move_axis(i, dt, decay);
+    if (dt != decay_dt_) {
+      decay_dt_ = dt;
+      decay_ = config_.lag_s > 0 ? std::exp(-dt / config_.lag_s) : 0.0;
+    }
+    for (std::size_t i = 0; i < 3; ++i) move_axis(i, dt, decay_);
   }
   t_ = std::max(t_, t_s);
 }
@@ -159,7 +162,8 @@ void MotorController::move_axis(std::size_t i, double dt, double decay) {
   // It reaches a limit if the angle at the turn or at the end is beyond it; where it stops
   // then is the limit, whenever it got there, and it holds there for the rest of the interval.
   for (double s_end : {s_turn, dt}) {
-    const double x_end = s_end == dt && tau > 0 ? x0 + vc * dt + (v0 - vc) * tau * (1.0 - decay) : angle_at(s_end);
+    const double x_end =
+        s_end == dt && tau > 0 ? x0 + vc * dt + (v0 - vc) * tau * (1.0 - decay) : angle_at(s_end);
     if (x_end <= hi && x_end >= lo) continue;
     a.angle = x_end > hi ? hi : lo;
     a.velocity = 0;

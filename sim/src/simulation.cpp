@@ -138,7 +138,7 @@ struct PendingStep {
 };
 
 /// Streaming statistics of the error of one camera (or both), with the samples kept for p95.
-class ErrorAccumulator {
+class SimErrorAccumulator {
  public:
   void reserve(std::size_t n) { values_.reserve(n); }
   void add(double deg, double mm) {
@@ -149,8 +149,8 @@ class ErrorAccumulator {
     sum2_mm_ += mm * mm;
     max_mm_ = std::max(max_mm_, mm);
   }
-  ErrorStats stats() {
-    ErrorStats s;
+  SimErrorStats stats() {
+    SimErrorStats s;
     const double n = static_cast<double>(values_.size());
     if (values_.empty()) return s;
     s.mean_deg = sum_ / n;
@@ -202,7 +202,7 @@ std::string check(const SimConfig& c) {
   return {};
 }
 
-SimResult run_simulation(const SimConfig& cfg, const TruthSink& sink) {
+SimResult run_simulation(const SimConfig& cfg, const SimTruthSink& sink) {
   SimResult out;
   const std::unique_ptr<Scenario> scenario = make_scenario(cfg.scenario, cfg.seed);
   const kin::HeadModel head(cfg.geometry);
@@ -256,7 +256,7 @@ SimResult run_simulation(const SimConfig& cfg, const TruthSink& sink) {
   const auto truth_ticks = static_cast<std::uint64_t>(std::floor(cfg.duration_s / cfg.truth_period_s + 1e-9));
   std::uint64_t tick = 0;
   const std::uint64_t tenth = std::max<std::uint64_t>(1, (truth_ticks + 1) / 10);
-  ErrorAccumulator acc_all, acc_cam[2];
+  SimErrorAccumulator acc_all, acc_cam[2];
   std::array<double, 3> truth_aim_deg{};
   acc_all.reserve(2 * (truth_ticks + 1));
   acc_cam[0].reserve(truth_ticks + 1);
@@ -434,7 +434,7 @@ SimResult run_simulation(const SimConfig& cfg, const TruthSink& sink) {
           out.max_angle_deg[i] = tick == 0 ? angle : std::max(out.max_angle_deg[i], angle);
         }
         if (sink) {
-          TruthRecord rec;
+          SimTruthRecord rec;
           rec.t_s = t;
           for (std::size_t side = 0; side < 2; ++side) {
             rec.error_deg[side] = kin::rad_to_deg(g.angle_rad[side]);

@@ -1,5 +1,6 @@
-// The Engine against the simulated devices, byte for byte, on a virtual clock.
-#include "closed_loop.hpp"
+// The Engine against the simulated devices, byte for byte, on a virtual clock (the closed
+// loop, sim/loop/).
+#include "gazed/sim/closed_loop.hpp"
 
 #include "gazed/config/load.hpp"
 #include "gazed/drivers/motor_codec.hpp"
@@ -11,8 +12,17 @@
 namespace gazed::engine {
 namespace {
 
-using testing::circle_options;
-using testing::ClosedLoop;
+using sim::ClosedLoop;
+
+/// The defaults of a daemon run against the simulator: the circle of TR394 7.
+sim::LoopOptions circle_options() {
+  sim::LoopOptions o;
+  o.config.stabilization.target_lab_mm = {2140, -170, 805};
+  o.config.val.device = "sim";
+  o.config.motors.device = "sim";
+  o.world.scenario = "circle";
+  return o;
+}
 
 /// Every velocity written to the motors, parsed back with the controller-side codec.
 std::vector<drivers::MotorCommand> commands_in(const std::string& tx) {
@@ -52,7 +62,8 @@ TEST(Engine, AnUnreachableStartTargetFailsWithAClearMessage) {
   ClosedLoop loop(o);
   loop.run_until(2.0);
   EXPECT_EQ(loop.engine().phase(), Phase::failed);
-  EXPECT_NE(loop.engine().fatal_error().find("cannot aim"), std::string::npos) << loop.engine().fatal_error();
+  EXPECT_NE(loop.engine().fatal_error().find("cannot aim"), std::string::npos)
+      << loop.engine().fatal_error();
 }
 
 TEST(Engine, AStallStopsTheMotorsWithin300msAndStabilizationResumes) {
@@ -108,7 +119,8 @@ TEST(Engine, ShutdownSendsSAndEndsWithTheMotorsStopped) {
   EXPECT_EQ(loop.engine().phase(), Phase::stopped);
   const auto& m = loop.world().controller();
   for (auto a : drivers::kAxes) EXPECT_EQ(m.commanded_dps(a), 0.0);
-  EXPECT_EQ(loop.motor_tx().substr(loop.motor_tx().rfind('\r', loop.motor_tx().size() - 2) + 1), "S\r");
+  EXPECT_EQ(loop.motor_tx().substr(loop.motor_tx().rfind('\r', loop.motor_tx().size() - 2) + 1),
+            "S\r");
 }
 
 /// The largest change of a commanded velocity between consecutive events over [t0, t1].
@@ -128,9 +140,9 @@ double worst_command_step(ClosedLoop& loop, double t1) {
 }
 
 struct SwitchSteps {
-  double first = 0;    ///< the step at the first command after the switch, deg/s
-  double worst = 0;    ///< the largest step in the 2 s after it
-  double steady = 0;   ///< the largest step of differencing in steady operation, 10 s later
+  double first = 0;   ///< the step at the first command after the switch, deg/s
+  double worst = 0;   ///< the largest step in the 2 s after it
+  double steady = 0;  ///< the largest step of differencing in steady operation, 10 s later
 };
 
 /// Switches from predictive to differencing by reload at 20 s on the circle.
@@ -186,7 +198,8 @@ TEST(Engine, CorruptedFramesAreCountedAndStabilizationHolds) {
   EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
   const auto status = loop.engine().status(loop.now());
   std::uint64_t rejects = 0;
-  for (const auto& [k, v] : status["counters"]["val"]["rejects"].items()) rejects += v.get<std::uint64_t>();
+  for (const auto& [k, v] : status["counters"]["val"]["rejects"].items())
+    rejects += v.get<std::uint64_t>();
   EXPECT_GT(rejects, 50u);
   EXPECT_GT(loop.world().stats().injected_bitflips, 50u);
   EXPECT_GT(status["counters"]["val"]["implausible_motion"].get<int>(), 0);
@@ -220,7 +233,8 @@ TEST(Engine, ASilentMotorControllerIsDetectedStoppedAndTheHeadReaimedWhenItAnswe
   loop.run_until(12.0);
   ASSERT_EQ(loop.engine().phase(), Phase::stabilizing);
   bool saw_fault_phase = false;
-  loop.run_until(13.4, [&](double) { saw_fault_phase |= loop.engine().phase() == Phase::motor_fault; });
+  loop.run_until(13.4,
+                 [&](double) { saw_fault_phase |= loop.engine().phase() == Phase::motor_fault; });
   EXPECT_TRUE(saw_fault_phase) << "the silence was not noticed";
   loop.run_until(25.0);
   EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
@@ -269,8 +283,8 @@ TEST(Engine, APrecisionPointGoesThroughTheConfiguredArmTable) {
   EXPECT_NEAR(loc[1], 20 + 250 + 300, 1e-9);        // y = base + a1 sin 30 + a2 sin 90
   EXPECT_NEAR(loc[2], 30 + 100 - 50, 1e-9);         // z = base + d1 - 50
   // The TOOL's orientation is Rot_z(90 deg): compare matrices (O, A, T are not unique).
-  const kin::Mat3 got = kin::lab_from_tool_rotation(kin::deg_to_rad(loc[3]), kin::deg_to_rad(loc[4]),
-                                                    kin::deg_to_rad(loc[5]));
+  const kin::Mat3 got = kin::lab_from_tool_rotation(
+      kin::deg_to_rad(loc[3]), kin::deg_to_rad(loc[4]), kin::deg_to_rad(loc[5]));
   kin::Mat3 want;
   want << 0, -1, 0, 1, 0, 0, 0, 0, 1;
   EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 1e-9) << got;
@@ -282,8 +296,7 @@ TEST(Engine, APrecisionPointGoesThroughTheConfiguredArmTable) {
 namespace gazed::engine {
 namespace {
 
-using testing::circle_options;
-using testing::ClosedLoop;
+using sim::ClosedLoop;
 
 std::array<double, 3> commanded(ClosedLoop& loop, double t) {
   const auto c = loop.engine().status(t)["commanded_dps"];
@@ -331,7 +344,8 @@ ReloadRun reload_gains_and_mode(config::Mode from, config::Mode to, double bumpl
   loop.run_until(20.1, [&](double t) {
     if (r.first == 0 && loop.engine().samples() > samples) {
       const auto now = commanded(loop, t);
-      for (std::size_t i = 0; i < 3; ++i) r.first = std::max(r.first, std::abs(now[i] - before[i]) + 1e-12);
+      for (std::size_t i = 0; i < 3; ++i)
+        r.first = std::max(r.first, std::abs(now[i] - before[i]) + 1e-12);
     }
   });
   loop.run_until(loop.now());
@@ -347,10 +361,13 @@ ReloadRun reload_gains_and_mode(config::Mode from, config::Mode to, double bumpl
 TEST(EngineReload, NewGainsAndModeAreAppliedWithoutAVelocityJump) {
   // Differencing (TR394 5) to predictive with new gains. A 1 s transfer spreads the change over
   // 26 commands; without a transfer the command jumps at once by several steady steps.
-  const ReloadRun with = reload_gains_and_mode(config::Mode::differencing, config::Mode::predictive, 1000);
-  const ReloadRun without = reload_gains_and_mode(config::Mode::differencing, config::Mode::predictive, 0);
+  const ReloadRun with =
+      reload_gains_and_mode(config::Mode::differencing, config::Mode::predictive, 1000);
+  const ReloadRun without =
+      reload_gains_and_mode(config::Mode::differencing, config::Mode::predictive, 0);
   EXPECT_EQ(with.applied,
-            (std::vector<std::string>{"stabilization.mode", "stabilization.pid.tilt.kg", "stabilization.pid.pan.kp",
+            (std::vector<std::string>{"stabilization.mode", "stabilization.pid.tilt.kg",
+                                      "stabilization.pid.pan.kp",
                                       "stabilization.predictive.feedback_gain_per_s"}));
   ::testing::Test::RecordProperty("with_first_dps", std::to_string(with.first));
   ::testing::Test::RecordProperty("with_across_dps", std::to_string(with.across));
@@ -358,17 +375,21 @@ TEST(EngineReload, NewGainsAndModeAreAppliedWithoutAVelocityJump) {
   ::testing::Test::RecordProperty("without_first_dps", std::to_string(without.first));
   EXPECT_GT(without.first, 3 * without.steady) << "the test needs a reload that would bump";
   EXPECT_LE(with.first, 0.5 * with.steady) << "first " << with.first << " deg/s";
-  EXPECT_LE(with.across, 1.5 * with.steady) << "across " << with.across << " deg/s, steady " << with.steady;
+  EXPECT_LE(with.across, 1.5 * with.steady)
+      << "across " << with.across << " deg/s, steady " << with.steady;
 }
 
 TEST(EngineReload, NewPidGainsInTheSameModeContinueTheLastCommand) {
   // Differencing with new gains: the first command after the reload is the last one (the PIDs
   // keep their state, the transfer takes the difference), where without the transfer the new
   // gains move it at once.
-  const ReloadRun with = reload_gains_and_mode(config::Mode::differencing, config::Mode::differencing, 200);
-  const ReloadRun without = reload_gains_and_mode(config::Mode::differencing, config::Mode::differencing, 0);
-  EXPECT_EQ(with.applied, (std::vector<std::string>{"stabilization.pid.tilt.kg", "stabilization.pid.pan.kp",
-                                                     "stabilization.predictive.feedback_gain_per_s"}));
+  const ReloadRun with =
+      reload_gains_and_mode(config::Mode::differencing, config::Mode::differencing, 200);
+  const ReloadRun without =
+      reload_gains_and_mode(config::Mode::differencing, config::Mode::differencing, 0);
+  EXPECT_EQ(with.applied,
+            (std::vector<std::string>{"stabilization.pid.tilt.kg", "stabilization.pid.pan.kp",
+                                      "stabilization.predictive.feedback_gain_per_s"}));
   ::testing::Test::RecordProperty("with_first_dps", std::to_string(with.first));
   ::testing::Test::RecordProperty("with_across_dps", std::to_string(with.across));
   ::testing::Test::RecordProperty("steady_dps", std::to_string(with.steady));
@@ -393,19 +414,23 @@ TEST(EngineReload, ReadBackRateAndLimitsReachTheMotorLink) {
   std::size_t mark = loop.motor_tx().size();
   loop.run_until(20.0);
   // 5 Hz for each of three axes (motors.readback_hz default).
-  EXPECT_NEAR(command_rate(loop.motor_tx().substr(mark), drivers::MotorCommand::Kind::position, 10.0), 15.0, 0.5);
+  EXPECT_NEAR(
+      command_rate(loop.motor_tx().substr(mark), drivers::MotorCommand::Kind::position, 10.0), 15.0,
+      0.5);
   config::Config next = loop.engine().config();
   next.motors.readback_hz = 1;
   next.motors.limits.velocity_dps = 4;  // below what the circle needs (the gaze lags)
   const auto applied = loop.engine().reload(next, loop.now());
-  EXPECT_EQ(applied, (std::vector<std::string>{"motors.readback_hz", "motors.limits.velocity_dps"}));
+  EXPECT_EQ(applied,
+            (std::vector<std::string>{"motors.readback_hz", "motors.limits.velocity_dps"}));
   mark = loop.motor_tx().size();
   loop.run_until(30.0);
   const std::string after = loop.motor_tx().substr(mark);
   EXPECT_NEAR(command_rate(after, drivers::MotorCommand::Kind::position, 10.0), 3.0, 0.5);
   double fastest = 0;
   for (const auto& c : commands_in(after))
-    if (c.kind == drivers::MotorCommand::Kind::velocity) fastest = std::max(fastest, std::abs(c.value));
+    if (c.kind == drivers::MotorCommand::Kind::velocity)
+      fastest = std::max(fastest, std::abs(c.value));
   EXPECT_LE(fastest, 4.0);
   EXPECT_GT(fastest, 3.9) << "the circle needs more than the new limit";
 }
@@ -415,7 +440,9 @@ TEST(EngineReload, ThePollRateAndTheWatchdogTimeoutAreApplied) {
   o.config.val.protocol = config::Protocol::probocom;
   o.world.val.protocol = sim::ValProtocol::probocom;
   ClosedLoop loop(o);
-  auto requests = [&] { return loop.engine().status(loop.now())["counters"]["val"]["request_sent"].get<double>(); };
+  auto requests = [&] {
+    return loop.engine().status(loop.now())["counters"]["val"]["request_sent"].get<double>();
+  };
   loop.run_until(10.0);
   double before = requests();
   loop.run_until(20.0);
@@ -429,7 +456,8 @@ TEST(EngineReload, ThePollRateAndTheWatchdogTimeoutAreApplied) {
   before = requests();
   loop.run_until(30.0);
   EXPECT_NEAR((requests() - before) / 10.0, 5.0, 0.3);
-  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing) << "the watchdog trips at 200 ms gaps unless reloaded";
+  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing)
+      << "the watchdog trips at 200 ms gaps unless reloaded";
 }
 
 TEST(EngineReload, ANonReloadableChangeAppliesNothing) {
@@ -462,46 +490,57 @@ kin::Loc val_loc(double x, double y, double z, double o, double a, double t) {
 TEST(AccelerationGate, ConstantVelocityAndTheFastestScenarioReversalPass) {
   const double dt = 0.038;  // a 37-byte frame at 9600 baud
   // 100 mm/s along Y and 5 deg/s of O: no acceleration at all.
-  EXPECT_FALSE(implausible_acceleration(val_loc(1300, -98, 780, -6.4, -90, 0), 0, val_loc(1300, -94.2, 780, -6.21, -90, 0),
-                                        dt, val_loc(1300, -90.4, 780, -6.02, -90, 0), 2 * dt));
+  EXPECT_FALSE(implausible_acceleration(val_loc(1300, -98, 780, -6.4, -90, 0), 0,
+                                        val_loc(1300, -94.2, 780, -6.21, -90, 0), dt,
+                                        val_loc(1300, -90.4, 780, -6.02, -90, 0), 2 * dt));
   // sweep-y's reversal: 10 m/s^2, residual 10000 * 0.038 * 0.076 / 2 = 14.4 mm, under the
   // 20 m/s^2 limit's 28.9 mm (plus, at 1000 mm/s, 4 x 5 mm of stamp jitter: 49.8 mm).
   auto y = [](double t, double a) { return 500.0 + 1000.0 * t - a * t * t / 2.0; };
-  EXPECT_FALSE(implausible_acceleration(val_loc(1300, y(0, 1e4), 780, 0, -90, 0), 0, val_loc(1300, y(dt, 1e4), 780, 0, -90, 0),
-                                        dt, val_loc(1300, y(2 * dt, 1e4), 780, 0, -90, 0), 2 * dt));
+  EXPECT_FALSE(implausible_acceleration(val_loc(1300, y(0, 1e4), 780, 0, -90, 0), 0,
+                                        val_loc(1300, y(dt, 1e4), 780, 0, -90, 0), dt,
+                                        val_loc(1300, y(2 * dt, 1e4), 780, 0, -90, 0), 2 * dt));
   // Five times that (72 mm off the line) is beyond it.
-  EXPECT_TRUE(implausible_acceleration(val_loc(1300, y(0, 5e4), 780, 0, -90, 0), 0, val_loc(1300, y(dt, 5e4), 780, 0, -90, 0),
-                                       dt, val_loc(1300, y(2 * dt, 5e4), 780, 0, -90, 0), 2 * dt));
+  EXPECT_TRUE(implausible_acceleration(val_loc(1300, y(0, 5e4), 780, 0, -90, 0), 0,
+                                       val_loc(1300, y(dt, 5e4), 780, 0, -90, 0), dt,
+                                       val_loc(1300, y(2 * dt, 5e4), 780, 0, -90, 0), 2 * dt));
   // At 100 Hz on a busy host: 600 mm/s, no acceleration, the middle stamp 4 ms late (the
   // pose is where the arm was at the true time 10 ms): stamps 0, 14, 20 ms, positions 0, 6, 12.
   // The line through the first two gives 8.57 at 20 ms, 3.43 mm off, beyond the acceleration
   // allowance (20000 x 0.006 x 0.020 / 2 = 1.2 mm) plus rounding (0.75 mm); the jitter
   // allowance (6/0.014 mm/s x 5 ms x 2.86 = 6.1 mm) keeps it.
-  EXPECT_FALSE(implausible_acceleration(val_loc(1300, 0, 780, 0, -90, 0), 0, val_loc(1300, 6, 780, 0, -90, 0), 0.014,
+  EXPECT_FALSE(implausible_acceleration(val_loc(1300, 0, 780, 0, -90, 0), 0,
+                                        val_loc(1300, 6, 780, 0, -90, 0), 0.014,
                                         val_loc(1300, 12, 780, 0, -90, 0), 0.020));
   // Times that do not increase: no verdict.
-  EXPECT_FALSE(implausible_acceleration(val_loc(0, 0, 0, 0, -90, 0), 1.0, val_loc(0, 0, 0, 0, -90, 0), 1.0,
+  EXPECT_FALSE(implausible_acceleration(val_loc(0, 0, 0, 0, -90, 0), 1.0,
+                                        val_loc(0, 0, 0, 0, -90, 0), 1.0,
                                         val_loc(500, 0, 0, 0, -90, 0), 1.1));
 }
 
 TEST(AccelerationGate, AFlippedUnitsDigitOfAnAngleIsRefused) {
   const double dt = 0.038;
-  const kin::Loc a0 = val_loc(1300, -98, 780, -6.4, -90, 0), a1 = val_loc(1300, -94.2, 780, -6.2, -90, 0);
+  const kin::Loc a0 = val_loc(1300, -98, 780, -6.4, -90, 0),
+                 a1 = val_loc(1300, -94.2, 780, -6.2, -90, 0);
   // `T 0.0` read as `T 4.0` (bit 2 of the digit): a 4 deg turn about the approach axis, while
   // the limit allows 360 * 0.038 * 0.076 / 2 = 0.52 deg plus 0.65 deg of VAL's rounding.
-  EXPECT_TRUE(implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 780, -6.0, -90, 4.0), 2 * dt));
+  EXPECT_TRUE(
+      implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 780, -6.0, -90, 4.0), 2 * dt));
   // `T 2.0` too (bit 1), but a rounding's worth (0.1 deg) is not.
-  EXPECT_TRUE(implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 780, -6.0, -90, 2.0), 2 * dt));
-  EXPECT_FALSE(implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 780, -6.0, -90, 0.1), 2 * dt));
+  EXPECT_TRUE(
+      implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 780, -6.0, -90, 2.0), 2 * dt));
+  EXPECT_FALSE(
+      implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 780, -6.0, -90, 0.1), 2 * dt));
   // `Z 780.0` read as `Z 788.0` (bit 3): 8 mm is within the 28.9 mm allowed (the speed gate
   // does not catch it either); `Z 740.0` (tens digit, bit 2) is caught by the speed gate.
-  EXPECT_FALSE(implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 788, -6.0, -90, 0), 2 * dt));
+  EXPECT_FALSE(
+      implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 788, -6.0, -90, 0), 2 * dt));
   EXPECT_TRUE(implausible_motion(a1, dt, val_loc(1300, -90.4, 740, -6.0, -90, 0), 2 * dt));
 }
 
 std::string c_frame(const std::array<double, 6>& v) {
   char buf[128];
-  std::snprintf(buf, sizeof buf, "C %.1f %.1f %.1f %.1f %.1f %.1f\r\n", v[0], v[1], v[2], v[3], v[4], v[5]);
+  std::snprintf(buf, sizeof buf, "C %.1f %.1f %.1f %.1f %.1f %.1f\r\n", v[0], v[1], v[2], v[3],
+                v[4], v[5]);
   return buf;
 }
 
@@ -535,8 +574,9 @@ TEST(AccelerationGate, TheEngineRefusesAFlippedFrameAndTakesARealSuddenMoveOnThe
   EXPECT_EQ(s["counters"]["val"]["implausible_motion"].get<int>(), 0);
   EXPECT_NEAR(s["last_sample"]["loc"][1].get<double>(), -98 + 3.8 * 30, 1e-9);
   const kin::Loc last = kin::Loc::from_val(s["last_sample"]["loc"].get<std::array<double, 6>>());
-  const kin::Mat3 turned = kin::lab_from_tool_rotation(0, kin::deg_to_rad(-90), 0).transpose() *
-                           kin::lab_from_tool_rotation(last.o - kin::deg_to_rad(-6.4), last.a, last.t);
+  const kin::Mat3 turned =
+      kin::lab_from_tool_rotation(0, kin::deg_to_rad(-90), 0).transpose() *
+      kin::lab_from_tool_rotation(last.o - kin::deg_to_rad(-6.4), last.a, last.t);
   EXPECT_NEAR(kin::rad_to_deg(Eigen::AngleAxisd(turned).angle()), 6.0, 1e-6);
 }
 

@@ -39,7 +39,7 @@ TEST(Acceptance, PredictiveOnTheCircle) {
 std::vector<std::array<double, 3>> per_revolution_means(const SimConfig& c) {
   std::vector<std::array<double, 3>> sums;
   std::vector<int> counts;
-  run_simulation(c, [&](const TruthRecord& r) {
+  run_simulation(c, [&](const SimTruthRecord& r) {
     const auto k = static_cast<std::size_t>(r.t_s / 10.9);
     if (sums.size() <= k) {
       sums.resize(k + 1, {0, 0, 0});

@@ -28,9 +28,9 @@ TEST(Simulation, SameSeedSameResultBitForBit) {
     c.stamp_jitter_s = 0.004;
     c.val.noise_mm = 0.2;
     c.seed = 42;
-    std::vector<TruthRecord> ra, rb;
-    const SimResult a = run_simulation(c, [&](const TruthRecord& r) { ra.push_back(r); });
-    const SimResult b = run_simulation(c, [&](const TruthRecord& r) { rb.push_back(r); });
+    std::vector<SimTruthRecord> ra, rb;
+    const SimResult a = run_simulation(c, [&](const SimTruthRecord& r) { ra.push_back(r); });
+    const SimResult b = run_simulation(c, [&](const SimTruthRecord& r) { rb.push_back(r); });
     EXPECT_TRUE(same_bits(a.all.rms_deg, b.all.rms_deg));
     EXPECT_TRUE(same_bits(a.all.p95_deg, b.all.p95_deg));
     EXPECT_TRUE(same_bits(a.all.max_deg, b.all.max_deg));
@@ -153,8 +153,8 @@ TEST(Simulation, DeadReckoningWithoutReadBacksDoesNotDrift) {
 TEST(Simulation, MethodSwitchesDuringARun) {
   SimConfig c = short_run("circle", control::Method::differencing, 30.0);
   c.switches = {{10.0, control::Method::predictive}, {20.0, control::Method::jacobian}};
-  std::vector<TruthRecord> rec;
-  run_simulation(c, [&](const TruthRecord& r) { rec.push_back(r); });
+  std::vector<SimTruthRecord> rec;
+  run_simulation(c, [&](const SimTruthRecord& r) { rec.push_back(r); });
   // Predictive from 10 s on pulls the differencing error (degrees) down to hundredths.
   EXPECT_GT(rec[9000].error_deg[0], 0.5);
   EXPECT_LT(rec[19000].error_deg[0], 0.05);

@@ -28,7 +28,7 @@ using gazed::sim::SimConfig;
 using gazed::sim::SimResult;
 using Json = nlohmann::ordered_json;
 
-Json stats_json(const gazed::sim::ErrorStats& s) {
+Json stats_json(const gazed::sim::SimErrorStats& s) {
   return Json{{"rms_deg", s.rms_deg}, {"p95_deg", s.p95_deg}, {"max_deg", s.max_deg},
               {"mean_deg", s.mean_deg}, {"rms_mm", s.rms_mm},   {"max_mm", s.max_mm}};
 }
@@ -251,7 +251,7 @@ int main(int argc, char** argv) {
   if (table) return run_table(cfg, json, app.count("--scenario") > 0, app.count("--method") > 0);
 
   std::ofstream csv;
-  gazed::sim::TruthSink sink;
+  gazed::sim::SimTruthSink sink;
   if (!csv_path.empty()) {
     csv.open(csv_path);
     if (!csv) {
@@ -262,7 +262,7 @@ int main(int argc, char** argv) {
            "pan_right_deg,aim_tilt_deg,aim_pan_left_deg,aim_pan_right_deg,cmd_tilt_dps,cmd_left_dps,"
            "cmd_right_dps,status\n";
     std::uint64_t n = 0;
-    sink = [&csv, &n, csv_every_ms](const gazed::sim::TruthRecord& r) {
+    sink = [&csv, &n, csv_every_ms](const gazed::sim::SimTruthRecord& r) {
       if (n++ % static_cast<std::uint64_t>(csv_every_ms) != 0) return;
       char line[512];
       std::snprintf(line, sizeof line,

@@ -34,7 +34,8 @@ DeviceWorld::DeviceWorld(const DeviceWorldConfig& config, double t0_s)
     next_garbage_s_ = t0_s - std::log(1.0 - fault_rng_.uniform()) / config_.faults.garbage_per_s;
   else
     next_garbage_s_ = kNever;
-  if (config_.faults.val_flood_at_s >= 0 && config_.faults.val_flood_ms > 0 && config_.faults.val_flood_hz > 0)
+  if (config_.faults.val_flood_at_s >= 0 && config_.faults.val_flood_ms > 0 &&
+      config_.faults.val_flood_hz > 0)
     next_val_flood_s_ = config_.faults.val_flood_at_s;
   for (std::size_t i = 0; i < 3; ++i) seen_dps_[i] = controller_.commanded_dps(drivers::kAxes[i]);
 }
@@ -49,7 +50,8 @@ kin::Loc DeviceWorld::true_loc(double t_s) const {
 
 bool DeviceWorld::motor_silent(double t_s) const {
   const FaultConfig& f = config_.faults;
-  return f.motor_silent_at_s >= 0 && t_s >= f.motor_silent_at_s && t_s < f.motor_silent_at_s + f.motor_silent_ms / 1000.0;
+  return f.motor_silent_at_s >= 0 && t_s >= f.motor_silent_at_s &&
+         t_s < f.motor_silent_at_s + f.motor_silent_ms / 1000.0;
 }
 
 double DeviceWorld::val_next_close_s() const {
@@ -140,7 +142,8 @@ void DeviceWorld::motor_byte_arrives(char byte, double t_s) {
   controller_.receive(c, t_s, replies_);
   // A host command meeting a buffer that a flood filled is the flood's overflow, not the host's
   // (the host cannot count commands it did not send).
-  (flood_in_queue_ ? stats_.flood_overflows : stats_.host_overflows) += controller_.counters().overflows - overflows;
+  (flood_in_queue_ ? stats_.flood_overflows : stats_.host_overflows) +=
+      controller_.counters().overflows - overflows;
 }
 
 void DeviceWorld::deliver_replies(std::vector<TimedReply>& replies) {
@@ -160,7 +163,8 @@ void DeviceWorld::deliver_replies(std::vector<TimedReply>& replies) {
 void DeviceWorld::emit_val(const ValFrame& frame) {
   const FaultConfig& f = config_.faults;
   if (val_closed_) return;
-  if (f.stall_at_s >= 0 && frame.t_start_s >= f.stall_at_s && frame.t_start_s < f.stall_at_s + f.stall_ms / 1000.0)
+  if (f.stall_at_s >= 0 && frame.t_start_s >= f.stall_at_s &&
+      frame.t_start_s < f.stall_at_s + f.stall_ms / 1000.0)
     return;
   if (f.drop_frame_prob > 0 && fault_rng_.uniform() < f.drop_frame_prob) {
     ++stats_.dropped_frames;
@@ -168,16 +172,19 @@ void DeviceWorld::emit_val(const ValFrame& frame) {
   }
   std::string text = frame.text;
   bool flipped = false;
-  if (f.truncate_frame_prob > 0 && text.size() > 4 && fault_rng_.uniform() < f.truncate_frame_prob) {
+  if (f.truncate_frame_prob > 0 && text.size() > 4 &&
+      fault_rng_.uniform() < f.truncate_frame_prob) {
     ++stats_.truncated_frames;
-    text.resize(1 + static_cast<std::size_t>(fault_rng_.uniform() * static_cast<double>(text.size() - 3)));
+    text.resize(
+        1 + static_cast<std::size_t>(fault_rng_.uniform() * static_cast<double>(text.size() - 3)));
   }
   if (f.bitflip_per_byte > 0)
     for (char& c : text)
       if (fault_rng_.uniform() < f.bitflip_per_byte) {
         ++stats_.injected_bitflips;
         flipped = true;
-        c = static_cast<char>(static_cast<unsigned char>(c) ^ (1u << static_cast<unsigned>(fault_rng_.uniform() * 8)));
+        c = static_cast<char>(static_cast<unsigned char>(c) ^
+                              (1u << static_cast<unsigned>(fault_rng_.uniform() * 8)));
       }
   ++stats_.val_frames;
   if (flipped) ++stats_.corrupted_frames;
@@ -194,7 +201,8 @@ void DeviceWorld::emit_flood_frame(double t_s) {
                           ? f.val_flood_at_s + static_cast<double>(val_flood_sent_) / f.val_flood_hz
                           : kNever;
   if (val_closed_) return;
-  std::string text = format_val_location(config_.val.protocol, true_loc(t_s).to_val(), config_.val.field_width);
+  std::string text =
+      format_val_location(config_.val.protocol, true_loc(t_s).to_val(), config_.val.field_width);
   ++stats_.flood_frames;
   stats_.val_bytes += text.size();
   val_out_.push_back(Delivery{t_s, std::move(text)});
@@ -217,7 +225,8 @@ void DeviceWorld::observe_commands(double t_s) {
     const double silent_end_s = f.motor_silent_at_s + f.motor_silent_ms / 1000.0;
     if (f.motor_silent_at_s >= 0 && stats_.silent_resume_ms < 0 && t_s >= silent_end_s)
       stats_.silent_resume_ms = (t_s - silent_end_s) * 1000.0;
-    if (!val_closed_ && !stats_.val_reopens.empty() && stats_.val_reopens.back().resumed_after_ms < 0)
+    if (!val_closed_ && !stats_.val_reopens.empty() &&
+        stats_.val_reopens.back().resumed_after_ms < 0)
       stats_.val_reopens.back().resumed_after_ms = (t_s - stats_.val_reopens.back().t_s) * 1000.0;
   }
   if (f.stall_at_s >= 0 && f.stall_ms > 0 && !stall_stopped_ && t_s >= f.stall_at_s && all_zero) {
@@ -245,22 +254,27 @@ void DeviceWorld::truth_at(double t_s) {
                                kin::deg_to_rad(controller_.angle_deg(drivers::Axis::left)),
                                kin::deg_to_rad(controller_.angle_deg(drivers::Axis::right))};
   const GazeErrors g = truth_.evaluate(pose, motors, scenario_->target(t_s).position_lab);
-  for (std::size_t side = 0; side < 2; ++side) {
-    const double deg = kin::rad_to_deg(g.angle_rad[side]);
-    last_error_deg_[side] = deg;
-    if (t_s < config_.truth_from_s || t_s >= config_.truth_until_s) continue;
-    errors_deg_.push_back(static_cast<float>(deg));
-    sum_deg_ += deg;
-    sum_sq_deg_ += deg * deg;
-    sum_sq_mm_ += g.distance_mm[side] * g.distance_mm[side];
-    stats_.max_deg = std::max(stats_.max_deg, deg);
-    stats_.max_mm = std::max(stats_.max_mm, g.distance_mm[side]);
+  const bool counted = t_s >= config_.truth_from_s && t_s < config_.truth_until_s;
+  for (std::size_t side = 0; side < 2; ++side)
+    last_error_deg_[side] = kin::rad_to_deg(g.angle_rad[side]);
+  if (counted) {
+    errors_.add(last_error_deg_, g.distance_mm);
+    ++stats_.truth_samples;
   }
-  if (t_s >= config_.truth_from_s && t_s < config_.truth_until_s) ++stats_.truth_samples;
   for (std::size_t i = 0; i < 3; ++i) {
-    stats_.max_abs_angle_deg[i] = std::max(stats_.max_abs_angle_deg[i], std::abs(controller_.angle_deg(drivers::kAxes[i])));
-    stats_.max_abs_velocity_dps[i] =
-        std::max(stats_.max_abs_velocity_dps[i], std::abs(controller_.velocity_dps(drivers::kAxes[i])));
+    stats_.max_abs_angle_deg[i] =
+        std::max(stats_.max_abs_angle_deg[i], std::abs(controller_.angle_deg(drivers::kAxes[i])));
+    stats_.max_abs_velocity_dps[i] = std::max(
+        stats_.max_abs_velocity_dps[i], std::abs(controller_.velocity_dps(drivers::kAxes[i])));
+  }
+  if (truth_observer_) {
+    TruthSample s;
+    s.t_s = t_s;
+    s.counted = counted;
+    s.error_deg = last_error_deg_;
+    s.error_mm = g.distance_mm;
+    for (std::size_t i = 0; i < 3; ++i) s.motor_deg[i] = controller_.angle_deg(drivers::kAxes[i]);
+    truth_observer_(s);
   }
 }
 
@@ -292,9 +306,11 @@ void DeviceWorld::advance(double t_s) {
     const double tick_s = controller_.next_event_s();
     const double close_s = val_closed_ ? val_close_until_s_ : val_next_close_s();
     const double flood_s =
-        !flood_done_ && config_.faults.flood_at_s >= 0 && config_.faults.flood_count > 0 ? config_.faults.flood_at_s : kNever;
-    const double next = std::min(
-        {robotalk_s, answer_s, byte_s, tick_s, next_truth_s_, next_garbage_s_, close_s, flood_s, next_val_flood_s_});
+        !flood_done_ && config_.faults.flood_at_s >= 0 && config_.faults.flood_count > 0
+            ? config_.faults.flood_at_s
+            : kNever;
+    const double next = std::min({robotalk_s, answer_s, byte_s, tick_s, next_truth_s_,
+                                  next_garbage_s_, close_s, flood_s, next_val_flood_s_});
     if (!(next <= t_s)) break;
     if (next == close_s) {
       if (val_closed_) {
@@ -346,7 +362,8 @@ void DeviceWorld::advance(double t_s) {
 std::vector<Delivery> DeviceWorld::take_val() {
   std::vector<Delivery> out;
   // Only what has fully arrived by now.
-  auto split = std::stable_partition(val_out_.begin(), val_out_.end(), [&](const Delivery& d) { return d.t_s <= t_; });
+  auto split = std::stable_partition(val_out_.begin(), val_out_.end(),
+                                     [&](const Delivery& d) { return d.t_s <= t_; });
   out.assign(std::make_move_iterator(val_out_.begin()), std::make_move_iterator(split));
   val_out_.erase(val_out_.begin(), split);
   return out;
@@ -354,7 +371,8 @@ std::vector<Delivery> DeviceWorld::take_val() {
 
 std::vector<Delivery> DeviceWorld::take_motor() {
   std::vector<Delivery> out;
-  auto split = std::stable_partition(motor_out_.begin(), motor_out_.end(), [&](const Delivery& d) { return d.t_s <= t_; });
+  auto split = std::stable_partition(motor_out_.begin(), motor_out_.end(),
+                                     [&](const Delivery& d) { return d.t_s <= t_; });
   out.assign(std::make_move_iterator(motor_out_.begin()), std::make_move_iterator(split));
   motor_out_.erase(motor_out_.begin(), split);
   return out;
@@ -362,23 +380,16 @@ std::vector<Delivery> DeviceWorld::take_motor() {
 
 WorldStats DeviceWorld::summary() const {
   WorldStats s = stats_;
-  for (std::size_t i = 0; i < 3; ++i) s.final_commanded_dps[i] = controller_.commanded_dps(drivers::kAxes[i]);
-  const auto n = errors_deg_.size();
-  if (n == 0) return s;
-  s.rms_deg = std::sqrt(sum_sq_deg_ / static_cast<double>(n));
-  s.mean_deg = sum_deg_ / static_cast<double>(n);
-  s.rms_mm = std::sqrt(sum_sq_mm_ / static_cast<double>(n));
-  std::vector<float> sorted = errors_deg_;
-  const auto k = std::min(n - 1, static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(n))) - 1);
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k), sorted.end());
-  s.p95_deg = static_cast<double>(sorted[k]);
-  const std::size_t tenth = std::max<std::size_t>(2, n / 10);
-  double first = 0, last = 0;
-  for (std::size_t i = 0; i < tenth; ++i) {
-    first += static_cast<double>(errors_deg_[i]);
-    last += static_cast<double>(errors_deg_[n - 1 - i]);
-  }
-  s.drift_deg = (last - first) / static_cast<double>(tenth);
+  for (std::size_t i = 0; i < 3; ++i)
+    s.final_commanded_dps[i] = controller_.commanded_dps(drivers::kAxes[i]);
+  const ErrorStats e = errors_.stats();
+  s.rms_deg = e.rms_deg;
+  s.p95_deg = e.p95_deg;
+  s.max_deg = e.max_deg;
+  s.mean_deg = e.mean_deg;
+  s.drift_deg = e.drift_deg;
+  s.rms_mm = e.rms_mm;
+  s.max_mm = e.max_mm;
   return s;
 }
 

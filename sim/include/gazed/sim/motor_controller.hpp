@@ -32,10 +32,10 @@ struct MotorControllerConfig {
   std::array<double, 3> max_deg{40.0, 60.0, 60.0};
   double max_velocity_dps = 90.0;
   double slew_dps = 30.0;
-  double lag_s = 0.020;                                   ///< velocity time constant, 0: none
+  double lag_s = 0.020;  ///< velocity time constant, 0: none
   int buffer_size = drivers::kMotorBufferSize;
   double period_s = drivers::kMotorCommandPeriodS;
-  double phase_s = 0.0;                                   ///< ticks at phase_s + k period_s
+  double phase_s = 0.0;  ///< ticks at phase_s + k period_s
 };
 
 struct TimedReply {
@@ -82,7 +82,7 @@ class MotorController {
     double command = 0;   // deg/s (velocity mode)
     bool slewing = false;
     double slew_target = 0;
-    bool held = false;    // stopped at a limit
+    bool held = false;  // stopped at a limit
   };
   void move(double t_s);
   void move_axis(std::size_t i, double dt, double decay);
@@ -94,10 +94,12 @@ class MotorController {
   std::array<AxisState, 3> axes_{};
   std::deque<drivers::MotorCommand> queue_;
   double t_ = 0;
-  double next_tick_ = std::numeric_limits<double>::infinity();  // when queue_ is not empty
+  double next_tick_ = std::numeric_limits<double>::infinity();   // when queue_ is not empty
   double last_tick_ = -std::numeric_limits<double>::infinity();  // the last tick that executed
   bool fault_ = false;
   Counters counters_;
+  // exp(-dt / lag) of the last dt (most moves are one truth period long).
+  double decay_dt_ = -1, decay_ = 0;
 };
 
 }  // namespace gazed::sim

@@ -66,14 +66,14 @@ struct SimConfig {
 /// Why a configuration cannot run; empty when it can.
 std::string check(const SimConfig& config);
 
-struct ErrorStats {
+struct SimErrorStats {
   double rms_deg = 0, p95_deg = 0, max_deg = 0, mean_deg = 0;
   double rms_mm = 0, max_mm = 0;
 };
 
 struct SimResult {
-  ErrorStats all;                 ///< both cameras, every truth sample
-  std::array<ErrorStats, 2> camera{};  ///< left, right
+  SimErrorStats all;                 ///< both cameras, every truth sample
+  std::array<SimErrorStats, 2> camera{};  ///< left, right
   /// Mean error over the last 10% of the run minus the mean over the first 10%.
   double drift_deg = 0;
   std::array<double, 2> camera_drift_deg{};
@@ -102,7 +102,7 @@ struct SimResult {
 };
 
 /// One ground-truth sample, for time series.
-struct TruthRecord {
+struct SimTruthRecord {
   double t_s = 0;
   std::array<double, 2> error_deg{};
   std::array<double, 2> error_mm{};
@@ -112,9 +112,9 @@ struct TruthRecord {
   control::Status status = control::Status::no_data;
 };
 
-using TruthSink = std::function<void(const TruthRecord&)>;
+using SimTruthSink = std::function<void(const SimTruthRecord&)>;
 
 /// Runs one simulation. Precondition: check(config) is empty.
-SimResult run_simulation(const SimConfig& config, const TruthSink& sink = {});
+SimResult run_simulation(const SimConfig& config, const SimTruthSink& sink = {});
 
 }  // namespace gazed::sim

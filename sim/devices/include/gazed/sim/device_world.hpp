@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -31,10 +32,10 @@ namespace gazed::sim {
 /// Faults the world injects (gazesim serve flags). Rates are per second of simulated time or
 /// per byte; every draw comes from the seed, so a run is reproducible.
 struct FaultConfig {
-  double garbage_per_s = 0;       ///< bursts of 1-40 random bytes inserted on the VAL line
-  double bitflip_per_byte = 0;    ///< probability that a VAL byte has one bit flipped
-  double drop_frame_prob = 0;     ///< probability that a VAL frame is not sent at all
-  double truncate_frame_prob = 0; ///< probability that a VAL frame loses its tail (and CR LF)
+  double garbage_per_s = 0;        ///< bursts of 1-40 random bytes inserted on the VAL line
+  double bitflip_per_byte = 0;     ///< probability that a VAL byte has one bit flipped
+  double drop_frame_prob = 0;      ///< probability that a VAL frame is not sent at all
+  double truncate_frame_prob = 0;  ///< probability that a VAL frame loses its tail (and CR LF)
   /// VAL sends nothing from stall_at_s for stall_ms (a stalled controller).
   double stall_at_s = -1;
   double stall_ms = 0;
@@ -46,7 +47,7 @@ struct FaultConfig {
   /// and reopens it; in-process, the line is reported down and up).
   double val_close_every_s = 0;
   double val_close_ms = 0;
-  int val_close_count = 0;  ///< 0: unlimited
+  int val_close_count = 0;     ///< 0: unlimited
   double val_close_at_s = -1;  ///< the first time it goes away, s (-1: at val_close_every_s)
   /// Another program writes `flood_count` velocity commands at once onto the motor line at
   /// flood_at_s (flood_controller()): with more than 8 the controller overflows (FAULT).
@@ -90,9 +91,10 @@ struct CommandChange {
 
 /// One return of the VAL device (FaultConfig::val_close_*) and what the host did about it.
 struct ValReopen {
-  double t_s = 0;                 ///< when the device came back
+  double t_s = 0;                   ///< when the device came back
   bool stopped_while_away = false;  ///< every commanded velocity was 0 at some moment while away
-  double resumed_after_ms = -1;   ///< reopen to the first commanded velocity changed to non-zero; -1: never
+  double resumed_after_ms =
+      -1;  ///< reopen to the first commanded velocity changed to non-zero; -1: never
 };
 
 /// Summary of the ground truth, as gazesim prints it.
@@ -103,21 +105,24 @@ struct WorldStats {
   std::uint64_t val_frames = 0;
   std::uint64_t commands_received = 0;  ///< motor command lines the controller got
   std::uint64_t velocity_commands = 0;
-  std::uint64_t faults = 0;             ///< commands that overflowed the buffer (each enters or renews FAULT)
+  std::uint64_t faults = 0;  ///< commands that overflowed the buffer (each enters or renews FAULT)
   std::uint64_t range_errors = 0;
-  std::uint64_t syntax_errors = 0;      ///< E1 answered
+  std::uint64_t syntax_errors = 0;  ///< E1 answered
   std::uint64_t garbage_bursts = 0;
-  std::uint64_t injected_garbage_bytes = 0, injected_bitflips = 0, dropped_frames = 0, truncated_frames = 0;
+  std::uint64_t injected_garbage_bytes = 0, injected_bitflips = 0, dropped_frames = 0,
+                truncated_frames = 0;
   std::uint64_t val_closures = 0;
   std::array<double, 3> max_abs_angle_deg{};
   std::array<double, 3> max_abs_velocity_dps{};
 
   // What the host commanded, seen at the controller (docs/testing.md "Observation").
-  std::uint64_t val_bytes = 0;          ///< bytes of the frames sent (faults included)
-  std::uint64_t corrupted_frames = 0;   ///< frames sent with at least one bit flipped
-  std::uint64_t flood_frames = 0;       ///< extra frames of a VAL flood
-  std::array<double, 3> final_commanded_dps{};  ///< the controller's commanded velocities now (filled by summary())
-  std::array<double, 3> max_abs_commanded_dps{};  ///< the largest |value| of a V the host sent (E2 ones too)
+  std::uint64_t val_bytes = 0;         ///< bytes of the frames sent (faults included)
+  std::uint64_t corrupted_frames = 0;  ///< frames sent with at least one bit flipped
+  std::uint64_t flood_frames = 0;      ///< extra frames of a VAL flood
+  std::array<double, 3>
+      final_commanded_dps{};  ///< the controller's commanded velocities now (filled by summary())
+  std::array<double, 3>
+      max_abs_commanded_dps{};  ///< the largest |value| of a V the host sent (E2 ones too)
   std::uint64_t non_finite_commands = 0;  ///< commands whose value decoded to a non-finite number
   /// Commands that overflowed the buffer (each one counts; `faults` counts them all): those a
   /// host command caused in a buffer holding only host commands, and the others (the flood's
@@ -125,7 +130,7 @@ struct WorldStats {
   std::uint64_t host_overflows = 0;
   std::uint64_t flood_overflows = 0;
   std::uint64_t flooded_commands = 0;
-  std::uint64_t command_changes = 0;      ///< CommandChange events
+  std::uint64_t command_changes = 0;  ///< CommandChange events
   /// Stall: from stall_at_s to every commanded velocity 0 (0 if already), and from the stall's
   /// end to the first change to a non-zero velocity; -1: did not happen (or no stall).
   double stall_stop_ms = -1;
@@ -136,6 +141,16 @@ struct WorldStats {
   double silent_resume_ms = -1;
   std::vector<ValReopen> val_reopens;
 };
+
+/// One ground-truth sample (every DeviceWorldConfig::truth_period_s), for a time series.
+struct TruthSample {
+  double t_s = 0;
+  std::array<double, 2> error_deg{};  ///< left, right camera
+  std::array<double, 2> error_mm{};   ///< the target's distance from each optic axis
+  std::array<double, 3> motor_deg{};  ///< the true angles, tilt, left, right
+  bool counted = false;               ///< inside the truth window (in the statistics)
+};
+using TruthObserver = std::function<void(const TruthSample&)>;
 
 /// Chunks the devices put on the lines, with the time their last byte reaches the host.
 struct Delivery {
@@ -179,6 +194,10 @@ class DeviceWorld {
   const WorldStats& stats() const { return stats_; }
   /// Finishes the statistics (p95, drift) from what was accumulated.
   WorldStats summary() const;
+  /// The same ground truth for one camera (0 left, 1 right).
+  ErrorStats camera_summary(std::size_t side) const { return errors_.stats(side); }
+  /// Room for this many counted truth samples (a run of known length).
+  void reserve_truth(std::size_t samples) { errors_.reserve(samples); }
   const MotorController& controller() const { return controller_; }
   const Scenario& scenario() const { return *scenario_; }
   /// The true pose of TOOL as a VAL location, and the current target.
@@ -189,6 +208,12 @@ class DeviceWorld {
   std::array<double, 2> last_error_deg() const { return last_error_deg_; }
   /// Every change of a commanded velocity at the controller (with keep_command_log).
   const std::vector<CommandChange>& command_log() const { return command_log_; }
+  /// Called with every truth sample as advance() takes it (empty: none).
+  void set_truth_observer(TruthObserver observer) { truth_observer_ = std::move(observer); }
+  /// Moves the start of the truth window (DeviceWorldConfig::truth_from_s) to t_s: samples
+  /// from then on are counted (a host that says when it is on target).
+  void count_truth_from(double t_s) { config_.truth_from_s = t_s; }
+  double truth_from_s() const { return config_.truth_from_s; }
 
  private:
   void emit_val(const ValFrame& frame);
@@ -217,8 +242,8 @@ class DeviceWorld {
 
   // Host -> controller bytes on the wire: (arrival time, byte).
   std::deque<std::pair<double, char>> motor_in_;
-  double motor_in_free_s_ = 0;  // when the host->controller wire is free
-  double motor_out_free_s_ = 0; // when the controller->host wire is free
+  double motor_in_free_s_ = 0;   // when the host->controller wire is free
+  double motor_out_free_s_ = 0;  // when the controller->host wire is free
   std::vector<Delivery> val_out_, motor_out_;
   std::vector<TimedReply> replies_;
 
@@ -241,9 +266,9 @@ class DeviceWorld {
   bool val_all_zero_while_away_ = false;
 
   WorldStats stats_;
-  std::vector<float> errors_deg_;  // every truth sample, both cameras
-  double sum_sq_deg_ = 0, sum_sq_mm_ = 0, sum_deg_ = 0;
+  ErrorAccumulator errors_;  // every counted truth sample, both cameras in turn
   std::array<double, 2> last_error_deg_{};
+  TruthObserver truth_observer_;
 };
 
 }  // namespace gazed::sim

@@ -1,0 +1,29 @@
+#pragma once
+// The simulated world of a gazed configuration: the one mapping of config's simulator.* keys
+// (and of the lines' serial settings and the controller's buffer, which the world must share
+// with the host) onto DeviceWorldConfig. gazed's embedded simulator and gazesim both use it.
+
+#include "gazed/config/config.hpp"
+#include "gazed/kinematics/head_geometry.hpp"
+#include "gazed/sim/device_world.hpp"
+
+#include <array>
+#include <optional>
+#include <string_view>
+
+namespace gazed::sim {
+
+/// simulator.scenario, .seed, .motor_lag_ms; val.protocol, the VAL and motor lines' baud and
+/// bits per byte, motors.buffer_size; the head geometry. Everything else is the world's
+/// default (no faults, no noise, the controller's hardware limits, the motors at 0°).
+DeviceWorldConfig world_config(const config::Config& config, const kin::HeadGeometry& geometry);
+
+/// The motor angles (tilt, left, right, deg) that aim both cameras at the scenario's target
+/// from its pose at t = 0: a head pointed before the run (TR394 6.2's program does so).
+/// Zeros when the target cannot be aimed at from there.
+std::array<double, 3> start_aim_deg(const DeviceWorldConfig& world);
+
+/// config's scenario of that simulator name ("circle", "circle-swing", ...), or nullopt.
+std::optional<config::Scenario> config_scenario(std::string_view name);
+
+}  // namespace gazed::sim

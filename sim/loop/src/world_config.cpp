@@ -1,0 +1,46 @@
+#include "gazed/sim/world_config.hpp"
+
+#include "gazed/kinematics/head.hpp"
+
+#include <string>
+
+namespace gazed::sim {
+
+DeviceWorldConfig world_config(const config::Config& c, const kin::HeadGeometry& geometry) {
+  DeviceWorldConfig w;
+  w.scenario = std::string(config::to_string(c.simulator.scenario));
+  w.seed = static_cast<std::uint64_t>(c.simulator.seed);
+  w.geometry = geometry;
+  w.motor.lag_s = c.simulator.motor_lag_ms / 1000.0;
+  w.motor.buffer_size = c.motors.buffer_size;
+  w.val.protocol =
+      c.val.protocol == config::Protocol::probocom ? ValProtocol::probocom : ValProtocol::robotalk;
+  // The wire times of both lines are the host's: the same baud and framing on both ends.
+  w.val.baud = c.val.baud;
+  w.val.bits_per_byte = c.val.bits_per_byte();
+  w.motor_baud = c.motors.baud;
+  w.motor_bits_per_byte = c.motors.bits_per_byte();
+  return w;
+}
+
+std::array<double, 3> start_aim_deg(const DeviceWorldConfig& world) {
+  const DeviceWorld w(world, 0.0);
+  const kin::HeadModel head(world.geometry);
+  const kin::AimResult a = head.aim(w.true_loc(0.0), w.target(0.0));
+  if (!a.ok()) return {0, 0, 0};
+  return {kin::rad_to_deg(a.angles.tilt), kin::rad_to_deg(a.angles.pan_left),
+          kin::rad_to_deg(a.angles.pan_right)};
+}
+
+std::optional<config::Scenario> config_scenario(std::string_view name) {
+  // config::Scenario's values run from 0 without gaps; to_string() gives "?" past the last.
+  for (unsigned i = 0; i < 256; ++i) {
+    const auto s = static_cast<config::Scenario>(i);
+    const std::string_view n = config::to_string(s);
+    if (n == "?") break;
+    if (n == name) return s;
+  }
+  return std::nullopt;
+}
+
+}  // namespace gazed::sim
