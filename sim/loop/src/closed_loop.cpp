@@ -214,7 +214,8 @@ LoopResult run_closed_loop(const LoopOptions& options, double duration_s, const 
       std::max(0.0, window_end - o.world.truth_from_s) / o.world.truth_period_s + 2));
   // The axis drift needs the aim at the true pose, a head aim per sample: taken only in the
   // first and the last tenth of the truth window (its start is known when it starts), and
-  // there every kDriftEvery-th sample (the means move by less than 1e-4 deg).
+  // there every kDriftEvery-th sample (on the circle and random, 600 s, that moves the drift
+  // by less than 0.001 deg against every sample).
   constexpr std::uint64_t kDriftEvery = 10;
   std::array<double, 3> first_sum{}, last_sum{};
   std::uint64_t first_n = 0, last_n = 0, counted = 0;

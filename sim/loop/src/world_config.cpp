@@ -32,15 +32,4 @@ std::array<double, 3> start_aim_deg(const DeviceWorldConfig& world) {
           kin::rad_to_deg(a.angles.pan_right)};
 }
 
-std::optional<config::Scenario> config_scenario(std::string_view name) {
-  // config::Scenario's values run from 0 without gaps; to_string() gives "?" past the last.
-  for (unsigned i = 0; i < 256; ++i) {
-    const auto s = static_cast<config::Scenario>(i);
-    const std::string_view n = config::to_string(s);
-    if (n == "?") break;
-    if (n == name) return s;
-  }
-  return std::nullopt;
-}
-
 }  // namespace gazed::sim

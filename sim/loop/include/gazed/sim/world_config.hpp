@@ -23,7 +23,18 @@ DeviceWorldConfig world_config(const config::Config& config, const kin::HeadGeom
 /// Zeros when the target cannot be aimed at from there.
 std::array<double, 3> start_aim_deg(const DeviceWorldConfig& world);
 
-/// config's scenario of that simulator name ("circle", "circle-swing", ...), or nullopt.
-std::optional<config::Scenario> config_scenario(std::string_view name);
+/// The value of one of config's enumerations (Scenario, Mode, Protocol, PidInput, ...) that
+/// config::to_string() spells `name`, or nullopt. config's enumerations run from 0 without gaps,
+/// and to_string() gives "?" past the last.
+template <class E>
+std::optional<E> config_enum(std::string_view name) {
+  for (unsigned i = 0; i < 256; ++i) {
+    const auto e = static_cast<E>(i);
+    const std::string_view n = config::to_string(e);
+    if (n == "?") break;
+    if (n == name) return e;
+  }
+  return std::nullopt;
+}
 
 }  // namespace gazed::sim

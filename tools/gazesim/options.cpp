@@ -1,0 +1,265 @@
+#include "options.hpp"
+
+#include "gazed/config/head_file.hpp"
+#include "gazed/config/load.hpp"
+#include "gazed/config/params.hpp"
+#include "gazed/control/estimator.hpp"
+#include "gazed/sim/world_config.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+
+namespace gazesim {
+
+namespace {
+
+using namespace gazed;
+
+/// `--name` given on the command line: its value into `to`.
+template <class T>
+void given(const CLI::App& app, const char* name, const T& value, std::optional<T>& to) {
+  if (app.count(name) > 0) to = value;
+}
+
+std::string names(const std::vector<std::string>& list) {
+  std::string s;
+  for (const std::string& n : list) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+config::FilterGains fading_memory(double theta) {
+  const control::AbgGains g = control::AbgGains::fading_memory(theta);
+  return config::FilterGains{g.alpha, g.beta, g.gamma};
+}
+
+/// The overrides of gazed's settings, each onto the one field it means.
+bool apply_overrides(const Options& o, config::Config& c, std::string& error) {
+  if (o.scenario) {
+    const auto s = sim::config_enum<config::Scenario>(*o.scenario);
+    if (!s) {
+      error = "unknown scenario '" + *o.scenario + "' (" + names(sim::scenario_names()) + ")";
+      return false;
+    }
+    c.simulator.scenario = *s;
+  }
+  if (o.method) {
+    const auto m = sim::config_enum<config::Mode>(*o.method);
+    if (!m) {
+      error = "unknown method '" + *o.method + "' (predictive, differencing, jacobian)";
+      return false;
+    }
+    c.stabilization.mode = *m;
+  }
+  if (o.protocol) {
+    const auto p = sim::config_enum<config::Protocol>(*o.protocol);
+    if (!p) {
+      error = "unknown protocol '" + *o.protocol + "' (robotalk, probocom)";
+      return false;
+    }
+    c.val.protocol = *p;
+  }
+  if (o.pid_input) {
+    // The old short spellings and the configuration's.
+    const std::string name = *o.pid_input == "desired" ? "desired_velocity"
+                             : *o.pid_input == "error" ? "velocity_error"
+                                                       : *o.pid_input;
+    const auto p = sim::config_enum<config::PidInput>(name);
+    if (!p) {
+      error = "unknown --pid-input '" + *o.pid_input + "' (desired, error)";
+      return false;
+    }
+    c.stabilization.pid_input = *p;
+  }
+  if (o.profile) c.head.profile = *o.profile;
+  if (o.seed) c.simulator.seed = *o.seed;
+  if (o.baud) c.val.baud = c.motors.baud = *o.baud;
+  if (o.val_baud) c.val.baud = *o.val_baud;
+  if (o.motor_baud) c.motors.baud = *o.motor_baud;
+  if (o.window) c.stabilization.window = *o.window;
+  if (o.send_every) c.stabilization.send_every = *o.send_every;
+  if (o.in_flight) c.motors.in_flight = *o.in_flight;
+  if (o.motor_lag_ms) c.simulator.motor_lag_ms = *o.motor_lag_ms;
+  if (o.model_lag_ms) c.motors.delay_ms = *o.model_lag_ms;
+  if (o.readback_hz) c.motors.readback_hz = *o.readback_hz;
+  if (o.filter_theta) c.stabilization.predictive.position = fading_memory(*o.filter_theta);
+  if (o.rotation_theta) c.stabilization.predictive.rotation = fading_memory(*o.rotation_theta);
+  if (o.feedback_gain) c.stabilization.predictive.feedback_gain_per_s = *o.feedback_gain;
+  return true;
+}
+
+/// The overridden configuration through gazed's own loader: the parameter table's bounds and
+/// rules, the same messages (their line numbers would be of generated text: left out).
+bool validate(config::Config& c, std::string& error) {
+  const config::LoadResult r = config::parse_config(config::to_yaml(c), "options");
+  if (r.ok()) {
+    c = *r.config;
+    return true;
+  }
+  for (config::Error e : r.errors) {
+    e.line = e.column = 0;
+    error += (error.empty() ? "" : "\ngazesim: ") + config::format(e);
+  }
+  return false;
+}
+
+bool parse_switches(const std::vector<std::string>& switches, std::vector<sim::ModeSwitch>& out,
+                    std::string& error) {
+  for (const std::string& s : switches) {
+    const auto colon = s.find(':');
+    const auto mode = colon == std::string::npos ? std::nullopt : sim::config_enum<config::Mode>(s.substr(colon + 1));
+    char* end = nullptr;
+    const double t = colon == std::string::npos ? 0.0 : std::strtod(s.c_str(), &end);
+    if (!mode || end != s.c_str() + colon || !(t >= 0)) {
+      error = "--switch wants SECONDS:METHOD, got '" + s + "'";
+      return false;
+    }
+    out.push_back({t, *mode});
+  }
+  return true;
+}
+
+}  // namespace
+
+int parse(int argc, char** argv, Options& o) {
+  CLI::App app{
+      "gazesim: gazed's Engine in a simulated world (TR394 7-8 scenarios), in simulated time.\n"
+      "  gazesim [OPTIONS]          one run on gazed's configuration (or --table: every method on every scenario)\n"
+      "  gazesim serve [OPTIONS]    the simulated robot on ptys, in real time, for gazed (gazesim serve --help)"};
+  std::string scenario, method, protocol, pid_input, profile;
+  std::int64_t seed = 0;
+  int baud = 0, val_baud = 0, motor_baud = 0, window = 0, send_every = 0, in_flight = 0;
+  double motor_lag_ms = 0, model_lag_ms = 0, readback_hz = 0, theta = 0, rotation_theta = 0, feedback = 0,
+         truth_from = 0;
+  app.add_option("--config", o.config_path, "gazed's configuration file (YAML); default: gazed's defaults");
+  app.add_flag("--print-config", o.print_config, "print the configuration the run would use (YAML) and exit");
+  app.add_option("--scenario", scenario, "simulator.scenario: " + names(sim::scenario_names()));
+  app.add_option("--method", method, "stabilization.mode: predictive, differencing, jacobian");
+  app.add_option("--duration", o.duration_s, "simulated seconds")->capture_default_str();
+  app.add_option("--seed", seed, "simulator.seed (same seed, same output)");
+  app.add_flag("--json", o.json, "print the result as JSON");
+  app.add_option("--csv", o.csv_path, "write the ground-truth time series to FILE");
+  app.add_option("--csv-every-ms", o.csv_every_ms, "one CSV row every N ms")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--command-log", o.command_log_path,
+                 "write every command line gazed sent to the motors to FILE (lines: t_s command)");
+  app.add_flag("--table", o.table,
+               "every method on every scenario, or on the --scenario / with the --method given "
+               "(Markdown, or JSON with --json)");
+  app.add_option("--protocol", protocol, "val.protocol: robotalk or probocom");
+  auto* both_baud = app.add_option("--baud", baud, "val.baud and motors.baud (both lines)");
+  app.add_option("--val-baud", val_baud, "val.baud")->excludes(both_baud);
+  app.add_option("--motor-baud", motor_baud, "motors.baud")->excludes(both_baud);
+  app.add_option("--motor-lag-ms", motor_lag_ms, "simulator.motor_lag_ms: the simulated motors' velocity lag");
+  app.add_option("--model-lag-ms", model_lag_ms, "motors.delay_ms: the lag gazed assumes");
+  app.add_option("--readback-hz", readback_hz, "motors.readback_hz: P read-backs per axis per second; 0: none");
+  app.add_option("--in-flight", in_flight, "motors.in_flight: unanswered commands gazed allows itself");
+  app.add_option("--jitter-ms", o.jitter_ms, "the host reads VAL's bytes late by up to this, uniformly")
+      ->capture_default_str();
+  app.add_option("--noise-mm", o.noise_mm, "uniform noise on X, Y, Z before VAL rounds")->capture_default_str();
+  app.add_option("--noise-deg", o.noise_deg, "uniform noise on O, A, T before VAL rounds")->capture_default_str();
+  app.add_option("--val-gap-ms", o.val_gap_ms, "robotalk: VAL's pause between frames")->capture_default_str();
+  app.add_option("--val-field-width", o.val_field_width,
+                 "VAL prints each number in N columns, 0 .. 14 (0: one space between numbers)")
+      ->capture_default_str();
+  app.add_option("--window", window, "stabilization.window: samples differenced (TR394: 10)");
+  app.add_option("--send-every", send_every, "stabilization.send_every (differencing, jacobian)");
+  app.add_option("--pid-input", pid_input, "stabilization.pid_input: desired (TR394 5) or error");
+  app.add_option("--profile", profile, "head.profile: tr394, tr394-text, tr259 or a head file");
+  app.add_option("--filter-theta", theta,
+                 "stabilization.predictive.position: the fading-memory gains of this discount");
+  app.add_option("--rotation-theta", rotation_theta,
+                 "stabilization.predictive.rotation: the fading-memory gains of this discount");
+  app.add_option("--feedback-gain", feedback, "stabilization.predictive.feedback_gain_per_s, 1/s");
+  app.add_option("--switch", o.switches, "switch stabilization.mode during the run: SECONDS:METHOD (repeatable)");
+  app.add_option("--truth-from", truth_from,
+                 "count the gaze error from this time on, s (default: from when gazed is first on target)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  given(app, "--scenario", scenario, o.scenario);
+  given(app, "--method", method, o.method);
+  given(app, "--protocol", protocol, o.protocol);
+  given(app, "--pid-input", pid_input, o.pid_input);
+  given(app, "--profile", profile, o.profile);
+  given(app, "--seed", seed, o.seed);
+  given(app, "--baud", baud, o.baud);
+  given(app, "--val-baud", val_baud, o.val_baud);
+  given(app, "--motor-baud", motor_baud, o.motor_baud);
+  given(app, "--window", window, o.window);
+  given(app, "--send-every", send_every, o.send_every);
+  given(app, "--in-flight", in_flight, o.in_flight);
+  given(app, "--motor-lag-ms", motor_lag_ms, o.motor_lag_ms);
+  given(app, "--model-lag-ms", model_lag_ms, o.model_lag_ms);
+  given(app, "--readback-hz", readback_hz, o.readback_hz);
+  given(app, "--filter-theta", theta, o.filter_theta);
+  given(app, "--rotation-theta", rotation_theta, o.rotation_theta);
+  given(app, "--feedback-gain", feedback, o.feedback_gain);
+  given(app, "--truth-from", truth_from, o.truth_from_s);
+  return -1;
+}
+
+std::optional<Run> make_run(const Options& o, std::string& error) {
+  config::Config c = config::defaults();
+  if (!o.config_path.empty()) {
+    const config::LoadResult loaded = config::load_config_file(o.config_path);
+    if (!loaded.ok()) {
+      for (const std::string& m : loaded.messages()) error += (error.empty() ? "" : "\ngazesim: ") + m;
+      return std::nullopt;
+    }
+    c = *loaded.config;
+  }
+  if (!apply_overrides(o, c, error) || !validate(c, error)) return std::nullopt;
+  if (!(std::isfinite(o.duration_s) && o.duration_s > 0 && o.duration_s <= 7 * 24 * 3600.0)) {
+    error = "--duration must be positive (at most a week)";
+    return std::nullopt;
+  }
+  // "C" + 6 x (" " + 14 columns) is 91 bytes; 15 columns would pass PROTOCOLS.md's 96.
+  if (o.val_field_width < 0 || o.val_field_width > 14) {
+    error = "--val-field-width: val field width must be 0 .. 14 (wider lines exceed PROTOCOLS.md's 96 bytes), got " +
+            std::to_string(o.val_field_width);
+    return std::nullopt;
+  }
+  if (!(o.jitter_ms >= 0 && o.noise_mm >= 0 && o.noise_deg >= 0 && o.val_gap_ms >= 0)) {
+    error = "--jitter-ms, --noise-mm, --noise-deg and --val-gap-ms must be >= 0";
+    return std::nullopt;
+  }
+  const config::HeadFileResult head = config::resolve_head_profile(c.head.profile);
+  if (!head.ok()) {
+    error = "head.profile: " + head.error_message();
+    return std::nullopt;
+  }
+  Run run;
+  run.duration_s = o.duration_s;
+  run.loop.config = c;
+  run.loop.world = sim::world_config(c, *head.geometry);
+  sim::DeviceWorldConfig& w = run.loop.world;
+  w.val.noise_mm = o.noise_mm;
+  w.val.noise_deg = o.noise_deg;
+  w.val.frame_gap_s = o.val_gap_ms / 1000.0;
+  w.val.field_width = o.val_field_width;
+  // The head is pointed at the target before the run; gazed still reads it back and aims.
+  w.initial_motor_deg = sim::start_aim_deg(w);
+  if (o.truth_from_s) {
+    w.truth_from_s = *o.truth_from_s;
+  } else {
+    run.loop.truth_from_ready = true;
+  }
+  run.loop.scenario_targets = true;
+  run.loop.read_jitter_s = o.jitter_ms / 1000.0;
+  if (!parse_switches(o.switches, run.loop.switches, error)) return std::nullopt;
+  return run;
+}
+
+std::string command_log_line(double t_s, std::string_view line) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  char t[32];
+  std::snprintf(t, sizeof t, "%.17g ", t_s);
+  return t + std::string(line) + "\n";
+}
+
+}  // namespace gazesim
