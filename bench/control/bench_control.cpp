@@ -1,12 +1,12 @@
 // One control step (history update + estimate + aim + Jacobian + PID) per method, against the
 // bare aim-and-Jacobian of the kinematics as the baseline measured in the same run; and an
-// hour of simulated 20 Hz closed loop.
+// hour of simulated 20 Hz closed loop (gazed's Engine against the simulated devices).
 //
 //   build/<dir>/bench/control/bench_control --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true
 #include "gazed/control/stabilizer.hpp"
+#include "gazed/engine/config_binding.hpp"
 #include "gazed/sim/closed_loop.hpp"
-#include "gazed/sim/simulation.hpp"
 #include "gazed/sim/world_config.hpp"
 
 #include <benchmark/benchmark.h>
@@ -46,7 +46,7 @@ BENCHMARK(BM_AimAndJacobianBaseline);
 void BM_Step(benchmark::State& state) {
   const auto method = static_cast<control::Method>(state.range(0));
   const kin::HeadModel head;
-  control::StabilizerConfig cfg;
+  control::StabilizerConfig cfg = engine::stabilizer_config(config::defaults());  // gazed's
   cfg.method = method;
   cfg.send_every = 1;  // the PID and the limits run on every step
   control::Stabilizer stab(head, cfg);
@@ -65,31 +65,12 @@ void BM_Step(benchmark::State& state) {
 }
 BENCHMARK(BM_Step)->Arg(0)->Arg(1)->Arg(2);
 
-void BM_SimulatedHourAt20Hz(benchmark::State& state) {
-  // robotalk frames of ~37 bytes at 9600 baud (38.5 ms) plus VAL's 11.5 ms between frames:
-  // 20 samples a second; the ground truth every millisecond.
-  sim::SimConfig c;
-  c.scenario = "circle";
-  c.method = control::Method::predictive;
-  c.duration_s = 3600.0;
-  c.val.frame_gap_s = 0.0115;
-  for (auto _ : state) {
-    const sim::SimResult r = sim::run_simulation(c);
-    benchmark::DoNotOptimize(r.all.rms_deg);
-    state.counters["samples"] = static_cast<double>(r.samples);
-    state.counters["rms_deg"] = r.all.rms_deg;
-  }
-}
-BENCHMARK(BM_SimulatedHourAt20Hz)->Unit(benchmark::kSecond)->Iterations(1);
-
 void BM_ClosedLoopHourAt20Hz(benchmark::State& state) {
-  // The same world with gazed's Engine as the host (sim/loop/), on gazed's defaults.
-  sim::LoopOptions o;
-  o.config = config::defaults();
-  o.world = sim::world_config(o.config, kin::HeadGeometry{});
+  // robotalk frames of ~37 bytes at 9600 baud (38.5 ms) plus VAL's 11.5 ms between frames:
+  // 20 samples a second; the ground truth every millisecond. The host is gazed's Engine on
+  // gazed's defaults (sim/loop/, the closed loop), as gazesim runs it.
+  sim::LoopOptions o = sim::simulation_options(config::defaults(), kin::HeadGeometry{});
   o.world.val.frame_gap_s = 0.0115;
-  o.world.initial_motor_deg = sim::start_aim_deg(o.world);
-  o.truth_from_ready = true;
   for (auto _ : state) {
     const sim::LoopResult r = sim::run_closed_loop(o, 3600.0);
     benchmark::DoNotOptimize(r.world.rms_deg);

@@ -1,6 +1,5 @@
 #include "gazed/sim/wire_format.hpp"
 
-#include "gazed/control/wire.hpp"
 #include "gazed/drivers/motor_codec.hpp"
 #include "gazed/drivers/val_line.hpp"
 #include "gazed/drivers/wire_text.hpp"
@@ -20,36 +19,10 @@ std::string format_reply(const MotorReply& r) {
   return line ? std::string(line->view()) : std::string();
 }
 
-std::size_t command_bytes(const MotorCommand& c) {
-  switch (c.kind) {
-    case MotorCommand::Kind::velocity:
-    case MotorCommand::Kind::slew:
-      // "V<axis> <value>\r": the same shape as control's velocity command count.
-      return static_cast<std::size_t>(control::velocity_command_bytes(control::round_velocity_dps(c.value)));
-    case MotorCommand::Kind::position: return 3;
-    case MotorCommand::Kind::stop:
-    case MotorCommand::Kind::query: return 2;
-  }
-  return format_command(c).size();
-}
-
-std::size_t reply_bytes(const MotorReply& r) {
-  switch (r.kind) {
-    case MotorReply::Kind::ack: return 3;
-    case MotorReply::Kind::position:
-      // "P<axis> <value>\r\n" is one byte longer than "V<axis> <value>\r".
-      return static_cast<std::size_t>(control::velocity_command_bytes(control::round_velocity_dps(r.value))) + 1;
-    case MotorReply::Kind::error_syntax:
-    case MotorReply::Kind::error_range:
-    case MotorReply::Kind::error_fault: return 4;
-    case MotorReply::Kind::state: break;
-  }
-  return format_reply(r).size();
-}
-
 std::string format_val_location(ValProtocol protocol, const std::array<double, 6>& v, int width) {
   const bool robotalk = protocol == ValProtocol::robotalk;
-  std::string out(1, robotalk ? drivers::kRobotalkSyntax.compound_tag : drivers::kProbocomSyntax.compound_tag);
+  std::string out(
+      1, robotalk ? drivers::kRobotalkSyntax.compound_tag : drivers::kProbocomSyntax.compound_tag);
   for (double x : v) {
     char field[48];
     char* end = robotalk ? drivers::format_fixed(field, field + sizeof field, x, 1)
@@ -57,19 +30,22 @@ std::string format_val_location(ValProtocol protocol, const std::array<double, 6
     if (end == nullptr) return {};
     const auto n = static_cast<std::size_t>(end - field);
     out.push_back(' ');
-    if (width > 0 && n < static_cast<std::size_t>(width)) out.append(static_cast<std::size_t>(width) - n, ' ');
+    if (width > 0 && n < static_cast<std::size_t>(width))
+      out.append(static_cast<std::size_t>(width) - n, ' ');
     out.append(field, n);
   }
   out += "\r\n";
   return out;
 }
 
-std::optional<std::array<double, 6>> parse_val_location(ValProtocol protocol, std::string_view frame) {
+std::optional<std::array<double, 6>> parse_val_location(ValProtocol protocol,
+                                                        std::string_view frame) {
   // The framer hands the parser the line without its LF and one CR before it.
   if (!frame.empty() && frame.back() == '\n') frame.remove_suffix(1);
   if (!frame.empty() && frame.back() == '\r') frame.remove_suffix(1);
-  const drivers::ValLine line = drivers::parse_val_line(
-      frame, protocol == ValProtocol::robotalk ? drivers::kRobotalkSyntax : drivers::kProbocomSyntax);
+  const drivers::ValLine line =
+      drivers::parse_val_line(frame, protocol == ValProtocol::robotalk ? drivers::kRobotalkSyntax
+                                                                       : drivers::kProbocomSyntax);
   if (line.kind != drivers::ValLine::Kind::sample) return std::nullopt;
   return line.sample.values;
 }

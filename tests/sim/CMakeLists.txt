@@ -1,10 +1,10 @@
-# Unit tests of the simulated devices and the runner (also under the sanitizers), and the
+# Unit tests of the simulated devices and the closed loop (also under the sanitizers), and the
 # acceptance runs with the issue's bounds (label "sim": long closed-loop runs, Release speed).
 gazed_add_gtest(sim_tests
   SOURCES motor_controller_test.cpp val_sensor_test.cpp wire_format_test.cpp truth_test.cpp
-          scenario_test.cpp simulation_test.cpp
-  LIBS gazed::sim)
-gazed_add_gtest(sim_acceptance_tests SOURCES acceptance_test.cpp LIBS gazed::sim LABELS sim)
+          scenario_test.cpp closed_loop_test.cpp
+  LIBS gazed::closed_loop)
+gazed_add_gtest(sim_acceptance_tests SOURCES acceptance_test.cpp LIBS gazed::closed_loop LABELS sim)
 # The gazesim program (plain form and `gazesim serve`): subprocesses and ptys, so label e2e.
 if(TARGET gazesim)
   gazed_add_gtest(gazesim_cli_test SOURCES gazesim_cli_test.cpp

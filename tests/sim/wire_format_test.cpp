@@ -3,11 +3,11 @@
 // PROTOCOLS.md's format text and drivers/val/'s programs, with the exact binary value of each
 // double where it decides (e.g. 1.45 is 1.44999999999999995559..., 2.45 is 2.45000000000000017...:
 // Python's decimal.Decimal(1.45) prints them).
+#include "gazed/sim/wire_format.hpp"
 #include "gazed/control/wire.hpp"
 #include "gazed/drivers/motor_codec.hpp"
 #include "gazed/drivers/probocom.hpp"
 #include "gazed/drivers/robotalk.hpp"
-#include "gazed/sim/wire_format.hpp"
 
 #include <gtest/gtest.h>
 
@@ -79,25 +79,22 @@ std::vector<MotorReply> host_reads_replies(const std::string& bytes) {
 
 TEST(WireFormatRoundTrip, RobotalkOneDecimalAtTheRoundingEdges) {
   const EdgeCase cases[] = {
-      {1300.0, "1300.0", 1300.0},
-      {-98.0, "-98.0", -98.0},
-      {1.45, "1.4", 1.4},     // 1.4499999999999999556: below the half
-      {2.45, "2.5", 2.5},     // 2.4500000000000001776: above it
-      {-1.45, "-1.4", -1.4},
-      {-2.45, "-2.5", -2.5},
+      {1300.0, "1300.0", 1300.0}, {-98.0, "-98.0", -98.0},
+      {1.45, "1.4", 1.4},  // 1.4499999999999999556: below the half
+      {2.45, "2.5", 2.5},  // 2.4500000000000001776: above it
+      {-1.45, "-1.4", -1.4},      {-2.45, "-2.5", -2.5},
       {-0.05, "-0.1", -0.1},  // -0.0500000000000000028
       {0.15, "0.1", 0.1},     // 0.1499999999999999944
       {0.25, "0.2", 0.2},     // an exact half: to even
-      {0.75, "0.8", 0.8},
-      {-0.25, "-0.2", -0.2},
-      {-0.04, "0.0", 0.0},    // rounds to zero: no "-0.0"
-      {-0.0, "0.0", 0.0},
-      {-6.44, "-6.4", -6.4},
+      {0.75, "0.8", 0.8},         {-0.25, "-0.2", -0.2},
+      {-0.04, "0.0", 0.0},  // rounds to zero: no "-0.0"
+      {-0.0, "0.0", 0.0},         {-6.44, "-6.4", -6.4},
       {-6.46, "-6.5", -6.5},
   };
   for (const EdgeCase& c : cases) {
     const std::string frame = format_val_location(ValProtocol::robotalk, location(c.value));
-    const std::string want = std::string(1, 'C').append(fields(c.value, c.text, "0.0")).append("\r\n");
+    const std::string want =
+        std::string(1, 'C').append(fields(c.value, c.text, "0.0")).append("\r\n");
     EXPECT_EQ(frame, want) << c.value;
     const auto got = robotalk_host_reads(frame);
     ASSERT_EQ(got.size(), 1U) << frame;
@@ -108,7 +105,8 @@ TEST(WireFormatRoundTrip, RobotalkOneDecimalAtTheRoundingEdges) {
       EXPECT_FALSE(std::signbit(v) && v == 0.0) << frame;
     }
     // The simulator's VAL writes exactly what the daemon's own encoder (and robotalk.pg) writes.
-    const auto encoded = drivers::encode_robotalk(ValSample{ValSample::Kind::compound, location(c.value)});
+    const auto encoded =
+        drivers::encode_robotalk(ValSample{ValSample::Kind::compound, location(c.value)});
     ASSERT_TRUE(encoded.has_value());
     EXPECT_EQ(frame, encoded->view());
   }
@@ -122,21 +120,24 @@ TEST(WireFormatRoundTrip, ProbocomIntegersHalvesAwayFromZero) {
     const char* text;
   };
   const Case cases[] = {
-      {2.5, "3"},     {-2.5, "-3"},   {0.5, "1"},       {-0.5, "-1"},     {6.5, "7"},
-      {1.5, "2"},     {-0.4, "0"},    {-0.0, "0"},      {779.5, "780"},   {-97.5, "-98"},
+      {2.5, "3"},        {-2.5, "-3"}, {0.5, "1"},     {-0.5, "-1"},   {6.5, "7"},
+      {1.5, "2"},        {-0.4, "0"},  {-0.0, "0"},    {779.5, "780"}, {-97.5, "-98"},
       {1299.49, "1299"}, {-6.4, "-6"}, {-89.5, "-90"}, {0.49, "0"},
   };
   for (const Case& c : cases) {
     const std::string frame = format_val_location(ValProtocol::probocom, location(c.value));
-    const std::string want = std::string(1, 'L').append(fields(c.value, c.text, "0")).append("\r\n");
+    const std::string want =
+        std::string(1, 'L').append(fields(c.value, c.text, "0")).append("\r\n");
     EXPECT_EQ(frame, want) << c.value;
     const auto got = probocom_host_reads(frame);
     ASSERT_EQ(got.size(), 1U) << frame;
     EXPECT_EQ(got[0].kind, drivers::ProbocomReply::Kind::sample);
     const double read = std::stod(c.text);
     for (std::size_t i = 0; i < 6; ++i)
-      EXPECT_EQ(got[0].sample.values[i], i >= 3 && std::fabs(c.value) > 360.0 ? 0.0 : read) << frame;
-    const auto encoded = drivers::encode_probocom_reply(ValSample{ValSample::Kind::compound, location(c.value)});
+      EXPECT_EQ(got[0].sample.values[i], i >= 3 && std::fabs(c.value) > 360.0 ? 0.0 : read)
+          << frame;
+    const auto encoded =
+        drivers::encode_probocom_reply(ValSample{ValSample::Kind::compound, location(c.value)});
     ASSERT_TRUE(encoded.has_value());
     EXPECT_EQ(frame, encoded->view());
   }
@@ -152,12 +153,15 @@ TEST(WireFormatRoundTrip, SimulatorAndDaemonEncodersAgreeOnRandomLocations) {
     std::array<double, 6> v{};
     for (std::size_t i = 0; i < 6; ++i) {
       // Half the values sit on a rounding edge (k/10 + 0.05 or k + 0.5), half anywhere.
-      if (n % 2 == 0) v[i] = i < 3 ? mm(rng) : deg(rng);
-      else v[i] = std::clamp(tenths(rng) / 10.0 + (n % 4 == 1 ? 0.05 : 0.5), -359.9, 359.9);
+      if (n % 2 == 0)
+        v[i] = i < 3 ? mm(rng) : deg(rng);
+      else
+        v[i] = std::clamp(tenths(rng) / 10.0 + (n % 4 == 1 ? 0.05 : 0.5), -359.9, 359.9);
     }
     const ValSample s{ValSample::Kind::compound, v};
     EXPECT_EQ(format_val_location(ValProtocol::robotalk, v), drivers::encode_robotalk(s)->view());
-    EXPECT_EQ(format_val_location(ValProtocol::probocom, v), drivers::encode_probocom_reply(s)->view());
+    EXPECT_EQ(format_val_location(ValProtocol::probocom, v),
+              drivers::encode_probocom_reply(s)->view());
   }
 }
 
@@ -175,7 +179,8 @@ TEST(WireFormatRoundTrip, PaddedFieldsReadTheSameAndEveryFrameIsOneLength) {
   }
   EXPECT_EQ(format_val_location(ValProtocol::robotalk, a, 8),
             "C   1300.0    -98.0    780.0     -6.4    -90.0      0.0\r\n");
-  EXPECT_EQ(format_val_location(ValProtocol::probocom, a, 5), "L  1300   -98   780    -6   -90     0\r\n");
+  EXPECT_EQ(format_val_location(ValProtocol::probocom, a, 5),
+            "L  1300   -98   780    -6   -90     0\r\n");
   // A number wider than the field is printed whole.
   EXPECT_EQ(format_val_location(ValProtocol::probocom, b, 0), "L 1 2 3 4 5 6\r\n");
   EXPECT_EQ(format_val_location(ValProtocol::robotalk, six(-1234.5), 3),
@@ -185,7 +190,8 @@ TEST(WireFormatRoundTrip, PaddedFieldsReadTheSameAndEveryFrameIsOneLength) {
 TEST(WireFormatRoundTrip, OutOfRangeValuesArePrintedAndTheHostDropsThem) {
   // VAL prints what it holds; PROTOCOLS.md's host drops |X| > 3000 mm and angles beyond 360°.
   const std::array<double, 6> far{3000.04, 0, 0, 0, 0, 0};  // prints 3000.0: still in range
-  EXPECT_TRUE(parse_val_location(ValProtocol::robotalk, format_val_location(ValProtocol::robotalk, far)));
+  EXPECT_TRUE(
+      parse_val_location(ValProtocol::robotalk, format_val_location(ValProtocol::robotalk, far)));
   const std::array<double, 6> beyond{3000.06, 0, 0, 0, 0, 0};  // prints 3000.1
   const std::string frame = format_val_location(ValProtocol::robotalk, beyond);
   EXPECT_EQ(frame, "C 3000.1 0.0 0.0 0.0 0.0 0.0\r\n");
@@ -193,12 +199,15 @@ TEST(WireFormatRoundTrip, OutOfRangeValuesArePrintedAndTheHostDropsThem) {
   EXPECT_TRUE(robotalk_host_reads(frame).empty());
   const std::array<double, 6> angle{0, 0, 0, 360.5, 0, 0};  // probocom: 361
   EXPECT_EQ(format_val_location(ValProtocol::probocom, angle), "L 0 0 0 361 0 0\r\n");
-  EXPECT_FALSE(parse_val_location(ValProtocol::probocom, format_val_location(ValProtocol::probocom, angle)));
+  EXPECT_FALSE(
+      parse_val_location(ValProtocol::probocom, format_val_location(ValProtocol::probocom, angle)));
   // A non-finite value is no line at all.
   EXPECT_EQ(format_val_location(ValProtocol::robotalk, six(std::nan(""))), "");
-  EXPECT_EQ(format_val_location(ValProtocol::probocom, six(std::numeric_limits<double>::infinity())), "");
+  EXPECT_EQ(
+      format_val_location(ValProtocol::probocom, six(std::numeric_limits<double>::infinity())), "");
   // The other protocol's tag is not a location.
-  EXPECT_FALSE(parse_val_location(ValProtocol::probocom, "C 1.0 2.0 3.0 4.0 5.0 6.0\r\n").has_value());
+  EXPECT_FALSE(
+      parse_val_location(ValProtocol::probocom, "C 1.0 2.0 3.0 4.0 5.0 6.0\r\n").has_value());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -209,8 +218,8 @@ TEST(WireFormatRoundTrip, OutOfRangeValuesArePrintedAndTheHostDropsThem) {
 
 TEST(WireFormatRoundTrip, MotorCommandsAtTheRoundingEdges) {
   const EdgeCase cases[] = {
-      {-5.73, "-5.730", -5.73},  {0.0625, "0.063", 0.063},  {-0.0625, "-0.063", -0.063},
-      {0.3125, "0.313", 0.313},  {1.0005, "1.001", 1.001},  {12.3455, "12.346", 12.346},
+      {-5.73, "-5.730", -5.73},  {0.0625, "0.063", 0.063},    {-0.0625, "-0.063", -0.063},
+      {0.3125, "0.313", 0.313},  {1.0005, "1.001", 1.001},    {12.3455, "12.346", 12.346},
       {-0.0004, "0.000", 0.0},   {-0.0005, "-0.001", -0.001}, {-0.0, "0.000", 0.0},
       {89.9995, "90.000", 90.0}, {-60.0, "-60.000", -60.0},
   };
@@ -227,13 +236,13 @@ TEST(WireFormatRoundTrip, MotorCommandsAtTheRoundingEdges) {
         EXPECT_EQ(got[0].command->kind, kind);
         EXPECT_EQ(got[0].command->axis, axis);
         EXPECT_EQ(got[0].command->value, c.read) << bytes;
-        EXPECT_EQ(command_bytes({kind, axis, c.value}), bytes.size()) << bytes;
       }
     }
   }
-  const auto rest = controller_reads(format_command({MotorCommand::Kind::position, Axis::right, 0}) +
-                                     format_command({MotorCommand::Kind::stop, Axis::tilt, 0}) +
-                                     format_command({MotorCommand::Kind::query, Axis::tilt, 0}));
+  const auto rest =
+      controller_reads(format_command({MotorCommand::Kind::position, Axis::right, 0}) +
+                       format_command({MotorCommand::Kind::stop, Axis::tilt, 0}) +
+                       format_command({MotorCommand::Kind::query, Axis::tilt, 0}));
   ASSERT_EQ(rest.size(), 3U);
   EXPECT_EQ(rest[0].command->kind, MotorCommand::Kind::position);
   EXPECT_EQ(rest[0].command->axis, Axis::right);
@@ -246,14 +255,13 @@ TEST(WireFormatRoundTrip, MotorCommandsAtTheRoundingEdges) {
 
 TEST(WireFormatRoundTrip, MotorRepliesAtTheRoundingEdges) {
   const EdgeCase cases[] = {
-      {12.3455, "12.346", 12.346}, {-0.0625, "-0.063", -0.063}, {-0.0004, "0.000", 0.0},
+      {12.3455, "12.346", 12.346}, {-0.0625, "-0.063", -0.063},  {-0.0004, "0.000", 0.0},
       {-0.0, "0.000", 0.0},        {-39.9996, "-40.000", -40.0}, {59.9994, "59.999", 59.999},
   };
   for (const EdgeCase& c : cases) {
     const MotorReply p{MotorReply::Kind::position, Axis::left, c.value};
     const std::string bytes = format_reply(p);
     EXPECT_EQ(bytes, std::string("PL ") + c.text + "\r\n");
-    EXPECT_EQ(reply_bytes(p), bytes.size()) << bytes;
     const auto got = host_reads_replies(bytes);
     ASSERT_EQ(got.size(), 1U) << bytes;
     EXPECT_EQ(got[0].kind, MotorReply::Kind::position);
@@ -266,9 +274,11 @@ TEST(WireFormatRoundTrip, MotorRepliesAtTheRoundingEdges) {
   q.free_slots = 3;
   MotorReply ok{MotorReply::Kind::state};
   ok.free_slots = 8;
-  std::string all = format_reply(MotorReply{MotorReply::Kind::ack}) + format_reply(q) + format_reply(ok);
+  std::string all =
+      format_reply(MotorReply{MotorReply::Kind::ack}) + format_reply(q) + format_reply(ok);
   EXPECT_EQ(all, "K\r\nQ FAULT 3\r\nQ OK 8\r\n");
-  for (auto kind : {MotorReply::Kind::error_syntax, MotorReply::Kind::error_range, MotorReply::Kind::error_fault})
+  for (auto kind : {MotorReply::Kind::error_syntax, MotorReply::Kind::error_range,
+                    MotorReply::Kind::error_fault})
     all += format_reply(MotorReply{kind});
   EXPECT_EQ(all.substr(all.size() - 12), "E1\r\nE2\r\nE3\r\n");
   const auto got = host_reads_replies(all);
@@ -286,7 +296,7 @@ TEST(WireFormatRoundTrip, MotorRepliesAtTheRoundingEdges) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Byte counts (the run's hot path counts, never formats)
+// Byte counts (control/ counts a command's bytes, never formats it)
 
 TEST(WireFormat, VLMinus5Point73Is10BytesOr10Point4msAt9600Baud) {
   EXPECT_EQ(format_command({MotorCommand::Kind::velocity, Axis::left, -5.73}).size(), 10U);
@@ -298,33 +308,19 @@ TEST(WireFormat, TheControllersByteCountAgreesWithTheEncodedCommand) {
   // is the independent reference.
   for (double v = -95.0; v <= 95.0; v += 0.0737) {
     const double r = control::round_velocity_dps(v);
-    EXPECT_EQ(control::velocity_command_bytes(r),
-              static_cast<int>(format_command({MotorCommand::Kind::velocity, Axis::tilt, r}).size()))
+    EXPECT_EQ(
+        control::velocity_command_bytes(r),
+        static_cast<int>(format_command({MotorCommand::Kind::velocity, Axis::tilt, r}).size()))
         << r;
   }
   for (double r : {0.0, 9.999, 10.0, -9.999, -10.0, 99.999, -100.0, 0.001, -0.001}) {
-    EXPECT_EQ(control::velocity_command_bytes(r),
-              static_cast<int>(format_command({MotorCommand::Kind::velocity, Axis::tilt, r}).size()))
+    EXPECT_EQ(
+        control::velocity_command_bytes(r),
+        static_cast<int>(format_command({MotorCommand::Kind::velocity, Axis::tilt, r}).size()))
         << r;
   }
   EXPECT_EQ(control::round_velocity_dps(-0.0004), 0.0);
   EXPECT_FALSE(std::signbit(control::round_velocity_dps(-0.0004)));
-}
-
-TEST(WireFormat, CountedLengthsAreTheEncodedOnes) {
-  for (double v : {0.0, 1.5, -5.73, 12.346, -40.0, 59.999, 90.0, -0.001, 9.9995, -9.9995, 0.0625, -0.0005}) {
-    for (auto kind : {MotorCommand::Kind::velocity, MotorCommand::Kind::slew, MotorCommand::Kind::position,
-                      MotorCommand::Kind::stop, MotorCommand::Kind::query}) {
-      const MotorCommand c{kind, Axis::right, v};
-      EXPECT_EQ(command_bytes(c), format_command(c).size()) << format_command(c);
-    }
-    for (auto kind : {MotorReply::Kind::ack, MotorReply::Kind::position, MotorReply::Kind::state,
-                      MotorReply::Kind::error_syntax, MotorReply::Kind::error_range, MotorReply::Kind::error_fault}) {
-      MotorReply r{kind, Axis::tilt, v};
-      r.free_slots = 8;
-      EXPECT_EQ(reply_bytes(r), format_reply(r).size()) << format_reply(r);
-    }
-  }
 }
 
 }  // namespace

@@ -32,8 +32,8 @@ using namespace gazed;
 using Json = nlohmann::ordered_json;
 
 Json stats_json(const sim::ErrorStats& s) {
-  return Json{{"rms_deg", s.rms_deg},   {"p95_deg", s.p95_deg}, {"max_deg", s.max_deg},
-              {"mean_deg", s.mean_deg}, {"rms_mm", s.rms_mm},   {"max_mm", s.max_mm},
+  return Json{{"rms_deg", s.rms_deg},    {"p95_deg", s.p95_deg}, {"max_deg", s.max_deg},
+              {"mean_deg", s.mean_deg},  {"rms_mm", s.rms_mm},   {"max_mm", s.max_mm},
               {"drift_deg", s.drift_deg}};
 }
 
@@ -84,23 +84,28 @@ Json result_json(const gazesim::Run& run, const sim::LoopResult& r) {
 }
 
 void print_summary(const gazesim::Run& run, const sim::LoopResult& r) {
-  std::printf("%s / %s / %s, %.1f s simulated, seed %llu, gazed %s\n", run.loop.world.scenario.c_str(),
-              std::string(method_of(run)).c_str(), std::string(config::to_string(run.loop.config.val.protocol)).c_str(),
-              run.duration_s, static_cast<unsigned long long>(run.loop.world.seed), engine::to_string(r.final_phase));
-  std::printf("  error     rms %.4f deg  p95 %.4f deg  max %.4f deg  drift %+.4f deg  (from %.3f s)\n",
-              r.world.rms_deg, r.world.p95_deg, r.world.max_deg, r.world.drift_deg, r.truth_from_s);
+  std::printf("%s / %s / %s, %.1f s simulated, seed %llu, gazed %s\n",
+              run.loop.world.scenario.c_str(), std::string(method_of(run)).c_str(),
+              std::string(config::to_string(run.loop.config.val.protocol)).c_str(), run.duration_s,
+              static_cast<unsigned long long>(run.loop.world.seed),
+              engine::to_string(r.final_phase));
+  std::printf(
+      "  error     rms %.4f deg  p95 %.4f deg  max %.4f deg  drift %+.4f deg  (from %.3f s)\n",
+      r.world.rms_deg, r.world.p95_deg, r.world.max_deg, r.world.drift_deg, r.truth_from_s);
   std::printf("  at target rms %.2f mm  max %.2f mm\n", r.world.rms_mm, r.world.max_mm);
   std::printf("  samples %llu (every %.1f ms), commands %llu, read-backs %llu, faults %llu\n",
               static_cast<unsigned long long>(r.host.samples), 1e3 * r.mean_sample_interval_s,
               static_cast<unsigned long long>(r.host.command_lines),
-              static_cast<unsigned long long>(r.host.position_lines), static_cast<unsigned long long>(r.world.faults));
+              static_cast<unsigned long long>(r.host.position_lines),
+              static_cast<unsigned long long>(r.world.faults));
 }
 
 /// Every method on every scenario, or only the scenario and method given (--scenario, --method).
 int run_table(const gazesim::Options& options, bool json) {
   Json rows = Json::array();
   if (!json) {
-    std::printf("| scenario | method | rms ° | p95 ° | max ° | drift ° | rms mm | commands | faults |\n");
+    std::printf(
+        "| scenario | method | rms ° | p95 ° | max ° | drift ° | rms mm | commands | faults |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|\n");
   }
   const std::vector<std::string> scenarios =
@@ -123,9 +128,10 @@ int run_table(const gazesim::Options& options, bool json) {
       if (json) {
         rows.push_back(result_json(*run, r));
       } else {
-        std::printf("| %s | %s | %.4f | %.4f | %.4f | %+.4f | %.2f | %llu | %llu |\n", scenario.c_str(),
-                    method.c_str(), r.world.rms_deg, r.world.p95_deg, r.world.max_deg, r.world.drift_deg,
-                    r.world.rms_mm, static_cast<unsigned long long>(r.host.command_lines),
+        std::printf("| %s | %s | %.4f | %.4f | %.4f | %+.4f | %.2f | %llu | %llu |\n",
+                    scenario.c_str(), method.c_str(), r.world.rms_deg, r.world.p95_deg,
+                    r.world.max_deg, r.world.drift_deg, r.world.rms_mm,
+                    static_cast<unsigned long long>(r.host.command_lines),
                     static_cast<unsigned long long>(r.world.faults));
         std::fflush(stdout);
       }
@@ -143,10 +149,12 @@ sim::TruthSink csv_sink(std::ofstream& csv, int every) {
   return [&csv, every, n = std::uint64_t{0}](const sim::TruthRecord& r) mutable {
     if (n++ % static_cast<std::uint64_t>(every) != 0) return;
     char line[512];
-    std::snprintf(line, sizeof line, "%.3f,%.6f,%.6f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.3f,%.3f,%.3f,%s\n",
-                  r.t_s, r.error_deg[0], r.error_deg[1], r.error_mm[0], r.error_mm[1], r.motor_deg[0],
-                  r.motor_deg[1], r.motor_deg[2], r.aim_deg[0], r.aim_deg[1], r.aim_deg[2], r.command_dps[0],
-                  r.command_dps[1], r.command_dps[2], control::to_string(r.status));
+    std::snprintf(line, sizeof line,
+                  "%.3f,%.6f,%.6f,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.3f,%.3f,%.3f,%s\n",
+                  r.t_s, r.error_deg[0], r.error_deg[1], r.error_mm[0], r.error_mm[1],
+                  r.motor_deg[0], r.motor_deg[1], r.motor_deg[2], r.aim_deg[0], r.aim_deg[1],
+                  r.aim_deg[2], r.command_dps[0], r.command_dps[1], r.command_dps[2],
+                  control::to_string(r.status));
     csv << line;
   };
 }
@@ -194,9 +202,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "gazesim: cannot write '%s'\n", options.command_log_path.c_str());
       return 1;
     }
-    command_sink = [&commands](double t_s, std::string_view line) { commands << gazesim::command_log_line(t_s, line); };
+    command_sink = [&commands](double t_s, std::string_view line) {
+      commands << gazesim::command_log_line(t_s, line);
+    };
   }
-  const sim::LoopResult r = sim::run_closed_loop(run->loop, run->duration_s, sink, true, command_sink);
+  const sim::LoopResult r =
+      sim::run_closed_loop(run->loop, run->duration_s, sink, true, command_sink);
   if ((csv.is_open() && !csv.flush()) || (commands.is_open() && !commands.flush())) {
     std::fprintf(stderr, "gazesim: an output file could not be written completely\n");
     return 1;

@@ -108,7 +108,9 @@ bool parse_switches(const std::vector<std::string>& switches, std::vector<sim::M
                     std::string& error) {
   for (const std::string& s : switches) {
     const auto colon = s.find(':');
-    const auto mode = colon == std::string::npos ? std::nullopt : sim::config_enum<config::Mode>(s.substr(colon + 1));
+    const auto mode = colon == std::string::npos
+                          ? std::nullopt
+                          : sim::config_enum<config::Mode>(s.substr(colon + 1));
     char* end = nullptr;
     const double t = colon == std::string::npos ? 0.0 : std::strtod(s.c_str(), &end);
     if (!mode || end != s.c_str() + colon || !(t >= 0)) {
@@ -125,15 +127,19 @@ bool parse_switches(const std::vector<std::string>& switches, std::vector<sim::M
 int parse(int argc, char** argv, Options& o) {
   CLI::App app{
       "gazesim: gazed's Engine in a simulated world (TR394 7-8 scenarios), in simulated time.\n"
-      "  gazesim [OPTIONS]          one run on gazed's configuration (or --table: every method on every scenario)\n"
-      "  gazesim serve [OPTIONS]    the simulated robot on ptys, in real time, for gazed (gazesim serve --help)"};
+      "  gazesim [OPTIONS]          one run on gazed's configuration (or --table: every method on "
+      "every scenario)\n"
+      "  gazesim serve [OPTIONS]    the simulated robot on ptys, in real time, for gazed (gazesim "
+      "serve --help)"};
   std::string scenario, method, protocol, pid_input, profile;
   std::int64_t seed = 0;
   int baud = 0, val_baud = 0, motor_baud = 0, window = 0, send_every = 0, in_flight = 0;
-  double motor_lag_ms = 0, model_lag_ms = 0, readback_hz = 0, theta = 0, rotation_theta = 0, feedback = 0,
-         truth_from = 0;
-  app.add_option("--config", o.config_path, "gazed's configuration file (YAML); default: gazed's defaults");
-  app.add_flag("--print-config", o.print_config, "print the configuration the run would use (YAML) and exit");
+  double motor_lag_ms = 0, model_lag_ms = 0, readback_hz = 0, theta = 0, rotation_theta = 0,
+         feedback = 0, truth_from = 0;
+  app.add_option("--config", o.config_path,
+                 "gazed's configuration file (YAML); default: gazed's defaults");
+  app.add_flag("--print-config", o.print_config,
+               "print the configuration the run would use (YAML) and exit");
   app.add_option("--scenario", scenario, "simulator.scenario: " + names(sim::scenario_names()));
   app.add_option("--method", method, "stabilization.mode: predictive, differencing, jacobian");
   app.add_option("--duration", o.duration_s, "simulated seconds")->capture_default_str();
@@ -152,15 +158,22 @@ int parse(int argc, char** argv, Options& o) {
   auto* both_baud = app.add_option("--baud", baud, "val.baud and motors.baud (both lines)");
   app.add_option("--val-baud", val_baud, "val.baud")->excludes(both_baud);
   app.add_option("--motor-baud", motor_baud, "motors.baud")->excludes(both_baud);
-  app.add_option("--motor-lag-ms", motor_lag_ms, "simulator.motor_lag_ms: the simulated motors' velocity lag");
+  app.add_option("--motor-lag-ms", motor_lag_ms,
+                 "simulator.motor_lag_ms: the simulated motors' velocity lag");
   app.add_option("--model-lag-ms", model_lag_ms, "motors.delay_ms: the lag gazed assumes");
-  app.add_option("--readback-hz", readback_hz, "motors.readback_hz: P read-backs per axis per second; 0: none");
-  app.add_option("--in-flight", in_flight, "motors.in_flight: unanswered commands gazed allows itself");
-  app.add_option("--jitter-ms", o.jitter_ms, "the host reads VAL's bytes late by up to this, uniformly")
+  app.add_option("--readback-hz", readback_hz,
+                 "motors.readback_hz: P read-backs per axis per second; 0: none");
+  app.add_option("--in-flight", in_flight,
+                 "motors.in_flight: unanswered commands gazed allows itself");
+  app.add_option("--jitter-ms", o.jitter_ms,
+                 "the host reads VAL's bytes late by up to this, uniformly")
       ->capture_default_str();
-  app.add_option("--noise-mm", o.noise_mm, "uniform noise on X, Y, Z before VAL rounds")->capture_default_str();
-  app.add_option("--noise-deg", o.noise_deg, "uniform noise on O, A, T before VAL rounds")->capture_default_str();
-  app.add_option("--val-gap-ms", o.val_gap_ms, "robotalk: VAL's pause between frames")->capture_default_str();
+  app.add_option("--noise-mm", o.noise_mm, "uniform noise on X, Y, Z before VAL rounds")
+      ->capture_default_str();
+  app.add_option("--noise-deg", o.noise_deg, "uniform noise on O, A, T before VAL rounds")
+      ->capture_default_str();
+  app.add_option("--val-gap-ms", o.val_gap_ms, "robotalk: VAL's pause between frames")
+      ->capture_default_str();
   app.add_option("--val-field-width", o.val_field_width,
                  "VAL prints each number in N columns, 0 .. 14 (0: one space between numbers)")
       ->capture_default_str();
@@ -173,9 +186,11 @@ int parse(int argc, char** argv, Options& o) {
   app.add_option("--rotation-theta", rotation_theta,
                  "stabilization.predictive.rotation: the fading-memory gains of this discount");
   app.add_option("--feedback-gain", feedback, "stabilization.predictive.feedback_gain_per_s, 1/s");
-  app.add_option("--switch", o.switches, "switch stabilization.mode during the run: SECONDS:METHOD (repeatable)");
-  app.add_option("--truth-from", truth_from,
-                 "count the gaze error from this time on, s (default: from when gazed is first on target)");
+  app.add_option("--switch", o.switches,
+                 "switch stabilization.mode during the run: SECONDS:METHOD (repeatable)");
+  app.add_option(
+      "--truth-from", truth_from,
+      "count the gaze error from this time on, s (default: from when gazed is first on target)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -208,7 +223,8 @@ std::optional<Run> make_run(const Options& o, std::string& error) {
   if (!o.config_path.empty()) {
     const config::LoadResult loaded = config::load_config_file(o.config_path);
     if (!loaded.ok()) {
-      for (const std::string& m : loaded.messages()) error += (error.empty() ? "" : "\ngazesim: ") + m;
+      for (const std::string& m : loaded.messages())
+        error += (error.empty() ? "" : "\ngazesim: ") + m;
       return std::nullopt;
     }
     c = *loaded.config;
@@ -216,12 +232,6 @@ std::optional<Run> make_run(const Options& o, std::string& error) {
   if (!apply_overrides(o, c, error) || !validate(c, error)) return std::nullopt;
   if (!(std::isfinite(o.duration_s) && o.duration_s > 0 && o.duration_s <= 7 * 24 * 3600.0)) {
     error = "--duration must be positive (at most a week)";
-    return std::nullopt;
-  }
-  // "C" + 6 x (" " + 14 columns) is 91 bytes; 15 columns would pass PROTOCOLS.md's 96.
-  if (o.val_field_width < 0 || o.val_field_width > 14) {
-    error = "--val-field-width: val field width must be 0 .. 14 (wider lines exceed PROTOCOLS.md's 96 bytes), got " +
-            std::to_string(o.val_field_width);
     return std::nullopt;
   }
   if (!(o.jitter_ms >= 0 && o.noise_mm >= 0 && o.noise_deg >= 0 && o.val_gap_ms >= 0)) {
@@ -235,23 +245,23 @@ std::optional<Run> make_run(const Options& o, std::string& error) {
   }
   Run run;
   run.duration_s = o.duration_s;
-  run.loop.config = c;
-  run.loop.world = sim::world_config(c, *head.geometry);
+  run.loop = sim::simulation_options(c, *head.geometry);
+  // The world's own options (VAL's noise, pause and columns do not move the start's aim).
   sim::DeviceWorldConfig& w = run.loop.world;
   w.val.noise_mm = o.noise_mm;
   w.val.noise_deg = o.noise_deg;
   w.val.frame_gap_s = o.val_gap_ms / 1000.0;
   w.val.field_width = o.val_field_width;
-  // The head is pointed at the target before the run; gazed still reads it back and aims.
-  w.initial_motor_deg = sim::start_aim_deg(w);
   if (o.truth_from_s) {
-    w.truth_from_s = *o.truth_from_s;
-  } else {
-    run.loop.truth_from_ready = true;
+    run.loop.world.truth_from_s = *o.truth_from_s;
+    run.loop.truth_from_ready = false;
   }
-  run.loop.scenario_targets = true;
   run.loop.read_jitter_s = o.jitter_ms / 1000.0;
   if (!parse_switches(o.switches, run.loop.switches, error)) return std::nullopt;
+  if (const std::string problem = sim::check(run.loop); !problem.empty()) {
+    error = problem;
+    return std::nullopt;
+  }
   return run;
 }
 

@@ -21,7 +21,8 @@ struct Options {
   std::optional<std::string> scenario, method, protocol, pid_input, profile;
   std::optional<std::int64_t> seed;
   std::optional<int> baud, val_baud, motor_baud, window, send_every, in_flight;
-  std::optional<double> motor_lag_ms, model_lag_ms, readback_hz, filter_theta, rotation_theta, feedback_gain;
+  std::optional<double> motor_lag_ms, model_lag_ms, readback_hz, filter_theta, rotation_theta,
+      feedback_gain;
   std::vector<std::string> switches;  ///< SECONDS:METHOD
   // The world and the run (not gazed's settings).
   double jitter_ms = 0, noise_mm = 0, noise_deg = 0, val_gap_ms = 0;

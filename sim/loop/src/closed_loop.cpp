@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace gazed::sim {
 
@@ -27,8 +28,40 @@ bool steps_stabilizer(engine::Phase p) {
 
 }  // namespace
 
+std::string check(const LoopOptions& o) {
+  const DeviceWorldConfig& w = o.world;
+  if (!make_scenario(w.scenario, w.seed)) {
+    std::string known;
+    for (const std::string& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
+    return "unknown scenario '" + w.scenario + "' (" + known + ")";
+  }
+  if (!(w.val.baud > 0 && w.motor_baud > 0 && w.val.bits_per_byte > 0 && w.motor_bits_per_byte > 0))
+    return "the lines' baud rates and bits per byte must be positive";
+  if (!(w.val.noise_mm >= 0 && w.val.noise_deg >= 0 && w.val.frame_gap_s >= 0 &&
+        w.val.probocom_cycle_s >= 0))
+    return "VAL's noise, frame gap and probocom cycle must be >= 0";
+  // "C" + 6 x (" " + 14 columns) is 91 bytes; 15 columns would pass PROTOCOLS.md's 96.
+  if (w.val.field_width < 0 || w.val.field_width > 14)
+    return "val field width must be 0 .. 14 (wider lines exceed PROTOCOLS.md's 96 bytes), got " +
+           std::to_string(w.val.field_width);
+  if (!(w.motor.lag_s >= 0 && w.motor.period_s > 0 && w.motor.buffer_size > 0))
+    return "the motors' lag must be >= 0, their period and buffer positive";
+  if (!(w.truth_period_s > 0)) return "truth_period_s must be positive";
+  if (!(o.read_jitter_s >= 0)) return "read_jitter_s must be >= 0";
+  for (const ModeSwitch& s : o.switches)
+    if (!(s.t_s >= 0)) return "a method switch's time must be >= 0";
+  return {};
+}
+
+namespace {
+const LoopOptions& checked(const LoopOptions& o) {
+  if (const std::string problem = check(o); !problem.empty()) throw std::invalid_argument(problem);
+  return o;
+}
+}  // namespace
+
 ClosedLoop::ClosedLoop(const LoopOptions& o)
-    : options_(o),
+    : options_(checked(o)),
       truth_head_(o.world.geometry),
       jitter_rng_(Rng::derived(o.world.seed, kReadJitterStream)) {
   world_ = std::make_unique<DeviceWorld>(options_.world, 0.0);

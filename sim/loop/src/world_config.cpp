@@ -23,6 +23,16 @@ DeviceWorldConfig world_config(const config::Config& c, const kin::HeadGeometry&
   return w;
 }
 
+LoopOptions simulation_options(const config::Config& config, const kin::HeadGeometry& geometry) {
+  LoopOptions o;
+  o.config = config;
+  o.world = world_config(config, geometry);
+  o.world.initial_motor_deg = start_aim_deg(o.world);
+  o.scenario_targets = true;
+  o.truth_from_ready = true;
+  return o;
+}
+
 std::array<double, 3> start_aim_deg(const DeviceWorldConfig& world) {
   const DeviceWorld w(world, 0.0);
   const kin::HeadModel head(world.geometry);

@@ -26,10 +26,6 @@ std::string format_command(const drivers::MotorCommand& command);
 /// on the wire, as from a controller that died).
 std::string format_reply(const drivers::MotorReply& reply);
 
-/// The lengths of the two above, counted without formatting (the run's hot path).
-std::size_t command_bytes(const drivers::MotorCommand& command);
-std::size_t reply_bytes(const drivers::MotorReply& reply);
-
 enum class ValProtocol : unsigned char { robotalk, probocom };
 
 /// What VAL's programs (drivers/val/) print for a compound transformation (X, Y, Z mm; O, A,
@@ -45,6 +41,7 @@ std::string format_val_location(ValProtocol protocol, const std::array<double, 6
 
 /// The six numbers of a frame as the host's decoder reads them (drivers::parse_val_line with
 /// the protocol's tags), or nullopt when the host would drop the line.
-std::optional<std::array<double, 6>> parse_val_location(ValProtocol protocol, std::string_view frame);
+std::optional<std::array<double, 6>> parse_val_location(ValProtocol protocol,
+                                                        std::string_view frame);
 
 }  // namespace gazed::sim

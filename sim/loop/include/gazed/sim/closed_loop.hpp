@@ -52,6 +52,11 @@ struct LoopOptions {
   bool keep_motor_tx = true;
 };
 
+/// Why the options cannot run (a world the simulator does not have); empty when they can.
+/// The configuration is gazed's business: one the engine refuses makes it fail at the start
+/// (Phase::failed, Engine::fatal_error()), as gazed does.
+std::string check(const LoopOptions& options);
+
 /// One ground-truth sample and the host's state at that moment.
 struct TruthRecord {
   double t_s = 0;
@@ -88,6 +93,7 @@ struct HostCounters {
 
 class ClosedLoop {
  public:
+  /// Precondition: check(options) is empty (else std::invalid_argument with its text).
   explicit ClosedLoop(const LoopOptions& options);
   ClosedLoop(const ClosedLoop&) = delete;
   ClosedLoop& operator=(const ClosedLoop&) = delete;

@@ -5,6 +5,7 @@
 
 #include "gazed/config/config.hpp"
 #include "gazed/kinematics/head_geometry.hpp"
+#include "gazed/sim/closed_loop.hpp"
 #include "gazed/sim/device_world.hpp"
 
 #include <array>
@@ -22,6 +23,12 @@ DeviceWorldConfig world_config(const config::Config& config, const kin::HeadGeom
 /// from its pose at t = 0: a head pointed before the run (TR394 6.2's program does so).
 /// Zeros when the target cannot be aimed at from there.
 std::array<double, 3> start_aim_deg(const DeviceWorldConfig& world);
+
+/// What gazesim runs for a configuration: gazed's configuration in the world of world_config(),
+/// the head pointed at the target before the start (start_aim_deg), the scenario's targets
+/// given by reload (LoopOptions::scenario_targets), the ground truth counted from when gazed is
+/// first on target (truth_from_ready).
+LoopOptions simulation_options(const config::Config& config, const kin::HeadGeometry& geometry);
 
 /// The value of one of config's enumerations (Scenario, Mode, Protocol, PidInput, ...) that
 /// config::to_string() spells `name`, or nullopt. config's enumerations run from 0 without gaps,
