@@ -108,6 +108,6 @@ realtime:
 # The simulated world, used for the VAL side when val.device is "" (and for the motors when
 # they have no line).
 simulator:
-  scenario: circle           # restart. circle (TR394 7) | sweep-y | sweep-o | step | random | moving-target
+  scenario: circle           # restart. circle (TR394 7) | circle-swing | sweep-y | sweep-o | step | random | moving-target
   seed: 1                    # restart. same seed, same run
   motor_lag_ms: 20           # restart. simulated motors' first-order velocity lag

@@ -99,6 +99,7 @@ std::string_view to_string(Scenario v) {
     case Scenario::step: return "step";
     case Scenario::random: return "random";
     case Scenario::moving_target: return "moving-target";
+    case Scenario::circle_swing: return "circle-swing";
   }
   return "?";
 }

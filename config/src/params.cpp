@@ -680,8 +680,9 @@ constexpr std::array kArmModels{ArmModel::rochester_lab, ArmModel::puma560, ArmM
 constexpr std::array kPidInputs{PidInput::desired_velocity, PidInput::velocity_error};
 constexpr std::array kLogLevels{LogLevel::trace, LogLevel::debug,    LogLevel::info, LogLevel::warn,
                                 LogLevel::error, LogLevel::critical, LogLevel::off};
-constexpr std::array kScenarios{Scenario::circle, Scenario::sweep_y, Scenario::sweep_o,
-                                Scenario::step,   Scenario::random,  Scenario::moving_target};
+constexpr std::array kScenarios{Scenario::circle,      Scenario::sweep_y, Scenario::sweep_o,
+                                Scenario::step,        Scenario::random,  Scenario::moving_target,
+                                Scenario::circle_swing};
 
 // The RS-232 settings of one line (PROTOCOLS.md: 9600 8N1, no flow control).
 // `section` gives the SerialSettings part of a Config.

@@ -9,7 +9,9 @@
 
 namespace gazed::sim {
 
-std::vector<TargetEvent> Scenario::target_events(double) const { return {TargetEvent{0.0, target(0.0)}}; }
+std::vector<TargetEvent> Scenario::target_events(double) const {
+  return {TargetEvent{0.0, target(0.0)}};
+}
 
 ValueRate smooth_triangle(double t, double lo, double hi, double v, double b) {
   // Constant speed v between the ends; a reversal is a parabola of duration b centred on the
@@ -61,13 +63,29 @@ ArmPose circle_pose(double t_s) {
   const double w = 2.0 * kin::kPi / kCirclePeriodS;
   const double t = warped_time(t_s, kStartRampS);
   const kin::Vec3 centre(kCircleCentre.x, kCircleCentre.y, kCircleCentre.z);
-  return ArmPose{centre + kCircleRadiusMm * kin::Vec3(0.0, std::cos(w * t), std::sin(w * t)), orientation};
+  return ArmPose{centre + kCircleRadiusMm * kin::Vec3(0.0, std::cos(w * t), std::sin(w * t)),
+                 orientation};
 }
 
 class Circle final : public Scenario {
  public:
   std::string_view name() const override { return "circle"; }
   ArmPose arm(double t) const override { return circle_pose(t); }
+  TargetState target(double) const override { return {kCircleTarget, kin::Vec3::Zero()}; }
+};
+
+/// The circle with a wrist swing: the head turns (pans and tilt must follow a rotation of the
+/// TOOL), where the circle only translates it. Peak swing rate 2 pi A / T = 4.2 deg/s.
+class CircleSwing final : public Scenario {
+ public:
+  std::string_view name() const override { return "circle-swing"; }
+  ArmPose arm(double t_s) const override {
+    ArmPose p = circle_pose(t_s);
+    const double swing = kin::deg_to_rad(kSwingAmplitudeDeg) *
+                         std::sin(2.0 * kin::kPi * warped_time(t_s, kStartRampS) / kSwingPeriodS);
+    p.lab_from_tool = control::so3_exp(kin::Vec3(0.0, 0.0, swing)) * p.lab_from_tool;
+    return p;
+  }
   TargetState target(double) const override { return {kCircleTarget, kin::Vec3::Zero()}; }
 };
 
@@ -102,8 +120,8 @@ class Step final : public Scenario {
   std::string_view name() const override { return "step"; }
   ArmPose arm(double t) const override {
     static constexpr double kHold = 2.5, kMove = 0.3;
-    static constexpr std::array<std::array<double, 4>, 4> kWaypoints{{
-        {0, 0, 0, 0}, {100, 0, 0, 0}, {100, 80, 0, 0}, {0, 80, 5, 0}}};  // dy, dz, dO (deg)
+    static constexpr std::array<std::array<double, 4>, 4> kWaypoints{
+        {{0, 0, 0, 0}, {100, 0, 0, 0}, {100, 80, 0, 0}, {0, 80, 5, 0}}};  // dy, dz, dO (deg)
     const double u = std::max(0.0, t);
     const auto k = static_cast<std::size_t>(std::floor(u / kHold));
     const double s = minimum_jerk((u - static_cast<double>(k) * kHold) / kMove);
@@ -126,8 +144,8 @@ class Random final : public Scenario {
  public:
   explicit Random(std::uint64_t seed) {
     Rng rng = Rng::derived(seed, 17);
-    const double v_axis = 120.0 / std::sqrt(3.0);                    // mm/s per axis
-    const double w_axis = kin::deg_to_rad(8.0) / std::sqrt(3.0);     // rad/s per axis
+    const double v_axis = 120.0 / std::sqrt(3.0);                 // mm/s per axis
+    const double w_axis = kin::deg_to_rad(8.0) / std::sqrt(3.0);  // rad/s per axis
     for (std::size_t dof = 0; dof < 6; ++dof) {
       for (auto& c : components_[dof]) {
         c.omega = 2.0 * kin::kPi * rng.uniform(0.05, 0.4);
@@ -143,7 +161,8 @@ class Random final : public Scenario {
     const double t = warped_time(t_s, kStartRampS);  // starts at rest
     std::array<double, 6> d{};
     for (std::size_t dof = 0; dof < 6; ++dof)
-      for (const auto& c : components_[dof]) d[dof] += c.amplitude * std::sin(c.omega * t + c.phase);
+      for (const auto& c : components_[dof])
+        d[dof] += c.amplitude * std::sin(c.omega * t + c.phase);
     ArmPose p = base_;
     p.position_lab += kin::Vec3(d[0], d[1], d[2]);
     p.lab_from_tool = control::so3_exp(kin::Vec3(d[3], d[4], d[5])) * base_.lab_from_tool;
@@ -192,6 +211,7 @@ class MovingTarget final : public Scenario {
 
 std::unique_ptr<Scenario> make_scenario(std::string_view name, std::uint64_t seed) {
   if (name == "circle") return std::make_unique<Circle>();
+  if (name == "circle-swing") return std::make_unique<CircleSwing>();
   if (name == "sweep-y") return std::make_unique<SweepY>();
   if (name == "sweep-o") return std::make_unique<SweepO>();
   if (name == "step") return std::make_unique<Step>();
@@ -201,7 +221,7 @@ std::unique_ptr<Scenario> make_scenario(std::string_view name, std::uint64_t see
 }
 
 std::vector<std::string> scenario_names() {
-  return {"circle", "sweep-y", "sweep-o", "step", "random", "moving-target"};
+  return {"circle", "circle-swing", "sweep-y", "sweep-o", "step", "random", "moving-target"};
 }
 
 }  // namespace gazed::sim

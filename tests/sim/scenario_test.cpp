@@ -36,9 +36,38 @@ TEST(Scenarios, CircleIsTr394Section7) {
     EXPECT_NEAR(p.position_lab.x(), 1300.0, 1e-12);
     EXPECT_NEAR(speed_of(*s, t).norm(), 2 * kin::kPi * 150 / 10.9, 1e-4);
     EXPECT_LT((s->arm(t + 10.9).position_lab - p.position_lab).norm(), 1e-9);
-    EXPECT_TRUE(p.lab_from_tool.isApprox(kin::lab_from_tool_rotation(kin::deg_to_rad(-6.4), -kin::kPi / 2, 0)));
+    EXPECT_TRUE(p.lab_from_tool.isApprox(
+        kin::lab_from_tool_rotation(kin::deg_to_rad(-6.4), -kin::kPi / 2, 0)));
   }
   EXPECT_NEAR(2 * kin::kPi * 150 / 10.9, 86.5, 0.1);
+  EXPECT_EQ(s->target(5.0).position_lab, kin::Vec3(2140, -170, 805));
+}
+
+TEST(Scenarios, CircleSwingIsTheCircleWithTheToolTurningAboutTheLabVertical) {
+  // The same positions as the circle; the orientation is the circle's turned about LAB z by
+  // 4 sin(2 pi t' / 6) degrees (t' the circle's clock, t - 0.5 s after the 1 s start ramp).
+  const auto s = make_scenario("circle-swing", 1), c = make_scenario("circle", 1);
+  EXPECT_LT(speed_of(*s, 0.0).norm(), 1e-6);
+  double widest = 0;
+  for (double t = 0; t < 40; t += 0.01) {
+    const ArmPose p = s->arm(t), q = c->arm(t);
+    EXPECT_LT((p.position_lab - q.position_lab).norm(), 1e-12);
+    const kin::Vec3 turn = control::so3_log(p.lab_from_tool * q.lab_from_tool.transpose());
+    EXPECT_LT(std::hypot(turn.x(), turn.y()), 1e-12) << "a turn about LAB z only, t " << t;
+    if (t >= kStartRampS) {
+      const double want = kin::deg_to_rad(kSwingAmplitudeDeg) *
+                          std::sin(2 * kin::kPi * (t - 0.5 * kStartRampS) / kSwingPeriodS);
+      EXPECT_NEAR(turn.z(), want, 1e-12) << t;
+    }
+    widest = std::max(widest, std::abs(turn.z()));
+  }
+  EXPECT_NEAR(kin::rad_to_deg(widest), 4.0, 1e-3);
+  // The turn's rate: at most 2 pi 4 / 6 = 4.19 deg/s.
+  const double h = 1e-5, t0 = 0.5 * kStartRampS + 6.0;  // a zero crossing of the swing
+  const kin::Vec3 w =
+      control::so3_log(s->arm(t0 + h).lab_from_tool * s->arm(t0 - h).lab_from_tool.transpose()) /
+      (2 * h);
+  EXPECT_NEAR(kin::rad_to_deg(w.norm()), 2 * kin::kPi * 4.0 / 6.0, 1e-4);
   EXPECT_EQ(s->target(5.0).position_lab, kin::Vec3(2140, -170, 805));
 }
 
@@ -58,7 +87,9 @@ TEST(Scenarios, SweepYIsTr394Section8) {
 TEST(Scenarios, SweepOTurnsAtATenthOfARadianPerSecond) {
   const auto s = make_scenario("sweep-o", 1);
   const double h = 1e-5;
-  const kin::Vec3 w = control::so3_log(s->arm(0.5 + h).lab_from_tool * s->arm(0.5 - h).lab_from_tool.transpose()) / (2 * h);
+  const kin::Vec3 w =
+      control::so3_log(s->arm(0.5 + h).lab_from_tool * s->arm(0.5 - h).lab_from_tool.transpose()) /
+      (2 * h);
   EXPECT_NEAR(w.norm(), kin::deg_to_rad(5.73), 1e-6);  // ERRATA 10: 5.73° in 1 s
   EXPECT_LT(s->arm(0.7).position_lab.norm() - kin::Vec3(1300, 0, 1000).norm(), 1e-9);
 }
@@ -70,7 +101,10 @@ TEST(Scenarios, RandomMotionIsSmoothAndBounded) {
     for (double t = 0; t < 120; t += 0.01) {
       vmax = std::max(vmax, speed_of(*s, t).norm());
       const double h = 1e-5;
-      wmax = std::max(wmax, control::so3_log(s->arm(t + h).lab_from_tool * s->arm(t - h).lab_from_tool.transpose()).norm() / (2 * h));
+      wmax = std::max(wmax, control::so3_log(s->arm(t + h).lab_from_tool *
+                                             s->arm(t - h).lab_from_tool.transpose())
+                                    .norm() /
+                                (2 * h));
     }
     EXPECT_LE(vmax, 120.0 + 1e-6) << seed;
     EXPECT_LE(kin::rad_to_deg(wmax), 8.0 * 1.05) << seed;
@@ -97,9 +131,13 @@ TEST(Scenarios, MovingTargetEventsDescribeTheTarget) {
     const TargetEvent& e = events[i];
     // Extrapolating an event to just before the next one lands on the target.
     const double t = e.t_s + 4.999;
-    EXPECT_LT((e.target.position_lab + e.target.velocity_lab * (t - e.t_s) - s->target(t).position_lab).norm(), 1e-9);
+    EXPECT_LT(
+        (e.target.position_lab + e.target.velocity_lab * (t - e.t_s) - s->target(t).position_lab)
+            .norm(),
+        1e-9);
   }
-  EXPECT_LT((s->target(20.0).position_lab - kin::Vec3(2140, -170, 805)).norm(), 1e-9);  // a closed path
+  EXPECT_LT((s->target(20.0).position_lab - kin::Vec3(2140, -170, 805)).norm(),
+            1e-9);  // a closed path
 }
 
 }  // namespace

@@ -92,7 +92,7 @@ int serve_main(int argc, char** argv) {
   c.dir = "/tmp/gazesim-" + std::to_string(::getpid());
   std::string protocol = "robotalk";
   double status_every_s = 1.0;
-  app.add_option("--scenario", c.world.scenario, "circle | sweep-y | sweep-o | step | random | moving-target")
+  app.add_option("--scenario", c.world.scenario, "circle | circle-swing | sweep-y | sweep-o | step | random | moving-target")
       ->check(CLI::IsMember(gazed::sim::scenario_names()));
   app.add_option("--seed", c.world.seed, "seed of every random draw");
   app.add_option("--duration", c.duration_s, "seconds to run (0: until interrupted)")->check(CLI::NonNegativeNumber);

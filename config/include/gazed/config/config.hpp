@@ -41,8 +41,11 @@ enum class LogLevel : std::uint8_t { trace, debug, info, warn, error, critical, 
 enum class ToolKind : std::uint8_t { nulltool, flange_tool, custom };  ///< VAL's TOOL setting
 /// The arm's DH table for precision points (shared/reference/puma-dh.md, docs/kinematics.md).
 enum class ArmModel : std::uint8_t { rochester_lab, puma560, custom };
-/// The simulated world's scenarios (the simulator's names, TR394 7 and 8).
-enum class Scenario : std::uint8_t { circle, sweep_y, sweep_o, step, random, moving_target };
+/// The simulated world's scenarios (the simulator's names, TR394 7 and 8; circle-swing: the
+/// circle with the head turning, docs/stabilization.md).
+enum class Scenario : std::uint8_t {
+  circle, sweep_y, sweep_o, step, random, moving_target, circle_swing
+};
 
 std::string_view to_string(Protocol v);
 std::string_view to_string(Parity v);

@@ -1,7 +1,8 @@
 #pragma once
 // The simulated world's motions: where the arm puts TOOL at each moment, and where the target
-// is. Scenario names: circle (TR394 7), sweep-y and sweep-o (TR394 8), step, random,
-// moving-target. Every scenario is a pure function of time (and of its seed).
+// is. Scenario names: circle (TR394 7), circle-swing (the circle with the head turning),
+// sweep-y and sweep-o (TR394 8), step, random, moving-target. Every scenario is a pure function of
+// time (and of its seed).
 
 #include "gazed/kinematics/loc.hpp"
 
@@ -50,6 +51,11 @@ inline const kin::Loc kCircleCentre = kin::Loc::from_val(1300, -98, 780, -6.4, -
 inline const kin::Vec3 kCircleTarget{2140, -170, 805};
 inline constexpr double kCircleRadiusMm = 150.0;
 inline constexpr double kCirclePeriodS = 10.9;
+/// circle-swing: the circle while the wrist swings the TOOL's orientation about the LAB vertical
+/// (through the TOOL origin) by kSwingAmplitudeDeg sinusoidally, a swing every kSwingPeriodS
+/// (a period incommensurate with the circle's), on the circle's clock (it starts at rest).
+inline constexpr double kSwingAmplitudeDeg = 4.0;
+inline constexpr double kSwingPeriodS = 6.0;
 /// TR394 8: the sweeps' start location and far target.
 inline const kin::Loc kSweepStart = kin::Loc::from_val(1300, 0, 1000, -6.4, -90, 0);
 inline const kin::Vec3 kSweepTarget{11300, -82.55, 1214.3};
@@ -67,8 +73,8 @@ ValueRate smooth_triangle(double t_s, double lo, double hi, double speed, double
 double minimum_jerk(double s);
 
 /// The clock of a motion that starts at rest: 0 until t = 0, then d(warped)/dt rises from 0 to
-/// 1 over ramp_s along minimum_jerk and stays 1 (so warped = t - ramp_s / 2 after the ramp). A path followed on
-/// this clock starts at rest and never goes faster than on the plain clock.
+/// 1 over ramp_s along minimum_jerk and stays 1 (so warped = t - ramp_s / 2 after the ramp). A path
+/// followed on this clock starts at rest and never goes faster than on the plain clock.
 double warped_time(double t_s, double ramp_s);
 
 /// How long the circle, moving-target and random motions take to come up to speed.
