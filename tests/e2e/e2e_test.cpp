@@ -8,13 +8,20 @@
 // gazed's start-up (first samples, aim slew of ~1 s at 30 °/s).
 #include "harness.hpp"
 
+#include "gazed/config/head_file.hpp"
+#include "gazed/config/load.hpp"
+#include "gazed/sim/closed_loop.hpp"
+#include "gazed/sim/world_config.hpp"
+
 #include <cmath>
+#include <cstdio>
 
 namespace gazed::e2e {
 namespace {
 
 // The TR394 7 circle with the target of config/demo.yaml.
-const std::string kTarget = "stabilization:\n  mode: predictive\n  target_lab_mm: [2140, -170, 805]\n";
+const std::string kTarget =
+    "stabilization:\n  mode: predictive\n  target_lab_mm: [2140, -170, 805]\n";
 
 // Start-up: first frames, the aim slew (the head starts at 0°, the target needs about 10-20°
 // of slew at 30 °/s) and the stabilizer's filter settling. The clean run of the Engine on a
@@ -34,7 +41,8 @@ std::vector<std::string> sim_args(std::initializer_list<std::string> extra) {
 
 void expect_all_zero(const json& v, const std::string& what) {
   ASSERT_TRUE(v.is_array() && v.size() == 3) << what << ": " << v.dump();
-  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(v[i].get<double>(), 0.0) << what << " axis " << i << ": " << v.dump();
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_EQ(v[i].get<double>(), 0.0) << what << " axis " << i << ": " << v.dump();
 }
 
 /// Never a value the controller refused or could not parse, never a non-finite one, never an
@@ -69,6 +77,32 @@ TEST(E2E, CleanRunStabilizesThroughThePtysAndSigtermStopsTheMotors) {
   sleep_s(0.3);  // the S has been executed 5 ms after its 2 bytes arrived; 0.3 s is plenty
   const json s = sim.finish();
 
+  // The same world, scenario and seed in process: gazed's Engine in the closed loop (sim/loop/)
+  // on the configuration file gazed read, the head at 0° as gazesim-serve starts it, the truth
+  // over the same window. Over the ptys gazed runs on the real clock (reads late on a busy
+  // machine, a few ms of start offset); the bound is 1.5 times the closed loop's RMS.
+  const config::LoadResult loaded = config::load_config_file(dir / "gazed.yaml");
+  ASSERT_TRUE(loaded.ok()) << ::testing::PrintToString(loaded.messages());
+  const auto geometry = config::resolve_head_profile(loaded.config->head.profile);
+  ASSERT_TRUE(geometry.ok());
+  sim::LoopOptions in_process;
+  in_process.config = *loaded.config;
+  in_process.world = sim::world_config(*loaded.config, *geometry.geometry);
+  in_process.world.truth_from_s = 5.0;
+  in_process.world.truth_until_s = 16.0;
+  const sim::LoopResult loop = sim::run_closed_loop(in_process, 16.0);
+  const double pty_rms = s["rms_deg"].get<double>(), loop_rms = loop.world.rms_deg;
+  std::printf(
+      "e2e clean run, circle seed 1, truth 5-16 s: gazed over ptys rms %.4f deg max %.4f deg | "
+      "closed loop rms %.4f deg max %.4f deg\n",
+      pty_rms, s["max_deg"].get<double>(), loop_rms, loop.world.max_deg);
+  RecordProperty("pty_rms_deg", std::to_string(pty_rms));
+  RecordProperty("closed_loop_rms_deg", std::to_string(loop_rms));
+  EXPECT_NEAR(static_cast<double>(loop.world.truth_samples), 11000.0, 1.0);  // 5 to 16 s, every ms
+  EXPECT_EQ(loop.final_phase, engine::Phase::stabilizing);
+  EXPECT_LE(pty_rms, 1.5 * loop_rms)
+      << "gazed over ptys " << pty_rms << " deg, the closed loop " << loop_rms;
+
   // The stabilization issue's bounds for the predictive method, through the real serial path.
   EXPECT_LE(s["rms_deg"].get<double>(), 0.05) << s.dump();
   EXPECT_LE(s["max_deg"].get<double>(), 0.15) << s.dump();
@@ -96,7 +130,8 @@ TEST(E2E, GarbageAndTenPercentCorruptedFramesAreRejectedAndStabilizationHolds) {
   // p = 1 - 0.9^(1/38).
   const double p = 1.0 - std::pow(0.9, 1.0 / kFrameBytes);
   Rig run(sim_args({"--duration", "30", "--truth-from", "5", "--truth-until", "19", "--bitflip",
-                         std::to_string(p), "--garbage-per-s", "2"}), kTarget);
+                    std::to_string(p), "--garbage-per-s", "2"}),
+          kTarget);
   auto& [dir, sim, gazed] = run;
   sim.wait_until(19.0);
   const json st = gazed.status();
@@ -119,7 +154,8 @@ TEST(E2E, GarbageAndTenPercentCorruptedFramesAreRejectedAndStabilizationHolds) {
   // in it can make two rejected lines).
   const double rejects = static_cast<double>(val_rejects(st));
   EXPECT_GE(rejects, 0.3 * corrupted) << st["counters"]["val"].dump() << " corrupted " << corrupted;
-  EXPECT_LE(rejects, corrupted + 2.0 * s["injected"]["garbage_bursts"].get<double>()) << st["counters"]["val"].dump();
+  EXPECT_LE(rejects, corrupted + 2.0 * s["injected"]["garbage_bursts"].get<double>())
+      << st["counters"]["val"].dump();
   // Still on target: within a fraction of TR394's own error (about 1.4°), as the virtual-clock
   // test CorruptedFramesAreCountedAndStabilizationHolds bounds it; digit flips that survive
   // every check move a sample by up to a few mm.
@@ -145,8 +181,9 @@ TEST(E2E, AOneSecondStallStopsTheMotorsWithin300msAndStabilizationResumes) {
   // it, S takes 2 ms on the wire and <= 5 ms in the controller behind at most 2 unanswered
   // commands (~25 ms): about 220 ms, leaving 80 ms for scheduling on a loaded machine. With
   // the default 250 ms watchdog the same sum is 320 ms, hence 150 here.
-  Rig run(sim_args({"--duration", "30", "--stall-at", "8", "--stall-ms", "1000", "--truth-from", "12",
-                         "--truth-until", "14"}), kTarget + "watchdog:\n  stream_timeout_ms: 150\n");
+  Rig run(sim_args({"--duration", "30", "--stall-at", "8", "--stall-ms", "1000", "--truth-from",
+                    "12", "--truth-until", "14"}),
+          kTarget + "watchdog:\n  stream_timeout_ms: 150\n");
   auto& [dir, sim, gazed] = run;
   sim.wait_until(7.5);
   EXPECT_EQ(gazed.state(), "stabilizing");
@@ -182,8 +219,9 @@ TEST(E2E, TheValDeviceClosedAndReopened20TimesIsRecoveredEachTime) {
   // frame (<= 2 frame times, 80 ms), the stabilizer's restart and the command on the wire:
   // about 250 ms. Bound 600 ms, under the 700 ms before the next closure, so "recovered" means
   // recovered before the device went away again.
-  Rig run(sim_args({"--duration", "40", "--val-close-at", "3", "--val-close-every", "1", "--val-close-ms", "300",
-                         "--val-close-count", "20"}), kTarget + "val:\n  reopen_backoff_ms: [50, 100]\n");
+  Rig run(sim_args({"--duration", "40", "--val-close-at", "3", "--val-close-every", "1",
+                    "--val-close-ms", "300", "--val-close-count", "20"}),
+          kTarget + "val:\n  reopen_backoff_ms: [50, 100]\n");
   auto& [dir, sim, gazed] = run;
   sim.wait_until(23.0);
   const json st = gazed.status();
@@ -200,7 +238,8 @@ TEST(E2E, TheValDeviceClosedAndReopened20TimesIsRecoveredEachTime) {
   ASSERT_EQ(reopens.size(), 20u) << s.dump();
   for (std::size_t i = 0; i < reopens.size(); ++i) {
     // The watchdog (250 ms) stopped the motors while the device was away (300 ms)...
-    EXPECT_TRUE(reopens[i]["stopped_while_away"].get<bool>()) << "reopen " << i << ": " << reopens[i].dump();
+    EXPECT_TRUE(reopens[i]["stopped_while_away"].get<bool>())
+        << "reopen " << i << ": " << reopens[i].dump();
     // ... and valid commands reached the controller again after it came back.
     const double ms = reopens[i]["resumed_after_ms"].get<double>();
     EXPECT_GE(ms, 0) << "reopen " << i << " never resumed: " << reopens[i].dump();
@@ -213,7 +252,8 @@ TEST(E2E, TheValDeviceClosedAndReopened20TimesIsRecoveredEachTime) {
 // --- Silent motor controller ------------------------------------------------------------------
 
 TEST(E2E, ASilentControllerIsDetectedNeverOverflowedAndRecovered) {
-  Rig run(sim_args({"--duration", "30", "--motor-silent-at", "8", "--motor-silent-ms", "1000"}), kTarget);
+  Rig run(sim_args({"--duration", "30", "--motor-silent-at", "8", "--motor-silent-ms", "1000"}),
+          kTarget);
   auto& [dir, sim, gazed] = run;
   sim.wait_until(7.5);
   EXPECT_EQ(gazed.state(), "stabilizing");
@@ -221,7 +261,8 @@ TEST(E2E, ASilentControllerIsDetectedNeverOverflowedAndRecovered) {
   sim.wait_until(8.7);
   const json during = gazed.status();
   EXPECT_EQ(during.value("state", ""), "motor-fault") << during.dump();
-  EXPECT_EQ(during["counters"]["motor"].value("state", ""), "unresponsive") << during["counters"]["motor"].dump();
+  EXPECT_EQ(during["counters"]["motor"].value("state", ""), "unresponsive")
+      << during["counters"]["motor"].dump();
   sim.wait_until(13.0);
   const json after = gazed.status();
   EXPECT_EQ(after.value("state", ""), "stabilizing") << after.dump();
@@ -246,8 +287,9 @@ TEST(E2E, FloodsOfTheControllerAndOfTheValLineAreSurvivedAndCounted) {
   // At 8 s another program writes 20 velocity commands at once onto the motor line: the
   // controller overflows (FAULT, PROTOCOLS.md). At 11 s VAL sends 500 extra frames in 0.5 s
   // (1 kHz, beyond what 9600 baud carries: a pty has no baud rate).
-  Rig run(sim_args({"--duration", "30", "--flood-at", "8", "--flood-count", "20", "--val-flood-at", "11",
-                         "--val-flood-ms", "500", "--val-flood-hz", "1000"}), kTarget);
+  Rig run(sim_args({"--duration", "30", "--flood-at", "8", "--flood-count", "20", "--val-flood-at",
+                    "11", "--val-flood-ms", "500", "--val-flood-hz", "1000"}),
+          kTarget);
   auto& [dir, sim, gazed] = run;
   sim.wait_until(7.5);
   const json before = gazed.status();
@@ -290,13 +332,13 @@ TEST(E2E, AModeSwitchByReloadIsBumplessAtTheControllerAndSigtermStops) {
   sim.wait_until(9.0);
   EXPECT_EQ(gazed.state(), "stabilizing");
   // Rewrite the file with another mode and reload with SIGHUP (what ExecReload sends).
-  write_config(dir,
-               "stabilization:\n  mode: differencing\n  target_lab_mm: [2140, -170, 805]\n");
+  write_config(dir, "stabilization:\n  mode: differencing\n  target_lab_mm: [2140, -170, 805]\n");
   const double t_switch = sim.t();
   gazed.process().signal(SIGHUP);
   // The stabilizer takes the new mode with the next sample (one frame, 40 ms).
   json st;
-  EXPECT_TRUE(eventually(2.0, [&] { return (st = gazed.status()).value("mode", "") == "differencing"; }));
+  EXPECT_TRUE(
+      eventually(2.0, [&] { return (st = gazed.status()).value("mode", "") == "differencing"; }));
   EXPECT_EQ(st.value("mode", ""), "differencing") << st.dump();
   EXPECT_EQ(st["config"]["generation"].get<int>(), 2) << st["config"].dump();
   sim.wait_until(15.0);
@@ -308,10 +350,12 @@ TEST(E2E, AModeSwitchByReloadIsBumplessAtTheControllerAndSigtermStops) {
   const auto refused = gazed.ctl({"reload"}, 1);  // gazectl exits 1 on a refusal
   ASSERT_TRUE(refused) << "reload";
   EXPECT_FALSE(refused->value("ok", true)) << refused->dump();
-  EXPECT_NE(refused->value("error", "").find("stabilization.mode"), std::string::npos) << refused->dump();
+  EXPECT_NE(refused->value("error", "").find("stabilization.mode"), std::string::npos)
+      << refused->dump();
   st = gazed.status();
   EXPECT_EQ(st["config"]["generation"].get<int>(), 2) << st["config"].dump();
-  EXPECT_EQ(st["config"]["last_reload"].get<std::string>().rfind("refused", 0), 0u) << st["config"].dump();
+  EXPECT_EQ(st["config"]["last_reload"].get<std::string>().rfind("refused", 0), 0u)
+      << st["config"].dump();
   EXPECT_EQ(st.value("mode", ""), "differencing");
   EXPECT_EQ(st.value("state", ""), "stabilizing");
   write_config(dir, "stabilization:\n  mode: predictive\n  target_lab_mm: [2140, -170, 805]\n");
@@ -337,10 +381,12 @@ TEST(E2E, AModeSwitchByReloadIsBumplessAtTheControllerAndSigtermStops) {
   const auto changes = read_command_log(log);
   std::filesystem::remove(log);
   ASSERT_GT(changes.size(), 100u);
-  const double steady = std::max(largest_step(changes, 6.0, 9.0), largest_step(changes, 12.0, 15.0));
+  const double steady =
+      std::max(largest_step(changes, 6.0, 9.0), largest_step(changes, 12.0, 15.0));
   const double across = largest_step(changes, t_switch - 0.2, t_switch + 2.0);
   EXPECT_GT(steady, 0.0);
-  EXPECT_LE(across, 2.5 * steady) << "across the switch " << across << " °/s, steady " << steady << " °/s";
+  EXPECT_LE(across, 2.5 * steady) << "across the switch " << across << " °/s, steady " << steady
+                                  << " °/s";
 }
 
 }  // namespace

@@ -8,7 +8,7 @@ gazed_add_gtest(sim_acceptance_tests SOURCES acceptance_test.cpp LIBS gazed::clo
 # The gazesim program (plain form and `gazesim serve`): subprocesses and ptys, so label e2e.
 if(TARGET gazesim)
   gazed_add_gtest(gazesim_cli_test SOURCES gazesim_cli_test.cpp
-    LIBS gazed::drivers nlohmann_json::nlohmann_json LABELS e2e)
+    LIBS gazed::closed_loop nlohmann_json::nlohmann_json LABELS e2e)
   target_compile_definitions(gazesim_cli_test PRIVATE GAZESIM_PATH="$<TARGET_FILE:gazesim>")
   add_dependencies(gazesim_cli_test gazesim)
 endif()
