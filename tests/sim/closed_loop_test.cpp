@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -64,6 +65,68 @@ TEST(ClosedLoop, SameSeedSameResultBitForBit) {
     o.world.seed = 43;
     const LoopResult d = run_closed_loop(o, 20.0);
     EXPECT_FALSE(same_bits(a.result.world.rms_deg, d.world.rms_deg)) << scenario;
+  }
+}
+
+TEST(WorldConfig, IsGazedsSimulatorSectionAndTheLinesItShares) {
+  config::Config c = config::defaults();
+  c.simulator.scenario = config::Scenario::sweep_o;
+  c.simulator.seed = 7;
+  c.simulator.motor_lag_ms = 40;
+  c.val.protocol = config::Protocol::probocom;
+  c.val.baud = 19200;
+  c.motors.baud = 38400;
+  c.motors.parity = config::Parity::even;
+  c.motors.stop_bits = 2;
+  c.motors.buffer_size = 6;
+  kin::HeadGeometry g;
+  g.alt_offset = -70.0;
+  const DeviceWorldConfig w = world_config(c, g);
+  EXPECT_EQ(w.scenario, "sweep-o");
+  EXPECT_EQ(w.seed, 7u);
+  EXPECT_DOUBLE_EQ(w.motor.lag_s, 0.040);
+  EXPECT_EQ(w.motor.buffer_size, 6);
+  EXPECT_EQ(w.val.protocol, ValProtocol::probocom);
+  EXPECT_EQ(w.val.baud, 19200);
+  EXPECT_EQ(w.val.bits_per_byte, 10);  // 8N1: start, 8 data, stop
+  EXPECT_EQ(w.motor_baud, 38400);
+  EXPECT_EQ(w.motor_bits_per_byte, 12);  // 8E2: start, 8 data, parity, 2 stop
+  EXPECT_EQ(w.geometry.alt_offset, -70.0);
+  // Nothing else: no faults, no noise, the motors at 0 (gazesim-serve's world).
+  EXPECT_EQ(w.faults.garbage_per_s, 0.0);
+  EXPECT_EQ(w.val.noise_mm, 0.0);
+  EXPECT_EQ(w.initial_motor_deg, (std::array<double, 3>{0, 0, 0}));
+}
+
+TEST(WorldConfig, ConfigsScenariosAreTheSimulatorsScenarios) {
+  std::vector<std::string> from_config;
+  for (std::string_view n : config_enum_names<config::Scenario>()) {
+    from_config.emplace_back(n);
+    EXPECT_TRUE(make_scenario(n, 1)) << n;
+    EXPECT_EQ(config::to_string(*config_enum<config::Scenario>(n)), n);
+  }
+  std::vector<std::string> from_sim = scenario_names();
+  std::sort(from_config.begin(), from_config.end());
+  std::sort(from_sim.begin(), from_sim.end());
+  EXPECT_EQ(from_config, from_sim);
+  EXPECT_FALSE(config_enum<config::Scenario>("spiral"));
+}
+
+TEST(WorldConfig, TheHeadStartsOnTheTargetOfTheScenario) {
+  // start_aim_deg points both optic axes at the target from the pose at t = 0: the ground truth
+  // of a world started there is zero error at t = 0.
+  for (const char* scenario : {"circle", "sweep-y", "random"}) {
+    LoopOptions o = run_of(scenario, config::Mode::predictive);
+    DeviceWorld w(o.world, 0.0);
+    w.advance(0.0);
+    ASSERT_EQ(w.stats().truth_samples, 1u) << "the sample at t = 0 was taken";
+    EXPECT_LT(w.last_error_deg()[0], 1e-9) << scenario;
+    EXPECT_LT(w.last_error_deg()[1], 1e-9) << scenario;
+    // gazesim-serve's head, at 0°, is well off (the cameras converge on a target ~1 m away).
+    o.world.initial_motor_deg = {0, 0, 0};
+    DeviceWorld at_zero(o.world, 0.0);
+    at_zero.advance(0.0);
+    EXPECT_GT(at_zero.last_error_deg()[0], 1.0) << scenario;
   }
 }
 
@@ -216,6 +279,26 @@ TEST(ClosedLoop, DISABLED_DeadReckoningWithoutReadBacksDoesNotDrift) {
   EXPECT_EQ(b.final_phase, engine::Phase::stabilizing);
   EXPECT_LT(std::fabs(b.world.drift_deg), 0.01);
   EXPECT_LT(b.world.rms_deg, 1.2 * a.world.rms_deg) << b.world.rms_deg << " vs " << a.world.rms_deg;
+}
+
+TEST(ClosedLoop, TheScenariosTargetsReachGazedByReload) {
+  // moving-target: a new leg every 5 s; the operator gives each as it starts (as gazectl would).
+  LoopOptions o = run_of("moving-target", config::Mode::predictive);
+  ClosedLoop loop(o);
+  const std::unique_ptr<Scenario> s = make_scenario("moving-target", 1);
+  for (double t : {1.0, 7.0, 12.0, 17.0, 21.0}) {
+    loop.run_until(t);
+    const auto& st = loop.engine().config().stabilization;
+    const TargetState leg = s->target(5.0 * std::floor(t / 5.0));  // at the leg's start
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_NEAR(st.target_lab_mm[i], leg.position_lab[static_cast<Eigen::Index>(i)], 1e-9) << t;
+      EXPECT_EQ(st.target_velocity_lab_mm_s[i], leg.velocity_lab[static_cast<Eigen::Index>(i)])
+          << t;
+    }
+  }
+  // At 21 s the fifth leg, the first again (the path repeats every four): 40 mm/s along y.
+  EXPECT_EQ(loop.engine().config().stabilization.target_velocity_lab_mm_s,
+            (std::array<double, 3>{0, 40, 0}));
 }
 
 TEST(ClosedLoop, MethodSwitchesDuringARun) {

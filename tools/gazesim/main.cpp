@@ -186,22 +186,19 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::ofstream csv, commands;
+  auto open = [](std::ofstream& f, const std::string& path) {
+    f.open(path);
+    if (!f) std::fprintf(stderr, "gazesim: cannot write '%s'\n", path.c_str());
+    return static_cast<bool>(f);
+  };
   sim::TruthSink sink;
   if (!options.csv_path.empty()) {
-    csv.open(options.csv_path);
-    if (!csv) {
-      std::fprintf(stderr, "gazesim: cannot write '%s'\n", options.csv_path.c_str());
-      return 1;
-    }
+    if (!open(csv, options.csv_path)) return 1;
     sink = csv_sink(csv, options.csv_every_ms);
   }
   sim::CommandSink command_sink;
   if (!options.command_log_path.empty()) {
-    commands.open(options.command_log_path);
-    if (!commands) {
-      std::fprintf(stderr, "gazesim: cannot write '%s'\n", options.command_log_path.c_str());
-      return 1;
-    }
+    if (!open(commands, options.command_log_path)) return 1;
     command_sink = [&commands](double t_s, std::string_view line) {
       commands << gazesim::command_log_line(t_s, line);
     };

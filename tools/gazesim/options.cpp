@@ -23,10 +23,21 @@ void given(const CLI::App& app, const char* name, const T& value, std::optional<
   if (app.count(name) > 0) to = value;
 }
 
-std::string names(const std::vector<std::string>& list) {
-  std::string s;
-  for (const std::string& n : list) s += (s.empty() ? "" : ", ") + n;
-  return s;
+/// `name`, when given, as a value of one of config's enumerations into `to`; false with `error`
+/// naming the option and the values it takes.
+template <class E>
+bool set_named(const std::optional<std::string>& name, const std::string& what, E& to,
+               std::string& error) {
+  if (!name) return true;
+  if (const auto e = sim::config_enum<E>(*name)) {
+    to = *e;
+    return true;
+  }
+  std::string known;
+  for (std::string_view n : sim::config_enum_names<E>())
+    known += (known.empty() ? "" : ", ") + std::string(n);
+  error = "unknown " + what + " '" + *name + "' (" + known + ")";
+  return false;
 }
 
 config::FilterGains fading_memory(double theta) {
@@ -36,42 +47,15 @@ config::FilterGains fading_memory(double theta) {
 
 /// The overrides of gazed's settings, each onto the one field it means.
 bool apply_overrides(const Options& o, config::Config& c, std::string& error) {
-  if (o.scenario) {
-    const auto s = sim::config_enum<config::Scenario>(*o.scenario);
-    if (!s) {
-      error = "unknown scenario '" + *o.scenario + "' (" + names(sim::scenario_names()) + ")";
-      return false;
-    }
-    c.simulator.scenario = *s;
-  }
-  if (o.method) {
-    const auto m = sim::config_enum<config::Mode>(*o.method);
-    if (!m) {
-      error = "unknown method '" + *o.method + "' (predictive, differencing, jacobian)";
-      return false;
-    }
-    c.stabilization.mode = *m;
-  }
-  if (o.protocol) {
-    const auto p = sim::config_enum<config::Protocol>(*o.protocol);
-    if (!p) {
-      error = "unknown protocol '" + *o.protocol + "' (robotalk, probocom)";
-      return false;
-    }
-    c.val.protocol = *p;
-  }
-  if (o.pid_input) {
-    // The old short spellings and the configuration's.
-    const std::string name = *o.pid_input == "desired" ? "desired_velocity"
-                             : *o.pid_input == "error" ? "velocity_error"
-                                                       : *o.pid_input;
-    const auto p = sim::config_enum<config::PidInput>(name);
-    if (!p) {
-      error = "unknown --pid-input '" + *o.pid_input + "' (desired, error)";
-      return false;
-    }
-    c.stabilization.pid_input = *p;
-  }
+  // --pid-input takes the old short spellings besides the configuration's.
+  std::optional<std::string> pid_input = o.pid_input;
+  if (pid_input == "desired") pid_input = "desired_velocity";
+  if (pid_input == "error") pid_input = "velocity_error";
+  if (!set_named(o.scenario, "scenario", c.simulator.scenario, error) ||
+      !set_named(o.method, "method", c.stabilization.mode, error) ||
+      !set_named(o.protocol, "protocol", c.val.protocol, error) ||
+      !set_named(pid_input, "--pid-input", c.stabilization.pid_input, error))
+    return false;
   if (o.profile) c.head.profile = *o.profile;
   if (o.seed) c.simulator.seed = *o.seed;
   if (o.baud) c.val.baud = c.motors.baud = *o.baud;
@@ -140,7 +124,10 @@ int parse(int argc, char** argv, Options& o) {
                  "gazed's configuration file (YAML); default: gazed's defaults");
   app.add_flag("--print-config", o.print_config,
                "print the configuration the run would use (YAML) and exit");
-  app.add_option("--scenario", scenario, "simulator.scenario: " + names(sim::scenario_names()));
+  std::string scenarios;
+  for (std::string_view n : sim::config_enum_names<config::Scenario>())
+    scenarios += (scenarios.empty() ? "" : ", ") + std::string(n);
+  app.add_option("--scenario", scenario, "simulator.scenario: " + scenarios);
   app.add_option("--method", method, "stabilization.mode: predictive, differencing, jacobian");
   app.add_option("--duration", o.duration_s, "simulated seconds")->capture_default_str();
   app.add_option("--seed", seed, "simulator.seed (same seed, same output)");

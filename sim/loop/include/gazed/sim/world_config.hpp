@@ -11,6 +11,7 @@
 #include <array>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 namespace gazed::sim {
 
@@ -30,17 +31,23 @@ std::array<double, 3> start_aim_deg(const DeviceWorldConfig& world);
 /// first on target (truth_from_ready).
 LoopOptions simulation_options(const config::Config& config, const kin::HeadGeometry& geometry);
 
-/// The value of one of config's enumerations (Scenario, Mode, Protocol, PidInput, ...) that
-/// config::to_string() spells `name`, or nullopt. config's enumerations run from 0 without gaps,
+/// The names of one of config's enumerations (Scenario, Mode, Protocol, PidInput, ...) as
+/// config::to_string() spells them, in order. config's enumerations run from 0 without gaps,
 /// and to_string() gives "?" past the last.
 template <class E>
+std::vector<std::string_view> config_enum_names() {
+  std::vector<std::string_view> names;
+  for (unsigned i = 0; i < 256 && config::to_string(static_cast<E>(i)) != "?"; ++i)
+    names.push_back(config::to_string(static_cast<E>(i)));
+  return names;
+}
+
+/// The value of that enumeration spelled `name`, or nullopt.
+template <class E>
 std::optional<E> config_enum(std::string_view name) {
-  for (unsigned i = 0; i < 256; ++i) {
-    const auto e = static_cast<E>(i);
-    const std::string_view n = config::to_string(e);
-    if (n == "?") break;
-    if (n == name) return e;
-  }
+  const std::vector<std::string_view> names = config_enum_names<E>();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<E>(i);
   return std::nullopt;
 }
 
