@@ -74,7 +74,7 @@ MotorLink::MotorLink(const MotorLinkConfig& config)
   angle_limit_thousandths_[axis_index(Axis::right)] = limit_thousandths(config.limits.pan_deg);
 }
 
-std::optional<std::string> MotorLink::retune(double position_period_s, const MotorLimits& limits) {
+std::optional<std::string> MotorLink::retune(double position_period_s, const LinkLimits& limits) {
   MotorLinkConfig next = config_;
   next.position_period_s = position_period_s;
   next.limits = limits;
@@ -422,7 +422,7 @@ void MotorLinks::stop() {
   for (std::size_t i = 0; i < line_count(); ++i) links_[i].stop();
 }
 
-std::optional<std::string> MotorLinks::retune(double position_period_s, const MotorLimits& limits) {
+std::optional<std::string> MotorLinks::retune(double position_period_s, const LinkLimits& limits) {
   for (std::size_t i = 0; i < line_count(); ++i)
     if (auto e = links_[i].retune(position_period_s, limits)) return e;
   return std::nullopt;

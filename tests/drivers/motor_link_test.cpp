@@ -72,6 +72,24 @@ TEST(MotorLink, NeverMoreUnansweredCommandsThanTheWindow) {
   EXPECT_EQ(link.events()[MotorLinkEvent::ack], 3U);
 }
 
+TEST(MotorLink, AMotionIsQueuedUntilTheWindowLetsItOut) {
+  MotorLink link(quiet_config());  // window 2
+  EXPECT_FALSE(link.motion_queued());
+  link.set_velocity(Axis::tilt, 1);
+  link.set_velocity(Axis::left, 2);
+  link.set_velocity(Axis::right, 3);
+  EXPECT_TRUE(link.motion_queued()) << "set, not yet polled";
+  drain(link, 0.0);
+  EXPECT_TRUE(link.motion_queued()) << "VR waits for a slot";
+  answer(link, "K\r\n", 0.01);
+  EXPECT_EQ(drain(link, 0.01), (Lines{"VR 3.000\r"}));
+  EXPECT_FALSE(link.motion_queued());
+  link.slew_to(Axis::tilt, 5);
+  EXPECT_TRUE(link.motion_queued()) << "a slew is a motion too";
+  link.stop();
+  EXPECT_FALSE(link.motion_queued()) << "stop() drops it";
+}
+
 TEST(MotorLink, ANewerVelocityReplacesAnUnsentOneAndKeepsItsPlaceInLine) {
   MotorLinkConfig c = quiet_config();
   c.window = 1;

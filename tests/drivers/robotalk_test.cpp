@@ -47,6 +47,26 @@ TEST(RobotalkDecoder, ReadsTheExperimentPoseOfTR394) {
   EXPECT_EQ(d.rejections().total(), 0U);
 }
 
+TEST(RobotalkDecoder, ReportsEachFrameLengthOnTheWireTerminatorIncluded) {
+  // The host dates a sample by its frame's wire time: the bytes as received, whatever their
+  // spelling (VAL's one decimal, more decimals, runs of blanks, a bare LF).
+  RobotalkDecoder d = synced();
+  for (const std::string line :
+       {"C 1300.0 -98.0 780.0 -6.4 -90.0 0.0\r\n", "C 1300.0000 -98.0 780.0 -6.4 -90.0 0.0\r\n",
+        "C  1300.0   -98.0 780.0 -6.4 -90.0 0.0\r\n", "C 1300.0 -98.0 780.0 -6.4 -90.0 0.0\n"}) {
+    std::size_t frames = 0;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (!d.push(line[i])) continue;
+      ++frames;
+      EXPECT_EQ(i, line.size() - 1) << "the frame ends at its LF";
+      EXPECT_EQ(d.last_frame_bytes(), line.size()) << line;
+    }
+    EXPECT_EQ(frames, 1u) << line;
+  }
+  // 37 bytes: the frame of TR394's experiment pose as VAL prints it.
+  EXPECT_EQ(std::string("C 1300.0 -98.0 780.0 -6.4 -90.0 0.0\r\n").size(), 37u);
+}
+
 TEST(RobotalkDecoder, ReadsPrecisionPointsAndUntaggedLinesAsCompound) {
   auto d = synced();
   const auto frames = decode(d, "P 10.5 -20.25 30 0 90.0 -180\r\n650 190.13 975 90 -90 0\r\n");

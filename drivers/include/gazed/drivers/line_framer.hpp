@@ -45,6 +45,7 @@ class LineFramer {
     if (terminator) {
       std::size_t n = size_;
       if (end_ == LineEnd::lf && n > 0 && buf_[n - 1] == '\r') --n;
+      line_bytes_ = size_ + 1;
       size_ = 0;
       line_size_ = n;
       if (n > MaxContent) {
@@ -67,6 +68,9 @@ class LineFramer {
   /// The line completed by the last push() that returned FrameEvent::line; valid until the
   /// next push().
   std::string_view line() const { return {buf_.data(), line_size_}; }
+  /// The bytes that line took on the wire, its terminator included ("C 1.0 ...\r\n": the
+  /// content, CR and LF): what a receiver dates the frame by.
+  std::size_t line_bytes() const { return line_bytes_; }
 
   /// True when no byte of the next line has been seen yet (and nothing is being discarded):
   /// the next byte pushed starts a line.
@@ -80,6 +84,7 @@ class LineFramer {
   void restart() {
     size_ = 0;
     line_size_ = 0;
+    line_bytes_ = 0;
     skipping_ = skip_first_line_;
   }
 
@@ -90,6 +95,7 @@ class LineFramer {
   std::array<char, MaxContent + 1> buf_{};  // + 1: the CR of a CR LF terminator
   std::size_t size_ = 0;
   std::size_t line_size_ = 0;
+  std::size_t line_bytes_ = 0;
   std::uint64_t skipped_bytes_ = 0;
 };
 

@@ -17,8 +17,10 @@
 
 namespace gazed::drivers {
 
-/// What the link lets reach a motor (defaults: the simulator's limits, PROTOCOLS.md).
-struct MotorLimits {
+/// What the link lets reach a motor: slew targets and velocities beyond these are clamped to
+/// them (defaults: the simulator's limits, PROTOCOLS.md). Not config::MotorLimits, the
+/// daemon's `motors.limits` intervals, which the config binding turns into these.
+struct LinkLimits {
   double tilt_deg = 40.0;      ///< slew targets of T within [-tilt_deg, tilt_deg]
   double pan_deg = 60.0;       ///< slew targets of L and R within [-pan_deg, pan_deg]
   double velocity_dps = 90.0;  ///< |velocity| of any axis
@@ -39,7 +41,7 @@ struct MotorLinkConfig {
   /// A velocity equal to the last one sent for the axis (and not since disturbed by an error,
   /// a slew, a stop or a timeout) is not sent again.
   bool suppress_repeats = true;
-  MotorLimits limits;
+  LinkLimits limits;
 };
 /// An error text naming the bad parameter, or nullopt.
 std::optional<std::string> validate(const MotorLinkConfig& config);
@@ -139,7 +141,7 @@ class MotorLink {
   /// read-back of each axis keeps its time, the following ones use the new period) and the
   /// limits (a motion queued but not yet sent is clamped to them). Everything else of the
   /// configuration stays. Returns validate()'s error, changing nothing, for a bad period.
-  std::optional<std::string> retune(double position_period_s, const MotorLimits& limits);
+  std::optional<std::string> retune(double position_period_s, const LinkLimits& limits);
 
   /// The next line to write now, if the window and the state allow one. Also detects reply
   /// timeouts and schedules P read-backs, so call it at next_deadline_s() at the latest.
@@ -159,6 +161,12 @@ class MotorLink {
 
   MotorLinkState state() const { return state_; }
   int unanswered() const { return static_cast<int>(in_flight_size_); }
+  /// True while a velocity or slew waits for a slot in the window (not yet handed out by poll()).
+  bool motion_queued() const {
+    for (const Motion& m : motion_)
+      if (m.pending) return true;
+    return false;
+  }
   /// Latest read-back of an axis (nullopt before the first P reply).
   std::optional<MotorLinkReport> last_angle(Axis axis) const { return last_angle_[axis_index(axis)]; }
   const MotorLinkConfig& config() const { return config_; }
@@ -252,7 +260,7 @@ class MotorLinks {
   /// S on every line.
   void stop();
   /// MotorLink::retune on every line.
-  std::optional<std::string> retune(double position_period_s, const MotorLimits& limits);
+  std::optional<std::string> retune(double position_period_s, const LinkLimits& limits);
 
  private:
   static MotorLinkConfig config_for(MotorTopology topology, const MotorLinkConfig& base, std::size_t line);

@@ -2,6 +2,8 @@
 // Typed frames of the three serial links of shared/PROTOCOLS.md. The codecs (bytes <-> these)
 // live beside this header; the simulator and the daemon speak these types.
 
+#include "gazed/kinematics/axis.hpp"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -29,11 +31,12 @@ enum class ProbocomRequest : std::uint8_t {
 // ---------------------------------------------------------------------------------------------
 // Motor controller (PROTOCOLS.md "Motor controller")
 
-/// Axis letters: T tilt (phi), L left pan (theta_L), R right pan (theta_R).
-enum class Axis : std::uint8_t { tilt = 0, left = 1, right = 2 };
-inline constexpr std::array<Axis, 3> kAxes{Axis::tilt, Axis::left, Axis::right};
+/// The head's axes (kinematics/axis.hpp: one type everywhere) and their letters on the wire:
+/// T tilt (phi), L left pan (theta_L), R right pan (theta_R).
+using kin::Axis;
+using kin::axis_index;
+using kin::kAxes;
 constexpr char axis_letter(Axis a) { return a == Axis::tilt ? 'T' : a == Axis::left ? 'L' : 'R'; }
-constexpr std::size_t axis_index(Axis a) { return static_cast<std::size_t>(a); }
 
 /// The axes one controller drives: all three on one line (the default topology), or a single
 /// axis when each axis has its own controller on its own line (PROTOCOLS.md "Motor controller").

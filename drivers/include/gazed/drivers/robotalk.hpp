@@ -10,6 +10,7 @@
 #include "gazed/drivers/val_line.hpp"
 #include "gazed/drivers/wire_text.hpp"
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -27,6 +28,9 @@ class RobotalkDecoder {
 
   /// One byte; a frame when it completed a valid line.
   std::optional<ValSample> push(char byte);
+  /// The bytes on the wire of the frame the last push() returned, its CR LF included (VAL took
+  /// the pose about that many byte times before its LF: the host dates the sample by it).
+  std::size_t last_frame_bytes() const { return framer_.line_bytes(); }
 
   /// A chunk; sink(const ValSample&) for each frame it completes, in order.
   template <class Sink>
