@@ -146,12 +146,12 @@ kin::Vec3 Stabilizer::target_at(double t_s) const {
 
 void Stabilizer::observe_motor_angle(Axis axis, double angle_rad, double t_s) {
   if (!std::isfinite(angle_rad) || !std::isfinite(t_s)) return;
-  models_[index(axis)].observe(t_s, angle_rad, config_.predictive.readback_gain);
+  models_[axis_index(axis)].observe(t_s, angle_rad, config_.predictive.readback_gain);
 }
 
 void Stabilizer::on_command_executed(Axis axis, double velocity_rad_s, double t_s) {
   if (!std::isfinite(t_s) || !std::isfinite(velocity_rad_s)) return;
-  models_[index(axis)].executed(t_s, velocity_rad_s);
+  models_[axis_index(axis)].executed(t_s, velocity_rad_s);
 }
 
 void Stabilizer::set_motor_angles(const kin::HeadAngles& angles, double t_s) {
@@ -176,14 +176,24 @@ double Stabilizer::sample_interval_s() const {
   return dt > 0 ? dt : 0.05;  // until two samples are in: TR394 4's ~20 Hz
 }
 
-Stabilizer::Timing Stabilizer::timing(double t_now, double backlog) const {
-  // Each axis's command follows the previous ones on the shared motor line; its length is
-  // estimated from the axis's last velocity (a byte either way is ~1 ms at 9600 baud).
-  Timing tm;
-  double t = t_now + std::max(0.0, backlog);
+MotorLineTiming Stabilizer::estimated_line(double backlog_s) const {
+  // A command's length estimated from the axis's last velocity (a byte either way is ~1 ms at
+  // 9600 baud).
+  MotorLineTiming line;
+  line.backlog_s = backlog_s;
   for (std::size_t i = 0; i < 3; ++i) {
     const double bytes = velocity_command_bytes(round_velocity_dps(kin::rad_to_deg(last_command_[i])));
-    t += wire_time_s(bytes, config_.motor_baud, config_.motor_bits_per_byte);
+    line.command_wire_s[i] = wire_time_s(bytes, config_.motor_baud, config_.motor_bits_per_byte);
+  }
+  return line;
+}
+
+Stabilizer::Timing Stabilizer::timing(double t_now, const MotorLineTiming& line) const {
+  // Each axis's command follows the previous ones on the shared motor line.
+  Timing tm;
+  double t = t_now + std::max(0.0, line.backlog_s);
+  for (std::size_t i = 0; i < 3; ++i) {
+    t += line.command_wire_s[i];
     tm.t_effect[i] = t + config_.motor_delay_s;
   }
   const int every = method_ == Method::predictive ? config_.predictive_send_every : config_.send_every;
@@ -392,7 +402,8 @@ void Stabilizer::finish(const Timing& tm, const AxisArray& desired, double t_now
   }
 }
 
-const StepResult& Stabilizer::step(const PoseSample& sample, double t_now, double backlog) {
+const StepResult& Stabilizer::step(const PoseSample& sample, double t_now,
+                                   const MotorLineTiming& line) {
   for (AxisCommand& a : result_.axes) a = AxisCommand{};
   result_.desired_rad_s = {};
   if (!config_error_.ok()) {
@@ -431,7 +442,7 @@ const StepResult& Stabilizer::step(const PoseSample& sample, double t_now, doubl
   const int every = method_ == Method::predictive ? config_.predictive_send_every : config_.send_every;
   const bool send_sample = (method_samples_ - 1) % static_cast<std::uint64_t>(every) == 0;
 
-  const Timing tm = timing(t_now, backlog);
+  const Timing tm = timing(t_now, line);
   for (std::size_t i = 0; i < 3; ++i) motion_[i] = models_[i].motion_at(tm.t_effect[i]);
   AxisArray desired{};
   result_.status = Status::ok;
@@ -483,7 +494,7 @@ const StepResult& Stabilizer::step(const PoseSample& sample, double t_now, doubl
   return result_;
 }
 
-const StepResult& Stabilizer::tick(double t_now, double backlog) {
+const StepResult& Stabilizer::tick(double t_now, const MotorLineTiming& line) {
   for (AxisCommand& a : result_.axes) a = AxisCommand{};
   if (!config_error_.ok() || samples_ == 0 || !std::isfinite(t_now)) return result_;
   if (t_now - last_stamp_s_ < config_.stale_after_s) return result_;
@@ -491,7 +502,7 @@ const StepResult& Stabilizer::tick(double t_now, double backlog) {
   result_.status = Status::no_data;
   result_.desired_rad_s = {};
   reset_pids();
-  const Timing tm = timing(t_now, backlog);
+  const Timing tm = timing(t_now, line);
   for (std::size_t i = 0; i < 3; ++i) motion_[i] = models_[i].motion_at(tm.t_effect[i]);
   finish(tm, AxisArray{}, t_now, true);
   return result_;

@@ -23,6 +23,7 @@
 #include "gazed/control/limits.hpp"
 #include "gazed/control/pid.hpp"
 #include "gazed/control/tuning.hpp"
+#include "gazed/kinematics/axis.hpp"
 #include "gazed/kinematics/head.hpp"
 #include "gazed/kinematics/head_geometry.hpp"
 
@@ -38,9 +39,9 @@ enum class Method : std::uint8_t { predictive, differencing, jacobian };
 const char* to_string(Method m);
 std::optional<Method> method_from_string(std::string_view name);
 
-/// Head axes in the order of every per-axis array here (PROTOCOLS.md letters T, L, R).
-enum class Axis : std::uint8_t { tilt = 0, left = 1, right = 2 };
-constexpr std::size_t index(Axis a) { return static_cast<std::size_t>(a); }
+/// Head axes in the order of every per-axis array here (kinematics/axis.hpp).
+using kin::Axis;
+using kin::axis_index;
 
 /// What the PID of the differencing and Jacobian methods is fed, and how its output becomes a
 /// command. The reports leave it open; docs/stabilization.md "PID input" compares both.
@@ -149,6 +150,15 @@ struct StepResult {
   bool any_send() const { return axes[0].send || axes[1].send || axes[2].send; }
 };
 
+/// The motor line as the host sees it when a step runs. The host frames the commands (its
+/// motor codec) and knows the line's rate; control does not, so it is told the times.
+struct MotorLineTiming {
+  double backlog_s = 0;  ///< how long the line is still busy with bytes already queued
+  /// How long the next velocity command of each axis will occupy the line, s: the host's
+  /// estimate from the axis's last command, as its codec frames it.
+  AxisArray command_wire_s{};
+};
+
 class Stabilizer {
  public:
   explicit Stabilizer(const kin::HeadModel& head, const StabilizerConfig& config = {});
@@ -177,6 +187,8 @@ class Stabilizer {
   bool has_target() const { return has_target_; }
   /// The target's position at t_s.
   kin::Vec3 target_at(double t_s) const;
+  /// The target's LAB velocity, mm/s.
+  const kin::Vec3& target_velocity() const { return target_velocity_; }
 
   /// Switches method at the next sample, bumplessly.
   void set_method(Method m) { pending_method_ = m; }
@@ -197,16 +209,25 @@ class Stabilizer {
   void on_motors_stopped(double t_s);
 
   /// One sample: history, estimate, method, limits. t_now_s is when this step runs (stamp plus
-  /// the processing so far); line_backlog_s how long the motor line is still busy with bytes
-  /// already queued. Commands marked `send` are assumed sent now, in axis order.
-  const StepResult& step(const PoseSample& sample, double t_now_s, double line_backlog_s = 0.0);
+  /// the processing so far); `line` how the motor line delays the commands. Commands marked
+  /// `send` are assumed sent now, in axis order.
+  const StepResult& step(const PoseSample& sample, double t_now_s, const MotorLineTiming& line);
   /// No new sample: stops the head when the stream is stale.
-  const StepResult& tick(double t_now_s, double line_backlog_s = 0.0);
+  const StepResult& tick(double t_now_s, const MotorLineTiming& line);
+  /// The same for a caller without a motor codec (sim's own host, the tests): each command's
+  /// bytes estimated by velocity_command_bytes (wire.hpp) at motor_baud, behind
+  /// line_backlog_s of queued bytes.
+  const StepResult& step(const PoseSample& sample, double t_now_s, double line_backlog_s = 0.0) {
+    return step(sample, t_now_s, estimated_line(line_backlog_s));
+  }
+  const StepResult& tick(double t_now_s, double line_backlog_s = 0.0) {
+    return tick(t_now_s, estimated_line(line_backlog_s));
+  }
   const StepResult& last() const { return result_; }
 
   const PoseHistory& history() const { return history_; }
   const PoseFilter& filter() const { return filter_; }
-  const AxisModel& axis_model(Axis a) const { return models_[index(a)]; }
+  const AxisModel& axis_model(Axis a) const { return models_[axis_index(a)]; }
   const kin::HeadModel& head() const { return head_; }
 
  private:
@@ -215,7 +236,8 @@ class Stabilizer {
     double hold_s = 0;                 // until the next command of the same axis
     double reaction_s = 0;             // for the range approach
   };
-  Timing timing(double t_now, double backlog) const;
+  Timing timing(double t_now, const MotorLineTiming& line) const;
+  MotorLineTiming estimated_line(double backlog_s) const;
   const AxisLimits& limits(std::size_t axis) const { return axis == 0 ? config_.tilt_limits : config_.pan_limits; }
   bool in_range(const AxisArray& aim) const;
   /// The method's desired velocities; false with result_.status set when there are none.
