@@ -6,5 +6,5 @@ add_library(gazed_engine ${gazed_engine_sources})
 add_library(gazed::engine ALIAS gazed_engine)
 target_include_directories(gazed_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gazed_engine
-  PUBLIC gazed::control gazed::drivers gazed::config gazed::kinematics nlohmann_json::nlohmann_json
+  PUBLIC gazed::control gazed::drivers gazed::config gazed::kinematics
   PRIVATE gazed_warnings)

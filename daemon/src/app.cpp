@@ -2,6 +2,7 @@
 
 #include "gazed/config/load.hpp"
 #include "gazed/config/reload.hpp"
+#include "gazed/daemon/control_json.hpp"
 #include "gazed/drivers/capture.hpp"
 #include "gazed/serial/serial_line.hpp"
 
@@ -10,7 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
+#include <variant>
 
 namespace gazed::daemon {
 
@@ -197,10 +198,15 @@ std::string App::start() {
     line->set_recorder(recorder_);
     line->set_handlers(serial::StreamHandlers{
         [this, p](serial::Clock::time_point t, std::string_view bytes) {
-          if (p == kValPort)
+          if (p == kValPort) {
             engine_->on_val_bytes(seconds(t), bytes);
-          else
+            // The host's own time: from the read's completion to the commands handed out (a
+            // read whose commands wait for the motor window is not counted: motor_wait_us).
+            if (write_out() > 0)
+              compute_.add(std::chrono::duration<double, std::micro>(clock_.now() - t).count());
+          } else {
             engine_->on_motor_bytes(p, seconds(t), bytes);
+          }
           flush();
         },
         [this, p](const serial::StreamEvent& e) { on_stream_event(p, e); }});
@@ -214,16 +220,7 @@ std::string App::start() {
   cs.max_clients = static_cast<std::size_t>(c.control.max_clients);
   cs.max_watch_hz = c.control.max_watch_hz;
   control_ = std::make_unique<ControlServer>(
-      io_, cs,
-      [this](const nlohmann::json& req) {
-        // status: the shell's whole status (config generation, lines, uptime: docs/daemon.md),
-        // not only the engine's part of it.
-        const std::string cmd = req.value("cmd", std::string());
-        nlohmann::json reply = cmd == "reload" ? reload() : cmd == "status" ? status() : engine_->command(req, now_s());
-        if (cmd == "status") reply["ok"] = true;
-        flush();
-        return reply;
-      },
+      io_, cs, [this](const nlohmann::json& req) { return handle_request(req); },
       [this] { return status(); });
   if (auto ec = control_->start())
     return "control.socket " + c.control.socket + ": " + ec.message();
@@ -254,11 +251,7 @@ std::string App::start() {
       std::chrono::nanoseconds period;
       void operator()(const boost::system::error_code& ec) const {
         if (ec || app->finishing_) return;
-        const nlohmann::json s = app->engine_->status(app->now_s());
-        std::ostringstream line;
-        line << "status: " << s["state"].get<std::string>() << " (" << s["mode"].get<std::string>()
-             << "), samples " << app->engine_->samples() << ", latency p99 " << s["latency_us"]["p99"] << " us";
-        app->log(Level::info, line.str());
+        app->log_status_line();
         app->status_timer_.expires_at(app->status_timer_.expiry() + period);
         app->status_timer_.async_wait(*this);
       }
@@ -324,14 +317,21 @@ void App::on_stream_event(Port p, const serial::StreamEvent& e) {
   flush();
 }
 
-void App::flush() {
-  if (!engine_) return;
+std::size_t App::write_out() {
+  std::size_t motor_writes = 0;
   for (auto& w : engine_->take_writes()) {
     if (w.port >= lines_.size()) continue;
     const auto r = lines_[w.port]->write(w.bytes);
     if (r != serial::WriteResult::queued)
       log(Level::warn, lines_[w.port]->name() + ": write " + std::string(serial::to_string(r)));
+    if (w.port != kValPort) ++motor_writes;
   }
+  return motor_writes;
+}
+
+void App::flush() {
+  if (!engine_) return;
+  write_out();
   for (auto& e : engine_->take_events()) log(e.level, e.message);
   if (auto cal = engine_->take_calibration_change()) {
     const std::string err = save_calibration(options_.config.calibration.path, *cal);
@@ -451,9 +451,42 @@ std::string App::summary_line() const {
   return summary_line_;
 }
 
+nlohmann::json App::handle_request(const nlohmann::json& req) {
+  const ParsedRequest parsed = parse_request(req);
+  nlohmann::json reply;
+  if (!parsed.request) {
+    reply = refusal(parsed.error);
+  } else if (std::holds_alternative<ReloadRequest>(*parsed.request)) {
+    reply = reload();
+  } else if (const auto& cmd = std::get<engine::Command>(*parsed.request);
+             std::holds_alternative<engine::StatusQuery>(cmd)) {
+    // The shell's whole status (config generation, lines, uptime: docs/daemon.md), not only
+    // the engine's part of it.
+    reply = status();
+    reply["ok"] = true;
+  } else {
+    reply = to_json(engine_->command(cmd, now_s()));
+  }
+  flush();
+  return reply;
+}
+
+void App::log_status_line() {
+  const engine::Status s = engine_->status(now_s());
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "status: %s (%s), samples %llu, compute p99 %.1f us, motor wait p99 %.1f us, "
+                "sample to written p99 %.1f us",
+                to_string(s.phase), control::to_string(s.mode),
+                static_cast<unsigned long long>(engine_->samples()), compute_.quantile(0.99),
+                s.motor_wait.quantile(0.99), s.latency.quantile(0.99));
+  log(Level::info, buf);
+}
+
 nlohmann::json App::status() const {
   const double t = now_s();
-  nlohmann::json s = engine_->status(t);
+  nlohmann::json s = to_json(engine_->status(t));
+  s["compute_us"] = to_json(compute_, false);
   s["config"] = {{"generation", generation_}, {"path", options_.config_path}, {"last_reload", last_reload_}};
   s["uptime_s"] = t - start_s_;
   nlohmann::json lines;

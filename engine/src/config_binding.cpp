@@ -4,6 +4,8 @@
 
 #include "gazed/engine/config_binding.hpp"
 
+#include "gazed/config/reload.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -63,10 +65,48 @@ drivers::MotorLinkConfig motor_link_config(const config::Config& c) {
   m.reply_timeout_s = c.motors.reply_timeout_ms / 1000.0;
   m.position_period_s = c.motors.readback_hz > 0 ? 1.0 / c.motors.readback_hz : 0.0;
   const auto& lim = c.motors.limits;
+  // config::MotorLimits' intervals as the link's symmetric bounds.
   m.limits.tilt_deg = std::min(std::abs(lim.tilt_deg.min), std::abs(lim.tilt_deg.max));
   m.limits.pan_deg = std::min(std::abs(lim.pan_deg.min), std::abs(lim.pan_deg.max));
   m.limits.velocity_dps = lim.velocity_dps;
   return m;
+}
+
+drivers::ProbocomPollerConfig probocom_poller_config(const config::Config& c) {
+  drivers::ProbocomPollerConfig p;
+  p.rate_hz = c.val.poll_hz;
+  p.reply_timeout_s = c.val.reply_timeout_ms / 1000.0;
+  return p;
+}
+
+kin::Vec3 target_lab_mm(const config::StabilizationConfig& st) {
+  return {st.target_lab_mm[0], st.target_lab_mm[1], st.target_lab_mm[2]};
+}
+
+kin::Vec3 target_velocity_lab_mm_s(const config::StabilizationConfig& st) {
+  return {st.target_velocity_lab_mm_s[0], st.target_velocity_lab_mm_s[1],
+          st.target_velocity_lab_mm_s[2]};
+}
+
+ReloadPlan plan_reload(const config::Config& running, const config::Config& next) {
+  ReloadPlan plan;
+  for (const config::FieldChange& c : config::diff(running, next)) {
+    plan.changed.push_back(c.path);
+    if (!c.reloadable && !plan.not_reloadable) plan.not_reloadable = c.path;
+    plan.target |= (c.retunes & config::kRetuneTarget) != 0;
+    plan.stabilizer |= (c.retunes & config::kRetuneStabilizer) != 0;
+    plan.motor_links |= (c.retunes & config::kRetuneMotorLinks) != 0;
+    plan.poller |= (c.retunes & config::kRetunePoller) != 0;
+  }
+  return plan;
+}
+
+std::optional<std::string> check_retune(const ReloadPlan& plan, const config::Config& next,
+                                        bool polled) {
+  if (plan.motor_links)
+    if (auto bad = drivers::validate(motor_link_config(next))) return bad;
+  if (plan.poller && polled) return drivers::validate(probocom_poller_config(next));
+  return std::nullopt;
 }
 
 }  // namespace gazed::engine

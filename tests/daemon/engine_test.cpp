@@ -114,10 +114,7 @@ TEST(Engine, ShutdownSendsSAndEndsWithTheMotorsStopped) {
 /// The largest change of a commanded velocity between consecutive events over [t0, t1].
 double worst_command_step(ClosedLoop& loop, double t1) {
   double worst = 0;
-  auto read = [&](double t) {
-    const auto c = loop.engine().status(t)["commanded_dps"];
-    return std::array<double, 3>{c["tilt"], c["pan_left"], c["pan_right"]};
-  };
+  auto read = [&](double t) { return loop.engine().status(t).commanded_dps; };
   auto prev = read(loop.now());
   loop.run_until(t1, [&](double t) {
     const auto now = read(t);
@@ -141,10 +138,7 @@ SwitchSteps switch_steps(double bumpless_tau_ms) {
   loop.run_until(20.0);
   config::Config next = loop.engine().config();
   next.stabilization.mode = config::Mode::differencing;
-  auto read = [&](double t) {
-    const auto c = loop.engine().status(t)["commanded_dps"];
-    return std::array<double, 3>{c["tilt"], c["pan_left"], c["pan_right"]};
-  };
+  auto read = [&](double t) { return loop.engine().status(t).commanded_dps; };
   const auto before = read(loop.now());
   loop.engine().reload(next, loop.now());
   SwitchSteps s;
@@ -184,12 +178,10 @@ TEST(Engine, CorruptedFramesAreCountedAndStabilizationHolds) {
   ClosedLoop loop(o);
   loop.run_until(40.0);
   EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
-  const auto status = loop.engine().status(loop.now());
-  std::uint64_t rejects = 0;
-  for (const auto& [k, v] : status["counters"]["val"]["rejects"].items()) rejects += v.get<std::uint64_t>();
-  EXPECT_GT(rejects, 50u);
+  const Status status = loop.engine().status(loop.now());
+  EXPECT_GT(status.val.line.rejects.total(), 50u);
   EXPECT_GT(loop.world().stats().injected_bitflips, 50u);
-  EXPECT_GT(status["counters"]["val"]["implausible_motion"].get<int>(), 0);
+  EXPECT_GT(status.val.implausible_motion, 0u);
   // On target all along, within a fraction of TR394's own error (about 1.4°) although a
   // tenth of the frames is corrupted and some corruptions are still valid numbers.
   const sim::WorldStats w = loop.world().summary();
@@ -206,7 +198,7 @@ TEST(Engine, AMotorFaultIsClearedWithSAndTheHeadReaimed) {
   loop.world().flood_controller(loop.now(), 9);
   loop.run_until(20.0);
   EXPECT_GE(loop.world().controller().counters().overflows, 1u);
-  EXPECT_GE(loop.engine().status(loop.now())["motor_faults"].get<int>(), 1);
+  EXPECT_GE(loop.engine().status(loop.now()).motor_faults, 1u);
   EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
   EXPECT_FALSE(loop.world().controller().fault());
   EXPECT_LT(loop.world().last_error_deg()[0], 0.2);
@@ -259,10 +251,10 @@ TEST(Engine, APrecisionPointGoesThroughTheConfiguredArmTable) {
   e.on_line_up(kValPort, 0.0);
   // The first bytes up to a LF are discarded (joining mid-frame), then one P frame.
   e.on_val_bytes(0.1, "\nP 30.0 30.0 0.0 0.0 0.0 0.0\r\n");
-  const auto s = e.status(0.1);
-  ASSERT_FALSE(s["last_sample"].is_null());
-  EXPECT_EQ(s["last_sample"]["kind"], "precision");
-  const std::vector<double> loc = s["last_sample"]["loc"];
+  const Status s = e.status(0.1);
+  ASSERT_TRUE(s.last_sample.has_value());
+  EXPECT_EQ(s.last_sample->kind, drivers::ValSample::Kind::precision);
+  const std::array<double, 6> loc = s.last_sample->loc_val;
   // theta_1 = 30, theta_2 = -30 + 90 = 60: the links point at 30 and 90 deg in the plane.
   const double c30 = std::sqrt(3.0) / 2.0;
   EXPECT_NEAR(loc[0], 10 + 500 * c30 + 0.0, 1e-9);  // x = base + a1 cos 30 + a2 cos 90
@@ -286,8 +278,7 @@ using testing::circle_options;
 using testing::ClosedLoop;
 
 std::array<double, 3> commanded(ClosedLoop& loop, double t) {
-  const auto c = loop.engine().status(t)["commanded_dps"];
-  return {c["tilt"], c["pan_left"], c["pan_right"]};
+  return loop.engine().status(t).commanded_dps;
 }
 
 /// The largest change of a commanded velocity between consecutive events up to t1.
@@ -415,7 +406,10 @@ TEST(EngineReload, ThePollRateAndTheWatchdogTimeoutAreApplied) {
   o.config.val.protocol = config::Protocol::probocom;
   o.world.val.protocol = sim::ValProtocol::probocom;
   ClosedLoop loop(o);
-  auto requests = [&] { return loop.engine().status(loop.now())["counters"]["val"]["request_sent"].get<double>(); };
+  auto requests = [&] {
+    const auto polls = loop.engine().status(loop.now()).val.line.probocom;
+    return polls ? static_cast<double>((*polls)[drivers::ProbocomEvent::request_sent]) : -1.0;
+  };
   loop.run_until(10.0);
   double before = requests();
   loop.run_until(20.0);
@@ -449,55 +443,10 @@ TEST(EngineReload, ANonReloadableChangeAppliesNothing) {
 }  // namespace
 }  // namespace gazed::engine
 
-// The acceleration gate (engine.hpp, docs/daemon.md "Line noise"). Expectations from the
-// kinematics of a constant acceleration: a straight-line extrapolation over intervals dt1, dt2
-// misses a motion of constant acceleration a by exactly a dt2 (dt1 + dt2) / 2.
+// The sample gate inside the engine (control/sample_gate.hpp; its math is tested in
+// tests/control/sample_gate_test.cpp).
 namespace gazed::engine {
 namespace {
-
-kin::Loc val_loc(double x, double y, double z, double o, double a, double t) {
-  return kin::Loc::from_val({x, y, z, o, a, t});
-}
-
-TEST(AccelerationGate, ConstantVelocityAndTheFastestScenarioReversalPass) {
-  const double dt = 0.038;  // a 37-byte frame at 9600 baud
-  // 100 mm/s along Y and 5 deg/s of O: no acceleration at all.
-  EXPECT_FALSE(implausible_acceleration(val_loc(1300, -98, 780, -6.4, -90, 0), 0, val_loc(1300, -94.2, 780, -6.21, -90, 0),
-                                        dt, val_loc(1300, -90.4, 780, -6.02, -90, 0), 2 * dt));
-  // sweep-y's reversal: 10 m/s^2, residual 10000 * 0.038 * 0.076 / 2 = 14.4 mm, under the
-  // 20 m/s^2 limit's 28.9 mm (plus, at 1000 mm/s, 4 x 5 mm of stamp jitter: 49.8 mm).
-  auto y = [](double t, double a) { return 500.0 + 1000.0 * t - a * t * t / 2.0; };
-  EXPECT_FALSE(implausible_acceleration(val_loc(1300, y(0, 1e4), 780, 0, -90, 0), 0, val_loc(1300, y(dt, 1e4), 780, 0, -90, 0),
-                                        dt, val_loc(1300, y(2 * dt, 1e4), 780, 0, -90, 0), 2 * dt));
-  // Five times that (72 mm off the line) is beyond it.
-  EXPECT_TRUE(implausible_acceleration(val_loc(1300, y(0, 5e4), 780, 0, -90, 0), 0, val_loc(1300, y(dt, 5e4), 780, 0, -90, 0),
-                                       dt, val_loc(1300, y(2 * dt, 5e4), 780, 0, -90, 0), 2 * dt));
-  // At 100 Hz on a busy host: 600 mm/s, no acceleration, the middle stamp 4 ms late (the
-  // pose is where the arm was at the true time 10 ms): stamps 0, 14, 20 ms, positions 0, 6, 12.
-  // The line through the first two gives 8.57 at 20 ms, 3.43 mm off, beyond the acceleration
-  // allowance (20000 x 0.006 x 0.020 / 2 = 1.2 mm) plus rounding (0.75 mm); the jitter
-  // allowance (6/0.014 mm/s x 5 ms x 2.86 = 6.1 mm) keeps it.
-  EXPECT_FALSE(implausible_acceleration(val_loc(1300, 0, 780, 0, -90, 0), 0, val_loc(1300, 6, 780, 0, -90, 0), 0.014,
-                                        val_loc(1300, 12, 780, 0, -90, 0), 0.020));
-  // Times that do not increase: no verdict.
-  EXPECT_FALSE(implausible_acceleration(val_loc(0, 0, 0, 0, -90, 0), 1.0, val_loc(0, 0, 0, 0, -90, 0), 1.0,
-                                        val_loc(500, 0, 0, 0, -90, 0), 1.1));
-}
-
-TEST(AccelerationGate, AFlippedUnitsDigitOfAnAngleIsRefused) {
-  const double dt = 0.038;
-  const kin::Loc a0 = val_loc(1300, -98, 780, -6.4, -90, 0), a1 = val_loc(1300, -94.2, 780, -6.2, -90, 0);
-  // `T 0.0` read as `T 4.0` (bit 2 of the digit): a 4 deg turn about the approach axis, while
-  // the limit allows 360 * 0.038 * 0.076 / 2 = 0.52 deg plus 0.65 deg of VAL's rounding.
-  EXPECT_TRUE(implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 780, -6.0, -90, 4.0), 2 * dt));
-  // `T 2.0` too (bit 1), but a rounding's worth (0.1 deg) is not.
-  EXPECT_TRUE(implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 780, -6.0, -90, 2.0), 2 * dt));
-  EXPECT_FALSE(implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 780, -6.0, -90, 0.1), 2 * dt));
-  // `Z 780.0` read as `Z 788.0` (bit 3): 8 mm is within the 28.9 mm allowed (the speed gate
-  // does not catch it either); `Z 740.0` (tens digit, bit 2) is caught by the speed gate.
-  EXPECT_FALSE(implausible_acceleration(a0, 0, a1, dt, val_loc(1300, -90.4, 788, -6.0, -90, 0), 2 * dt));
-  EXPECT_TRUE(implausible_motion(a1, dt, val_loc(1300, -90.4, 740, -6.0, -90, 0), 2 * dt));
-}
 
 std::string c_frame(const std::array<double, 6>& v) {
   char buf[128];
@@ -521,20 +470,22 @@ TEST(AccelerationGate, TheEngineRefusesAFlippedFrameAndTakesARealSuddenMoveOnThe
   for (int i = 0; i < 10; ++i) send(-98 + 3.8 * i, 0);
   send(-98 + 3.8 * 10, 4.0);
   for (int i = 11; i < 21; ++i) send(-98 + 3.8 * i, 0);
-  auto s = e.status(t);
-  EXPECT_EQ(s["counters"]["val"]["implausible_acceleration"].get<int>(), 1);
-  EXPECT_EQ(s["counters"]["val"]["implausible_motion"].get<int>(), 0);
-  EXPECT_NEAR(s["last_sample"]["loc"][1].get<double>(), -98 + 3.8 * 20, 1e-9);
+  Status s = e.status(t);
+  EXPECT_EQ(s.val.implausible_acceleration, 1u);
+  EXPECT_EQ(s.val.implausible_motion, 0u);
+  ASSERT_TRUE(s.last_sample.has_value());
+  EXPECT_NEAR(s.last_sample->loc_val[1], -98 + 3.8 * 20, 1e-9);
   // The arm really turns 6 deg about its approach axis within one interval (158 deg/s: under
   // the speed gate) and stays there: off the extrapolation by 6 deg each time while the
   // allowance grows with the gap (1.2, 2.4, 4.1 deg after one, two, three intervals): refused
   // twice, taken the third time (kImplausibleRun), and every frame after it is accepted.
   for (int i = 21; i < 31; ++i) send(-98 + 3.8 * i, 6.0);
   s = e.status(t);
-  EXPECT_EQ(s["counters"]["val"]["implausible_acceleration"].get<int>(), 1 + 2);
-  EXPECT_EQ(s["counters"]["val"]["implausible_motion"].get<int>(), 0);
-  EXPECT_NEAR(s["last_sample"]["loc"][1].get<double>(), -98 + 3.8 * 30, 1e-9);
-  const kin::Loc last = kin::Loc::from_val(s["last_sample"]["loc"].get<std::array<double, 6>>());
+  EXPECT_EQ(s.val.implausible_acceleration, 1u + 2u);
+  EXPECT_EQ(s.val.implausible_motion, 0u);
+  ASSERT_TRUE(s.last_sample.has_value());
+  EXPECT_NEAR(s.last_sample->loc_val[1], -98 + 3.8 * 30, 1e-9);
+  const kin::Loc last = kin::Loc::from_val(s.last_sample->loc_val);
   const kin::Mat3 turned = kin::lab_from_tool_rotation(0, kin::deg_to_rad(-90), 0).transpose() *
                            kin::lab_from_tool_rotation(last.o - kin::deg_to_rad(-6.4), last.a, last.t);
   EXPECT_NEAR(kin::rad_to_deg(Eigen::AngleAxisd(turned).angle()), 6.0, 1e-6);

@@ -4,8 +4,9 @@
 
 #include "gazed/config/config.hpp"
 #include "gazed/daemon/control_server.hpp"
-#include "gazed/engine/engine.hpp"
 #include "gazed/daemon/notify.hpp"
+#include "gazed/engine/engine.hpp"
+#include "gazed/engine/latency.hpp"
 #include "gazed/serial/byte_stream.hpp"
 #include "gazed/serial/clock.hpp"
 
@@ -77,6 +78,11 @@ class App {
  private:
   double now_s() const;
   void flush();
+  /// Hands the engine's writes to the lines; the number of motor-line writes among them.
+  std::size_t write_out();
+  /// A control-socket request (parsed by control_json), answered.
+  nlohmann::json handle_request(const nlohmann::json& request);
+  void log_status_line();
   void schedule();
   void on_timer(const boost::system::error_code& ec);
   void on_stream_event(Port port, const serial::StreamEvent& e);
@@ -90,6 +96,9 @@ class App {
   serial::SteadyClock clock_;
   double start_s_ = 0;
   std::unique_ptr<Engine> engine_;
+  /// The host's own compute time: a VAL read's completion to the engine's motor bytes handed
+  /// to the line, on the steady clock (status "compute_us"; docs/performance.md).
+  engine::LatencyHistogram compute_;
   std::vector<std::unique_ptr<serial::ByteStream>> lines_;  ///< index = engine port
   std::unique_ptr<ControlServer> control_;
   Notifier notifier_;

@@ -1,0 +1,44 @@
+#pragma once
+// The control socket's JSON (docs/daemon.md "Control socket"): a request line to a typed
+// command (engine/commands.hpp), the engine's typed replies and status to JSON. The engine
+// knows no JSON; this adapter is the only place the socket's keys are written.
+
+#include "gazed/engine/commands.hpp"
+#include "gazed/engine/latency.hpp"
+#include "gazed/engine/status.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <variant>
+
+namespace gazed::daemon {
+
+/// `reload`: the shell re-reads the configuration file (as SIGHUP).
+struct ReloadRequest {};
+/// A request the socket's handler carries out: one of the engine's commands, or the shell's.
+using Request = std::variant<engine::Command, ReloadRequest>;
+
+/// A request object ({"cmd": NAME, ...}; `watch` is the server's own) read into a Request,
+/// or the reason it is refused, naming what was wrong ("mode: expected predictive,
+/// differencing or jacobian", "unknown command \"x\" (...)").
+struct ParsedRequest {
+  std::optional<Request> request;
+  std::string error;  ///< when !request
+};
+ParsedRequest parse_request(const nlohmann::json& request);
+
+/// {"ok": false, "error": why}
+nlohmann::json refusal(const std::string& why);
+/// A command's reply: {"ok", "message" | "error"}, the target's judgement (reachable,
+/// dry_run, angles_deg, reason), or the status object with "ok".
+nlohmann::json to_json(const engine::Reply& reply);
+/// The engine's status object: state, state_reason, mode, target_lab_mm, ..., counters,
+/// latency_us, motor_wait_us (docs/daemon.md lists the keys).
+nlohmann::json to_json(const engine::Status& status);
+/// A latency figure: {"p50", "p99", "max", "count"} in µs, and the non-empty buckets as
+/// [[upper edge µs, count], ...] under "histogram" when `with_histogram`.
+nlohmann::json to_json(const engine::LatencyHistogram& h, bool with_histogram);
+
+}  // namespace gazed::daemon

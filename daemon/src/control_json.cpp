@@ -1,0 +1,177 @@
+#include "gazed/daemon/control_json.hpp"
+
+#include <array>
+#include <cmath>
+
+namespace gazed::daemon {
+
+namespace {
+
+using nlohmann::json;
+
+/// Three finite numbers, or nullopt.
+std::optional<kin::Vec3> number_triple(const json& v) {
+  if (!v.is_array() || v.size() != 3) return std::nullopt;
+  kin::Vec3 out;
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!v[i].is_number()) return std::nullopt;
+    out[static_cast<Eigen::Index>(i)] = v[i].get<double>();
+    if (!std::isfinite(out[static_cast<Eigen::Index>(i)])) return std::nullopt;
+  }
+  return out;
+}
+
+/// A string member, "" when absent or not a string.
+std::string string_member(const json& req, const char* key) {
+  const auto it = req.find(key);
+  return it != req.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
+ParsedRequest refused(std::string why) { return ParsedRequest{std::nullopt, std::move(why)}; }
+ParsedRequest accepted(Request r) { return ParsedRequest{std::move(r), {}}; }
+
+json axes_json(const std::array<double, 3>& v) {
+  return {{"tilt", v[0]}, {"pan_left", v[1]}, {"pan_right", v[2]}};
+}
+
+json vec_json(const kin::Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+json val_json(const engine::ValStatus& v) {
+  json val{{"frames", v.frames},
+           {"ignored_non_finite", v.ignored_non_finite},
+           {"implausible_motion", v.implausible_motion},
+           {"implausible_acceleration", v.implausible_acceleration}};
+  json rejects;
+  for (std::size_t i = 0; i < drivers::kValLineRejectCount; ++i)
+    rejects[std::string(drivers::kValLineRejectNames[i])] =
+        v.line.rejects[static_cast<drivers::ValLineReject>(i)];
+  val["rejects"] = rejects;
+  if (v.line.skipped_bytes) val["skipped_bytes"] = *v.line.skipped_bytes;
+  if (v.line.probocom)
+    for (std::size_t i = 0; i < drivers::kProbocomEventCount; ++i)
+      val[std::string(drivers::kProbocomEventNames[i])] =
+          (*v.line.probocom)[static_cast<drivers::ProbocomEvent>(i)];
+  return val;
+}
+
+json motor_line_json(const engine::MotorLineStatus& m) {
+  json j{{"frames", m.frames()},
+         {"state", std::string(drivers::name(m.state))},
+         {"unanswered", m.unanswered}};
+  json rejects;
+  for (std::size_t i = 0; i < drivers::kMotorReplyRejectCount; ++i)
+    rejects[std::string(drivers::kMotorReplyRejectNames[i])] =
+        m.rejects[static_cast<drivers::MotorReplyReject>(i)];
+  j["rejects"] = rejects;
+  for (std::size_t i = 0; i < drivers::kMotorLinkEventCount; ++i)
+    j[std::string(drivers::kMotorLinkEventNames[i])] =
+        m.events[static_cast<drivers::MotorLinkEvent>(i)];
+  return j;
+}
+
+}  // namespace
+
+ParsedRequest parse_request(const json& req) {
+  if (!req.is_object()) return refused("request is not a JSON object");
+  const std::string cmd = string_member(req, "cmd");
+  if (cmd == "status") return accepted(engine::StatusQuery{});
+  if (cmd == "reload") return accepted(ReloadRequest{});
+  if (cmd == "target") {
+    const auto p = number_triple(req.value("target_lab_mm", json()));
+    if (!p) return refused(std::string(engine::kBadTargetPosition));
+    engine::SetTarget t;
+    t.lab_mm = *p;
+    if (req.contains("velocity_lab_mm_s")) {
+      const auto v = number_triple(req["velocity_lab_mm_s"]);
+      if (!v) return refused(std::string(engine::kBadTargetVelocity));
+      t.velocity_lab_mm_s = *v;
+    }
+    if (const auto d = req.find("dry_run"); d != req.end()) {
+      if (!d->is_boolean()) return refused("target: dry_run must be true or false");
+      t.dry_run = d->get<bool>();
+    }
+    return accepted(engine::Command{t});
+  }
+  if (cmd == "mode") {
+    const auto m = control::method_from_string(string_member(req, "mode"));
+    if (!m) return refused("mode: expected predictive, differencing or jacobian");
+    return accepted(engine::Command{engine::SetMode{*m}});
+  }
+  if (cmd == "hold") return accepted(engine::Command{engine::Hold{}});
+  if (cmd == "resume") return accepted(engine::Command{engine::Resume{}});
+  if (cmd == "jog") {
+    const auto axis = engine::jog_axis_from_name(string_member(req, "axis"));
+    if (!axis) return refused("jog: axis must be tilt, left or right");
+    const auto deg = req.find("deg");
+    if (deg == req.end() || !deg->is_number() || !std::isfinite(deg->get<double>()))
+      return refused(std::string(engine::kBadJogDeg));
+    return accepted(engine::Command{engine::Jog{*axis, deg->get<double>()}});
+  }
+  if (cmd == "zero") return accepted(engine::Command{engine::Zero{}});
+  return refused("unknown command \"" + cmd +
+                 "\" (status, watch, target, mode, hold, resume, reload, jog, zero)");
+}
+
+json refusal(const std::string& why) { return json{{"ok", false}, {"error", why}}; }
+
+json to_json(const engine::Reply& r) {
+  if (r.status) {
+    json s = to_json(*r.status);
+    s["ok"] = r.ok;
+    return s;
+  }
+  json j{{"ok", r.ok}};
+  if (r.aim) {
+    j["reachable"] = r.aim->reachable;
+    j["dry_run"] = r.aim->dry_run;
+    j["angles_deg"] = axes_json(r.aim->angles_deg);
+    if (!r.aim->reachable) j["reason"] = kin::to_string(r.aim->status);
+  }
+  if (!r.ok || !r.error.empty()) j["error"] = r.error;
+  if (!r.message.empty()) j["message"] = r.message;
+  return j;
+}
+
+json to_json(const engine::LatencyHistogram& h, bool with_histogram) {
+  json j{
+      {"p50", h.quantile(0.5)}, {"p99", h.quantile(0.99)}, {"max", h.max()}, {"count", h.count()}};
+  if (with_histogram) {
+    json hist = json::array();
+    for (const auto& [edge, n] : h.buckets()) hist.push_back({edge, n});
+    j["histogram"] = hist;
+  }
+  return j;
+}
+
+json to_json(const engine::Status& st) {
+  json s;
+  s["state"] = engine::to_string(st.phase);
+  if (!st.phase_reason.empty()) s["state_reason"] = st.phase_reason;
+  s["mode"] = control::to_string(st.mode);
+  s["target_lab_mm"] = vec_json(st.target_lab_mm);
+  s["target_velocity_lab_mm_s"] = vec_json(st.target_velocity_lab_mm_s);
+  if (st.last_sample)
+    s["last_sample"] = {
+        {"loc", st.last_sample->loc_val},
+        {"kind",
+         st.last_sample->kind == drivers::ValSample::Kind::compound ? "compound" : "precision"},
+        {"age_ms", st.last_sample->age_ms}};
+  else
+    s["last_sample"] = nullptr;
+  s["head_deg"] = st.head_deg ? axes_json(*st.head_deg) : json(nullptr);
+  s["commanded_dps"] = axes_json(st.commanded_dps);
+  s["calibration_offsets_deg"] = axes_json(st.calibration_offsets_deg);
+  s["stabilizer_status"] = control::to_string(st.stabilizer_status);
+  json counters;
+  counters["val"] = val_json(st.val);
+  for (const auto& m : st.motor_lines) counters[m.name] = motor_line_json(m);
+  s["counters"] = counters;
+  s["motor_faults"] = st.motor_faults;
+  s["aims"] = st.aims;
+  s["last_error"] = st.last_error.empty() ? json(nullptr) : json(st.last_error);
+  s["latency_us"] = to_json(st.latency, true);
+  s["motor_wait_us"] = to_json(st.motor_wait, false);
+  return s;
+}
+
+}  // namespace gazed::daemon

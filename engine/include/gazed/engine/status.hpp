@@ -1,0 +1,77 @@
+#pragma once
+// The engine's status as a type (Engine::status): everything the control socket's `status`
+// shows of the engine. The daemon's JSON adapter (daemon/control_json.hpp) writes it out.
+
+#include "gazed/control/stabilizer.hpp"
+#include "gazed/drivers/motor_link.hpp"
+#include "gazed/drivers/protocol_types.hpp"
+#include "gazed/engine/latency.hpp"
+#include "gazed/engine/supervisor.hpp"
+#include "gazed/engine/val_ingest.hpp"
+#include "gazed/kinematics/transform.hpp"
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gazed::engine {
+
+/// The last sample the gate accepted.
+struct SampleStatus {
+  std::array<double, 6> loc_val{};  ///< X, Y, Z mm, O, A, T deg (VAL's units)
+  drivers::ValSample::Kind kind = drivers::ValSample::Kind::compound;
+  double age_ms = 0;  ///< since its stamp
+};
+
+/// The VAL line's counters.
+struct ValStatus {
+  std::uint64_t frames = 0;                    ///< samples the gate accepted
+  std::uint64_t ignored_non_finite = 0;        ///< frames whose location is not finite
+  std::uint64_t implausible_motion = 0;        ///< refused by the speed gate
+  std::uint64_t implausible_acceleration = 0;  ///< refused by the acceleration gate
+  ValLineCounters line;                        ///< the codec's rejects, skipped bytes, polls
+};
+
+/// One motor line.
+struct MotorLineStatus {
+  std::string name;  ///< port_name(): "motor", or "motor-T" ...
+  drivers::MotorLinkState state = drivers::MotorLinkState::ok;
+  int unanswered = 0;
+  drivers::MotorLinkEventCounters events;
+  drivers::MotorReplyRejectCounters rejects;
+  /// Replies that answered a command (K, P, Q).
+  std::uint64_t frames() const {
+    return events[drivers::MotorLinkEvent::ack] + events[drivers::MotorLinkEvent::position_reply] +
+           events[drivers::MotorLinkEvent::state_reply];
+  }
+};
+
+struct Status {
+  Phase phase = Phase::starting;
+  std::string phase_reason;  ///< may be empty
+  control::Method mode = control::Method::predictive;
+  kin::Vec3 target_lab_mm = kin::Vec3::Zero();  ///< where the target is now
+  kin::Vec3 target_velocity_lab_mm_s = kin::Vec3::Zero();
+  std::optional<SampleStatus> last_sample;
+  /// The head's kinematic angles (motor angles minus the offsets), deg; none while an axis
+  /// angle is unknown.
+  std::optional<std::array<double, 3>> head_deg;
+  std::array<double, 3> commanded_dps{};  ///< tilt, left, right
+  std::array<double, 3> calibration_offsets_deg{};
+  control::Status stabilizer_status = control::Status::no_data;
+  ValStatus val;
+  std::vector<MotorLineStatus> motor_lines;
+  std::uint64_t motor_faults = 0;
+  std::uint64_t aims = 0;
+  std::string last_error;  ///< the last warning or error event; empty: none
+  /// A sample's stamp to the write of its commands completing (Engine::on_written): the motor
+  /// window's wait, the engine's own time and the write.
+  LatencyHistogram latency;
+  /// A sample's stamp to its commands leaving the motor link (the window let them out), on
+  /// the engine's clock: the wait for the controller's answers.
+  LatencyHistogram motor_wait;
+};
+
+}  // namespace gazed::engine

@@ -1,0 +1,48 @@
+// Engine::status: the parts' state as one typed Status (status.hpp).
+
+#include "gazed/engine/engine.hpp"
+
+#include <cmath>
+
+namespace gazed::engine {
+
+Status Engine::status(double t_s) const {
+  Status s;
+  s.phase = phase();
+  s.phase_reason = supervisor_.phase_reason();
+  s.mode = stabilizer_.method();
+  s.target_lab_mm = stabilizer_.target_at(t_s);
+  s.target_velocity_lab_mm_s = stabilizer_.target_velocity();
+  if (const auto& last = gate_.last())
+    s.last_sample = SampleStatus{last->loc.to_val(), last_kind_, (t_s - last->t_s) * 1000.0};
+  const auto present = supervisor_.present_motor_deg(t_s);
+  const auto& offsets = supervisor_.calibration_offsets_deg();
+  std::array<double, 3> head{};
+  bool known = true;
+  for (std::size_t i = 0; i < 3; ++i) {
+    head[i] = present[i] - offsets[i];
+    known &= std::isfinite(head[i]);
+  }
+  if (known) s.head_deg = head;
+  s.commanded_dps = supervisor_.commanded_dps();
+  s.calibration_offsets_deg = offsets;
+  s.stabilizer_status = stabilizer_.last().status;
+  s.val.frames = gate_.accepted();
+  s.val.ignored_non_finite = samples_ignored_;
+  s.val.implausible_motion = gate_.refused_too_fast();
+  s.val.implausible_acceleration = gate_.refused_too_sudden();
+  s.val.line = ingest_.counters();
+  for (std::size_t i = 0; i < links_.line_count(); ++i) {
+    const drivers::MotorLink& link = links_.line(i);
+    s.motor_lines.push_back(MotorLineStatus{port_name(i + 1), link.state(), link.unanswered(),
+                                            link.events(), link.reply_rejections()});
+  }
+  s.motor_faults = supervisor_.motor_faults();
+  s.aims = supervisor_.aims();
+  s.last_error = log_.last_error();
+  s.latency = latency_;
+  s.motor_wait = motor_wait_;
+  return s;
+}
+
+}  // namespace gazed::engine

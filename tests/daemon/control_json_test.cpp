@@ -1,0 +1,212 @@
+// The control socket's JSON adapter (daemon/control_json.hpp): requests to typed commands
+// with the refusals gazectl shows, and the engine's typed replies and status back to the keys
+// docs/daemon.md "Control socket" lists (gazectl, tests/e2e and bench_latency read them).
+#include "gazed/daemon/control_json.hpp"
+
+#include "gazed/config/config.hpp"
+#include "gazed/engine/engine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <string>
+
+namespace gazed::daemon {
+namespace {
+
+using nlohmann::json;
+
+std::string refusal_of(const json& request) {
+  const ParsedRequest p = parse_request(request);
+  EXPECT_FALSE(p.request.has_value()) << request.dump();
+  return p.error;
+}
+
+engine::Command command_of(const json& request) {
+  const ParsedRequest p = parse_request(request);
+  EXPECT_TRUE(p.request.has_value()) << request.dump() << ": " << p.error;
+  if (!p.request || !std::holds_alternative<engine::Command>(*p.request)) return engine::Zero{};
+  return std::get<engine::Command>(*p.request);
+}
+
+std::set<std::string> keys(const json& object) {
+  std::set<std::string> out;
+  for (const auto& [k, v] : object.items()) out.insert(k);
+  return out;
+}
+
+TEST(ControlJson, ABadRequestIsRefusedNamingWhatWasWrong) {
+  EXPECT_EQ(refusal_of({{"cmd", "mode"}, {"mode", "fast"}}),
+            "mode: expected predictive, differencing or jacobian");
+  EXPECT_EQ(refusal_of({{"cmd", "mode"}, {"mode", 3}}),
+            "mode: expected predictive, differencing or jacobian");
+  EXPECT_EQ(refusal_of({{"cmd", "target"}, {"target_lab_mm", {1, 2}}}),
+            "target: target_lab_mm must be three finite numbers (mm)");
+  EXPECT_EQ(refusal_of({{"cmd", "target"}, {"target_lab_mm", {1, 2, "3"}}}),
+            "target: target_lab_mm must be three finite numbers (mm)");
+  EXPECT_EQ(
+      refusal_of(
+          {{"cmd", "target"}, {"target_lab_mm", {2140, -170, 805}}, {"velocity_lab_mm_s", {0, 0}}}),
+      "target: velocity_lab_mm_s must be three finite numbers (mm/s)");
+  EXPECT_EQ(refusal_of({{"cmd", "target"}, {"target_lab_mm", {1, 2, 3}}, {"dry_run", "yes"}}),
+            "target: dry_run must be true or false");
+  EXPECT_EQ(refusal_of({{"cmd", "jog"}, {"axis", "pan"}, {"deg", 1}}),
+            "jog: axis must be tilt, left or right");
+  EXPECT_EQ(refusal_of({{"cmd", "jog"}, {"axis", "left"}}), "jog: deg must be a finite number");
+  EXPECT_EQ(refusal_of({{"cmd", "jog"}, {"axis", "left"}, {"deg", "1"}}),
+            "jog: deg must be a finite number");
+  EXPECT_EQ(
+      refusal_of({{"cmd", "fly"}}),
+      "unknown command \"fly\" (status, watch, target, mode, hold, resume, reload, jog, zero)");
+  EXPECT_EQ(refusal(refusal_of({{"cmd", "fly"}})),
+            json({{"ok", false},
+                  {"error",
+                   "unknown command \"fly\" (status, watch, target, mode, hold, resume, "
+                   "reload, jog, zero)"}}));
+}
+
+TEST(ControlJson, RequestsBecomeTheirTypedCommands) {
+  const auto target =
+      command_of({{"cmd", "target"}, {"target_lab_mm", {2140, -170, 805.5}}, {"dry_run", true}});
+  ASSERT_TRUE(std::holds_alternative<engine::SetTarget>(target));
+  const auto& t = std::get<engine::SetTarget>(target);
+  EXPECT_EQ(t.lab_mm, kin::Vec3(2140, -170, 805.5));
+  EXPECT_EQ(t.velocity_lab_mm_s, kin::Vec3::Zero()) << "no velocity: a fixed target";
+  EXPECT_TRUE(t.dry_run);
+  const auto jog = command_of({{"cmd", "jog"}, {"axis", "right"}, {"deg", -0.25}});
+  ASSERT_TRUE(std::holds_alternative<engine::Jog>(jog));
+  EXPECT_EQ(std::get<engine::Jog>(jog).axis, kin::Axis::right);
+  EXPECT_EQ(std::get<engine::Jog>(jog).deg, -0.25);
+  const auto mode = command_of({{"cmd", "mode"}, {"mode", "jacobian"}});
+  ASSERT_TRUE(std::holds_alternative<engine::SetMode>(mode));
+  EXPECT_EQ(std::get<engine::SetMode>(mode).method, control::Method::jacobian);
+  EXPECT_TRUE(std::holds_alternative<engine::StatusQuery>(command_of({{"cmd", "status"}})));
+  EXPECT_TRUE(std::holds_alternative<engine::Hold>(command_of({{"cmd", "hold"}})));
+  EXPECT_TRUE(std::holds_alternative<engine::Resume>(command_of({{"cmd", "resume"}})));
+  EXPECT_TRUE(std::holds_alternative<engine::Zero>(command_of({{"cmd", "zero"}})));
+  const ParsedRequest reload = parse_request({{"cmd", "reload"}});
+  ASSERT_TRUE(reload.request.has_value());
+  EXPECT_TRUE(std::holds_alternative<ReloadRequest>(*reload.request));
+}
+
+/// An engine with both lines up that has taken `frames` C frames of the pose of TR394's
+/// experiment, 38 ms apart.
+struct Fed {
+  engine::Engine e{engine::EngineSetup{config::defaults(), kin::HeadGeometry{}, {}}, 0.0};
+  explicit Fed(int frames) {
+    e.on_line_up(engine::kValPort, 0.0);
+    e.on_line_up(1, 0.0);
+    e.on_val_bytes(0.0, "\n");
+    for (int i = 1; i <= frames; ++i)
+      e.on_val_bytes(0.038 * i, "C 1300.0 -98.0 780.0 -6.4 -90.0 0.0\r\n");
+  }
+};
+
+TEST(ControlJson, TheStatusCarriesTheKeysAndValueKindsOfTheSocket) {
+  Fed fed(5);
+  const engine::Status st = fed.e.status(0.2);
+  const json s = to_json(st);
+  // docs/daemon.md "Control socket"; the shell adds config, lines, uptime_s and compute_us.
+  EXPECT_EQ(keys(s), (std::set<std::string>{"state", "state_reason", "mode", "target_lab_mm",
+                                            "target_velocity_lab_mm_s", "last_sample", "head_deg",
+                                            "commanded_dps", "calibration_offsets_deg",
+                                            "stabilizer_status", "counters", "motor_faults", "aims",
+                                            "last_error", "latency_us", "motor_wait_us"}));
+  EXPECT_EQ(s["state"], "starting");
+  EXPECT_EQ(s["mode"], "predictive");
+  ASSERT_TRUE(s["target_lab_mm"].is_array());
+  EXPECT_EQ(s["target_lab_mm"].size(), 3u);
+  EXPECT_EQ(keys(s["last_sample"]), (std::set<std::string>{"loc", "kind", "age_ms"}));
+  EXPECT_EQ(s["last_sample"]["kind"], "compound");
+  ASSERT_EQ(s["last_sample"]["loc"].size(), 6u);
+  EXPECT_NEAR(s["last_sample"]["loc"][0].get<double>(), 1300.0, 1e-9);
+  EXPECT_NEAR(s["last_sample"]["loc"][2].get<double>(), 780.0, 1e-9);
+  EXPECT_NEAR(s["last_sample"]["age_ms"].get<double>(), 200.0 - 5 * 38.0, 1e-9);
+  EXPECT_TRUE(s["head_deg"].is_null()) << "no motor angle known yet";
+  EXPECT_EQ(keys(s["commanded_dps"]), (std::set<std::string>{"tilt", "pan_left", "pan_right"}));
+  EXPECT_EQ(keys(s["calibration_offsets_deg"]),
+            (std::set<std::string>{"tilt", "pan_left", "pan_right"}));
+  EXPECT_EQ(keys(s["counters"]), (std::set<std::string>{"val", "motor"}));
+  const json& val = s["counters"]["val"];
+  EXPECT_EQ(keys(val),
+            (std::set<std::string>{"frames", "ignored_non_finite", "implausible_motion",
+                                   "implausible_acceleration", "rejects", "skipped_bytes"}));
+  EXPECT_TRUE(val["frames"].is_number_unsigned());
+  EXPECT_EQ(val["frames"].get<std::uint64_t>(), 5u);
+  EXPECT_EQ(val["skipped_bytes"].get<std::uint64_t>(), 1u) << "the LF before the first frame";
+  EXPECT_EQ(val["rejects"].size(), drivers::kValLineRejectCount);
+  const json& motor = s["counters"]["motor"];
+  EXPECT_EQ(motor.size(), 4 + drivers::kMotorLinkEventCount)
+      << "frames, state, unanswered, rejects and every link event";
+  EXPECT_TRUE(motor["unanswered"].is_number_integer());
+  EXPECT_EQ(motor["state"], "stopping") << "S goes out first on a fresh line";
+  EXPECT_EQ(motor["command_sent"].get<std::uint64_t>(), 1u);
+  EXPECT_TRUE(s["motor_faults"].is_number_unsigned());
+  EXPECT_TRUE(s["last_error"].is_null());
+  EXPECT_EQ(keys(s["latency_us"]),
+            (std::set<std::string>{"p50", "p99", "max", "count", "histogram"}));
+  EXPECT_EQ(keys(s["motor_wait_us"]), (std::set<std::string>{"p50", "p99", "max", "count"}));
+  // Each value is the typed status's.
+  EXPECT_EQ(s["stabilizer_status"], control::to_string(st.stabilizer_status));
+  EXPECT_EQ(s["state_reason"], st.phase_reason);
+  EXPECT_EQ(s["aims"].get<std::uint64_t>(), st.aims);
+}
+
+TEST(ControlJson, AProbocomStatusCarriesThePollersEventsInsteadOfSkippedBytes) {
+  config::Config c = config::defaults();
+  c.val.protocol = config::Protocol::probocom;
+  engine::Engine e(engine::EngineSetup{c, kin::HeadGeometry{}, {}}, 0.0);
+  e.on_line_up(engine::kValPort, 0.0);
+  const json val = to_json(e.status(0.0))["counters"]["val"];
+  EXPECT_FALSE(val.contains("skipped_bytes"));
+  for (std::size_t i = 0; i < drivers::kProbocomEventCount; ++i)
+    EXPECT_TRUE(val.contains(std::string(drivers::kProbocomEventNames[i])))
+        << drivers::kProbocomEventNames[i];
+  EXPECT_EQ(val["request_sent"].get<std::uint64_t>(), 1u) << "the first request at once";
+}
+
+TEST(ControlJson, RepliesCarryOkAndMessageOrErrorAndATargetsJudgement) {
+  Fed fed(3);
+  EXPECT_EQ(to_json(fed.e.command(engine::SetMode{control::Method::differencing}, 0.2)),
+            json({{"ok", true}, {"message", "mode differencing"}}));
+  EXPECT_EQ(to_json(fed.e.command(engine::Resume{}, 0.2)),
+            json({{"ok", false}, {"error", "resume: not holding (state starting)"}}));
+  // A target straight ahead of the head, judged only: reachable, nothing moved.
+  engine::SetTarget ahead;
+  ahead.lab_mm = kin::Vec3(2140, -170, 805);
+  ahead.dry_run = true;
+  const json judged = to_json(fed.e.command(ahead, 0.2));
+  EXPECT_EQ(keys(judged), (std::set<std::string>{"ok", "reachable", "dry_run", "angles_deg"}));
+  EXPECT_TRUE(judged["ok"]);
+  EXPECT_TRUE(judged["reachable"]);
+  EXPECT_EQ(keys(judged["angles_deg"]), (std::set<std::string>{"tilt", "pan_left", "pan_right"}));
+  // Behind the head and meant: refused, with the reason.
+  engine::SetTarget behind;
+  behind.lab_mm = kin::Vec3(0, 0, 0);
+  const json refused = to_json(fed.e.command(behind, 0.2));
+  EXPECT_EQ(keys(refused),
+            (std::set<std::string>{"ok", "reachable", "dry_run", "angles_deg", "reason", "error"}));
+  EXPECT_FALSE(refused["ok"]);
+  EXPECT_EQ(refused["error"], "target refused: " + refused["reason"].get<std::string>());
+  // A status reply is the status object with ok.
+  const json status = to_json(fed.e.command(engine::StatusQuery{}, 0.2));
+  EXPECT_TRUE(status["ok"]);
+  EXPECT_EQ(status["state"], "starting");
+}
+
+TEST(ControlJson, ALatencyFigureIsItsQuantilesInMicroseconds) {
+  engine::LatencyHistogram h;
+  for (int i = 1; i <= 100; ++i) h.add(i);
+  const json j = to_json(h, true);
+  EXPECT_EQ(j["count"].get<std::uint64_t>(), 100u);
+  EXPECT_EQ(j["max"].get<double>(), 100.0);
+  EXPECT_EQ(j["p50"].get<double>(), h.quantile(0.5));
+  EXPECT_EQ(j["p99"].get<double>(), h.quantile(0.99));
+  std::uint64_t total = 0;
+  for (const auto& b : j["histogram"]) total += b[1].get<std::uint64_t>();
+  EXPECT_EQ(total, 100u);
+  EXPECT_FALSE(to_json(h, false).contains("histogram"));
+}
+
+}  // namespace
+}  // namespace gazed::daemon
