@@ -244,6 +244,10 @@ json result_of(Subject& s, std::uint64_t frames, double rate_hz, double wall_s, 
       self.erase("histogram");
       r["self_reported_sample_to_write_us"] = self;
     }
+    // docs/performance.md: the host's own time and the wait for the motor window, apart.
+    if (status->contains("compute_us")) r["self_reported_compute_us"] = (*status)["compute_us"];
+    if (status->contains("motor_wait_us"))
+      r["self_reported_motor_wait_us"] = (*status)["motor_wait_us"];
     if (status->contains("counters")) r["gazed_counters"] = (*status)["counters"];
   }
   return r;

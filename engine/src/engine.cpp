@@ -68,15 +68,14 @@ void Engine::apply(const control::StepResult& r, double t_sample_s) {
     if (!c.send) continue;
     // The stabilizer never gives a non-finite velocity; the link refuses one too.
     if (!std::isfinite(c.velocity_dps)) continue;
-    links_.set_velocity(a, c.velocity_dps);
+    if (links_.set_velocity(a, c.velocity_dps) == drivers::MotorRequest::queued)
+      queued_sample_s_[kin::axis_index(a)] = t_sample_s;  // a newer one replaces an unsent one
     supervisor_.commanded(a, c.velocity_dps);
     sent = true;
   }
   if (!sent) return;
-  for (Port port = 1; port <= links_.line_count(); ++port) {
+  for (Port port = 1; port <= links_.line_count(); ++port)
     if (!latency_pending_s_[port]) latency_pending_s_[port] = t_sample_s;
-    if (!wait_pending_s_[port]) wait_pending_s_[port] = t_sample_s;
-  }
 }
 
 void Engine::on_motor_bytes(Port port, double t_s, std::string_view bytes) {
@@ -97,7 +96,9 @@ void Engine::on_line_up(Port port, double t_s) {
 void Engine::on_line_down(Port port, double t_s, const std::string& why) {
   if (port >= kMaxPorts) return;
   latency_pending_s_[port].reset();
-  wait_pending_s_[port].reset();
+  for (kin::Axis a : kin::kAxes)
+    if (port != kValPort && links_.line_of(a) == port - 1)
+      queued_sample_s_[kin::axis_index(a)].reset();
   const bool stopping = phase() == Phase::stopping;
   supervisor_.on_line_down(port, t_s, why);
   if (!stopping) pump(t_s);
@@ -168,18 +169,33 @@ void Engine::pump(double t_s) {
     drivers::MotorLink& link = links_.line(i);
     std::string out;
     while (auto line = link.poll(t_s)) out.append(line->view());
-    if (out.empty()) continue;
-    // The sample's commands (or an S that replaced them) have left the window.
-    if (wait_pending_s_[port] && !link.motion_queued()) {
-      motor_wait_.add((t_s - *wait_pending_s_[port]) * 1e6);
-      wait_pending_s_[port].reset();
-    }
-    writes_.push_back(Write{port, std::move(out)});
+    note_released(i, t_s);
+    if (!out.empty()) writes_.push_back(Write{port, std::move(out)});
   }
   if (ingest_.polled() && supervisor_.line_up(kValPort) && !finished()) {
     std::string out;
     ingest_.poll(t_s, out);
     if (!out.empty()) writes_.push_back(Write{kValPort, std::move(out)});
+  }
+}
+
+void Engine::note_released(std::size_t line, double t_s) {
+  const drivers::MotorLink& link = links_.line(line);
+  // A stop drops what is queued, and a slew (aiming) replaces it: not released, not counted.
+  const std::uint64_t discards = link.events()[drivers::MotorLinkEvent::discarded_by_stop];
+  const bool dropped = std::exchange(discards_seen_[line], discards) != discards;
+  const Phase p = phase();
+  const bool commanding = p == Phase::stabilizing || p == Phase::unreachable ||
+                          p == Phase::holding || p == Phase::no_data;
+  for (kin::Axis a : kin::kAxes) {
+    std::optional<double>& queued = queued_sample_s_[kin::axis_index(a)];
+    if (!queued || links_.line_of(a) != line) continue;
+    if (dropped || !commanding) {
+      queued.reset();
+    } else if (!link.motion_queued(a)) {
+      motor_wait_.add((t_s - *queued) * 1e6);
+      queued.reset();
+    }
   }
 }
 

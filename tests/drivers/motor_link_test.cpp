@@ -74,20 +74,22 @@ TEST(MotorLink, NeverMoreUnansweredCommandsThanTheWindow) {
 
 TEST(MotorLink, AMotionIsQueuedUntilTheWindowLetsItOut) {
   MotorLink link(quiet_config());  // window 2
-  EXPECT_FALSE(link.motion_queued());
+  for (Axis a : kAxes) EXPECT_FALSE(link.motion_queued(a));
   link.set_velocity(Axis::tilt, 1);
   link.set_velocity(Axis::left, 2);
   link.set_velocity(Axis::right, 3);
-  EXPECT_TRUE(link.motion_queued()) << "set, not yet polled";
+  for (Axis a : kAxes) EXPECT_TRUE(link.motion_queued(a)) << "set, not yet polled";
   drain(link, 0.0);
-  EXPECT_TRUE(link.motion_queued()) << "VR waits for a slot";
+  EXPECT_FALSE(link.motion_queued(Axis::tilt));
+  EXPECT_FALSE(link.motion_queued(Axis::left));
+  EXPECT_TRUE(link.motion_queued(Axis::right)) << "VR waits for a slot";
   answer(link, "K\r\n", 0.01);
   EXPECT_EQ(drain(link, 0.01), (Lines{"VR 3.000\r"}));
-  EXPECT_FALSE(link.motion_queued());
+  EXPECT_FALSE(link.motion_queued(Axis::right));
   link.slew_to(Axis::tilt, 5);
-  EXPECT_TRUE(link.motion_queued()) << "a slew is a motion too";
+  EXPECT_TRUE(link.motion_queued(Axis::tilt)) << "a slew is a motion too";
   link.stop();
-  EXPECT_FALSE(link.motion_queued()) << "stop() drops it";
+  EXPECT_FALSE(link.motion_queued(Axis::tilt)) << "stop() drops it";
 }
 
 TEST(MotorLink, ANewerVelocityReplacesAnUnsentOneAndKeepsItsPlaceInLine) {

@@ -149,10 +149,18 @@ void print_status(const json& s) {
     row("config", "generation " + std::to_string(cfg.value("generation", 0)) + ", " +
                       cfg.value("path", std::string("?")) + ", last reload " +
                       cfg.value("last_reload", std::string("-")));
-  if (const auto& l = s.value("latency_us", json()); l.is_object())
-    row("latency", "sample to command p50 " + fixed(l.value("p50", json()), 0) + " µs, p99 " +
-                       fixed(l.value("p99", json()), 0) + " µs, max " + fixed(l.value("max", json()), 0) +
-                       " µs over " + std::to_string(l.value("count", 0)) + " samples");
+  // docs/daemon.md "Latency": the host's own time, the wait for the motor window, and the two
+  // with the write, apart.
+  auto latency = [&](const char* name, const char* key, const char* what) {
+    if (const auto& l = s.value(key, json()); l.is_object())
+      row(name, std::string(what) + " p50 " + fixed(l.value("p50", json()), 0) + " µs, p99 " +
+                    fixed(l.value("p99", json()), 0) + " µs, max " +
+                    fixed(l.value("max", json()), 0) + " µs over " +
+                    std::to_string(l.value("count", 0)));
+  };
+  latency("compute", "compute_us", "VAL read to commands handed out");
+  latency("motor wait", "motor_wait_us", "sample to commands let out by the window");
+  latency("latency", "latency_us", "sample to commands written");
   if (s.contains("last_error") && !s["last_error"].is_null())
     row("last error", s["last_error"].get<std::string>());
 }

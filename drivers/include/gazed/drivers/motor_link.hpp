@@ -161,12 +161,9 @@ class MotorLink {
 
   MotorLinkState state() const { return state_; }
   int unanswered() const { return static_cast<int>(in_flight_size_); }
-  /// True while a velocity or slew waits for a slot in the window (not yet handed out by poll()).
-  bool motion_queued() const {
-    for (const Motion& m : motion_)
-      if (m.pending) return true;
-    return false;
-  }
+  /// True while a velocity or slew of `axis` waits for a slot in the window (set, not yet
+  /// handed out by poll(), nor dropped by stop()).
+  bool motion_queued(Axis axis) const { return motion_[axis_index(axis)].pending; }
   /// Latest read-back of an axis (nullopt before the first P reply).
   std::optional<MotorLinkReport> last_angle(Axis axis) const { return last_angle_[axis_index(axis)]; }
   const MotorLinkConfig& config() const { return config_; }

@@ -104,6 +104,8 @@ class Engine {
   void handle_frame(const ValFrame& frame, double t_now_s);
   void apply(const control::StepResult& result, double t_sample_s);
   void pump(double t_s);
+  /// After line `line` was polled: the queued commands it let out (the motor wait).
+  void note_released(std::size_t line, double t_s);
   Reply run(const StatusQuery&, double t_s);
   Reply run(const SetTarget& c, double t_s);
   Reply run(const SetMode& c, double t_s);
@@ -123,10 +125,12 @@ class Engine {
 
   drivers::ValSample::Kind last_kind_ = drivers::ValSample::Kind::compound;
   std::uint64_t samples_ignored_ = 0;
-  /// The oldest sample whose commands a line's write has not completed / the link has not
-  /// handed out yet, per port.
+  /// The oldest sample whose commands a line's write has not completed, per port.
   std::array<std::optional<double>, kMaxPorts> latency_pending_s_{};
-  std::array<std::optional<double>, kMaxPorts> wait_pending_s_{};
+  /// The sample whose velocity waits in its link, per axis (the motor wait).
+  std::array<std::optional<double>, 3> queued_sample_s_{};
+  /// Each line's count of motions dropped by a stop, as last seen.
+  std::array<std::uint64_t, 3> discards_seen_{};
   LatencyHistogram latency_;
   LatencyHistogram motor_wait_;
   std::vector<Write> writes_;

@@ -66,11 +66,13 @@ struct Status {
   std::uint64_t motor_faults = 0;
   std::uint64_t aims = 0;
   std::string last_error;  ///< the last warning or error event; empty: none
-  /// A sample's stamp to the write of its commands completing (Engine::on_written): the motor
-  /// window's wait, the engine's own time and the write.
+  /// A sample's stamp to the next write to each motor line completing (Engine::on_written):
+  /// the engine's own time, the wait for the window when it is full, and the write.
   LatencyHistogram latency;
-  /// A sample's stamp to its commands leaving the motor link (the window let them out), on
-  /// the engine's clock: the wait for the controller's answers.
+  /// Each velocity command's wait for the controller: from the stamp of the sample it was
+  /// computed for to the motor link's window letting it out, on the engine's clock. One count
+  /// per command released (one replaced by a newer before it went counts as the newer; one
+  /// dropped by a stop or replaced by a slew is not counted).
   LatencyHistogram motor_wait;
 };
 
