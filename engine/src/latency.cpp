@@ -1,9 +1,7 @@
 #include "gazed/engine/latency.hpp"
 
-#include <cerrno>
+#include <algorithm>
 #include <cmath>
-#include <cstring>
-#include <string>
 
 namespace gazed::engine {
 

@@ -27,11 +27,10 @@ namespace gazed::daemon {
 // The engine's vocabulary, as the shell speaks it.
 using engine::Engine;
 using engine::EngineSetup;
+using engine::kValPort;
 using engine::LogEvent;
 using engine::Phase;
 using engine::Port;
-using engine::Write;
-using engine::kValPort;
 
 /// Calibration offsets (`gazectl zero`), kept in calibration.path as YAML:
 /// `offsets_deg: {tilt: ., pan_left: ., pan_right: .}`. A missing file is all zeros.
@@ -66,16 +65,17 @@ class App {
   std::string start();
   /// The exit status once the loop has ended: 0 after a clean stop, 1 when the engine failed.
   int exit_code() const { return exit_code_; }
-  /// Status as the control socket shows it.
-  nlohmann::json status() const;
-  /// SIGHUP: re-read the file; a valid, reloadable one is swapped in, otherwise refused.
-  nlohmann::json reload();
+  /// SIGTERM/SIGINT (and --duration): S to the motors, then the loop ends.
   void shutdown();
   /// "stabilizing (predictive), 1234 samples, commanded tilt ... °/s": refreshed by the loop
   /// on every flush; safe to read from another thread.
   std::string summary_line() const;
 
  private:
+  /// Status as the control socket shows it.
+  nlohmann::json status() const;
+  /// SIGHUP: re-read the file; a valid, reloadable one is swapped in, otherwise refused.
+  nlohmann::json reload();
   double now_s() const;
   void flush();
   /// Hands the engine's writes to the lines; the number of motor-line writes among them.

@@ -38,7 +38,6 @@ class ControlServer {
   std::error_code start();
   /// Closes the listener and every connection and removes the socket file.
   void stop();
-  std::size_t clients() const { return sessions_.size(); }
 
   class Session;
 

@@ -1,11 +1,11 @@
 #pragma once
-// The loop's own timing: sample arrival to command written, kept as a fixed
+// The loop's timing figures (docs/daemon.md "Latency"), each kept as a fixed
 // log-spaced histogram (no allocation per sample) with exact p50/p99 bounds
 // from the bucket edges.
 
 #include <array>
 #include <cstdint>
-#include <string>
+#include <utility>
 #include <vector>
 
 namespace gazed::engine {

@@ -110,11 +110,12 @@ class Supervisor {
   const std::array<double, 3>& commanded_dps() const { return commanded_dps_; }
   /// The engine handed the links a velocity for an axis.
   void commanded(kin::Axis axis, double dps) { commanded_dps_[kin::axis_index(axis)] = dps; }
-  bool motors_up() const;
   std::uint64_t motor_faults() const { return motor_faults_; }
   std::uint64_t aims() const { return aims_; }
 
  private:
+  /// Every motor line is up.
+  bool motors_up() const;
   void enter(Phase p, const std::string& reason);
   void begin_aim(double t_s, bool at_start);
   void check_aim_done(double t_s);
