@@ -4,6 +4,8 @@
 
 #include "gazed/engine/config_binding.hpp"
 
+#include "gazed/config/reload.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -45,8 +47,9 @@ control::StabilizerConfig stabilizer_config(const config::Config& c) {
   };
   s.tilt_limits = axis_limits(lim.tilt_deg);
   s.pan_limits = axis_limits(lim.pan_deg);
-  s.motor_baud = c.motors.baud;
-  s.motor_bits_per_byte = c.motors.bits_per_byte();
+  // The controller runs a command at its next 5 ms tick (PROTOCOLS.md): when the host cannot
+  // say which, half a tick late on average.
+  s.motor_delay_s = drivers::kControllerTickS / 2.0;
   // motors.delay_ms is the motor's velocity lag (first-order time constant,
   // PROTOCOLS.md).
   s.motor_lag_s = c.motors.delay_ms / 1000.0;
@@ -61,12 +64,52 @@ drivers::MotorLinkConfig motor_link_config(const config::Config& c) {
   m.buffer_size = c.motors.buffer_size;
   m.window = c.motors.in_flight;
   m.reply_timeout_s = c.motors.reply_timeout_ms / 1000.0;
+  m.timing.byte_s = static_cast<double>(c.motors.bits_per_byte()) / c.motors.baud;
+  m.timing.tick_s = drivers::kControllerTickS;
   m.position_period_s = c.motors.readback_hz > 0 ? 1.0 / c.motors.readback_hz : 0.0;
   const auto& lim = c.motors.limits;
+  // config::MotorLimits' intervals as the link's symmetric bounds.
   m.limits.tilt_deg = std::min(std::abs(lim.tilt_deg.min), std::abs(lim.tilt_deg.max));
   m.limits.pan_deg = std::min(std::abs(lim.pan_deg.min), std::abs(lim.pan_deg.max));
   m.limits.velocity_dps = lim.velocity_dps;
   return m;
+}
+
+drivers::ProbocomPollerConfig probocom_poller_config(const config::Config& c) {
+  drivers::ProbocomPollerConfig p;
+  p.rate_hz = c.val.poll_hz;
+  p.reply_timeout_s = c.val.reply_timeout_ms / 1000.0;
+  return p;
+}
+
+kin::Vec3 target_lab_mm(const config::StabilizationConfig& st) {
+  return {st.target_lab_mm[0], st.target_lab_mm[1], st.target_lab_mm[2]};
+}
+
+kin::Vec3 target_velocity_lab_mm_s(const config::StabilizationConfig& st) {
+  return {st.target_velocity_lab_mm_s[0], st.target_velocity_lab_mm_s[1],
+          st.target_velocity_lab_mm_s[2]};
+}
+
+ReloadPlan plan_reload(const config::Config& running, const config::Config& next) {
+  ReloadPlan plan;
+  for (const config::FieldChange& c : config::diff(running, next)) {
+    plan.changed.push_back(c.path);
+    if (!c.reloadable && !plan.not_reloadable) plan.not_reloadable = c.path;
+    plan.target |= (c.retunes & config::kRetuneTarget) != 0;
+    plan.stabilizer |= (c.retunes & config::kRetuneStabilizer) != 0;
+    plan.motor_links |= (c.retunes & config::kRetuneMotorLinks) != 0;
+    plan.poller |= (c.retunes & config::kRetunePoller) != 0;
+  }
+  return plan;
+}
+
+std::optional<std::string> check_retune(const ReloadPlan& plan, const config::Config& next,
+                                        bool polled) {
+  if (plan.motor_links)
+    if (auto bad = drivers::validate(motor_link_config(next))) return bad;
+  if (plan.poller && polled) return drivers::validate(probocom_poller_config(next));
+  return std::nullopt;
 }
 
 }  // namespace gazed::engine

@@ -72,8 +72,8 @@ TEST(StabilizerConfig, ErrorsNameTheField) {
   c.pan_limits.min_rad = c.pan_limits.max_rad;
   EXPECT_STREQ(check_config(c).field, "pan_limits");
   c = {};
-  c.motor_baud = 0;
-  EXPECT_STREQ(check_config(c).field, "motor_baud");
+  c.motor_delay_s = -0.001;
+  EXPECT_STREQ(check_config(c).field, "motor_delay_s");
   c = {};
   c.history_capacity = c.window;
   EXPECT_STREQ(check_config(c).field, "history_capacity");

@@ -72,6 +72,26 @@ TEST(MotorLink, NeverMoreUnansweredCommandsThanTheWindow) {
   EXPECT_EQ(link.events()[MotorLinkEvent::ack], 3U);
 }
 
+TEST(MotorLink, AMotionIsQueuedUntilTheWindowLetsItOut) {
+  MotorLink link(quiet_config());  // window 2
+  for (Axis a : kAxes) EXPECT_FALSE(link.motion_queued(a));
+  link.set_velocity(Axis::tilt, 1);
+  link.set_velocity(Axis::left, 2);
+  link.set_velocity(Axis::right, 3);
+  for (Axis a : kAxes) EXPECT_TRUE(link.motion_queued(a)) << "set, not yet polled";
+  drain(link, 0.0);
+  EXPECT_FALSE(link.motion_queued(Axis::tilt));
+  EXPECT_FALSE(link.motion_queued(Axis::left));
+  EXPECT_TRUE(link.motion_queued(Axis::right)) << "VR waits for a slot";
+  answer(link, "K\r\n", 0.01);
+  EXPECT_EQ(drain(link, 0.01), (Lines{"VR 3.000\r"}));
+  EXPECT_FALSE(link.motion_queued(Axis::right));
+  link.slew_to(Axis::tilt, 5);
+  EXPECT_TRUE(link.motion_queued(Axis::tilt)) << "a slew is a motion too";
+  link.stop();
+  EXPECT_FALSE(link.motion_queued(Axis::tilt)) << "stop() drops it";
+}
+
 TEST(MotorLink, ANewerVelocityReplacesAnUnsentOneAndKeepsItsPlaceInLine) {
   MotorLinkConfig c = quiet_config();
   c.window = 1;

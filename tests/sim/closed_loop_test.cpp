@@ -256,13 +256,10 @@ TEST(ClosedLoop, TheMotorsStayInsideTheStabilizersRangeUnderRandomMotion) {
   }
 }
 
-// DISABLED: it fails with gazed as it is (drift 4.7°, rms 2.7° against 0.037° with read-backs):
-// the Engine never tells the stabilizer when a velocity command executed
-// (control::Stabilizer::on_command_executed is called nowhere; drivers::MotorLink reports no
-// K), so without read-backs the axis models assume every command took effect when it was
-// decided. sim's own host fed it the controller's reply times and passed. Enable it when the
-// engine passes the K replies on.
-TEST(ClosedLoop, DISABLED_DeadReckoningWithoutReadBacksDoesNotDrift) {
+// Without read-backs the axis models are timed by the controller's K answers alone
+// (MotorLinkReport::Kind::executed -> Stabilizer::on_command_executed). Before the engine
+// passed them on, this drifted 4.7° in 2 minutes (rms 2.7°).
+TEST(ClosedLoop, DeadReckoningWithoutReadBacksDoesNotDrift) {
   // No P read-backs at all (motors.readback_hz 0): the model of each axis integrates the
   // commands, timed by the controller's replies; over two minutes no angle error builds up.
   // The bound is the same run with gazed's read-backs (5 Hz per axis), not an absolute
@@ -273,6 +270,9 @@ TEST(ClosedLoop, DISABLED_DeadReckoningWithoutReadBacksDoesNotDrift) {
   c.motors.readback_hz = 0;
   LoopOptions without = run_of("circle", config::Mode::predictive, c);
   without.read_jitter_s = 0.003;
+  // Without read-backs the start-up slew is confirmed by its deadline only (5 s, the angles
+  // being unknown), during which the arm moves on: both runs are judged from 10 s.
+  with.world.truth_from_s = without.world.truth_from_s = 10.0;
   const LoopResult a = run_closed_loop(with, 120.0), b = run_closed_loop(without, 120.0);
   EXPECT_GT(a.host.position_lines, 1000u);
   EXPECT_EQ(b.host.position_lines, 0u);

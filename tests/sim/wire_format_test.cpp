@@ -296,31 +296,17 @@ TEST(WireFormatRoundTrip, MotorRepliesAtTheRoundingEdges) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Byte counts (control/ counts a command's bytes, never formats it)
+// Byte counts: the codec's frames are the only count (control/ is told times, never bytes)
 
-TEST(WireFormat, VLMinus5Point73Is10BytesOr10Point4msAt9600Baud) {
+TEST(WireFormat, VLMinus5Point73Is10Bytes) {
   EXPECT_EQ(format_command({MotorCommand::Kind::velocity, Axis::left, -5.73}).size(), 10U);
-  EXPECT_NEAR(control::wire_time_s(10, 9600), 0.0104167, 1e-7);
 }
 
-TEST(WireFormat, TheControllersByteCountAgreesWithTheEncodedCommand) {
-  // control/ counts the bytes of a velocity command without formatting it; drivers/' encoder
-  // is the independent reference.
-  for (double v = -95.0; v <= 95.0; v += 0.0737) {
-    const double r = control::round_velocity_dps(v);
-    EXPECT_EQ(
-        control::velocity_command_bytes(r),
-        static_cast<int>(format_command({MotorCommand::Kind::velocity, Axis::tilt, r}).size()))
-        << r;
-  }
-  for (double r : {0.0, 9.999, 10.0, -9.999, -10.0, 99.999, -100.0, 0.001, -0.001}) {
-    EXPECT_EQ(
-        control::velocity_command_bytes(r),
-        static_cast<int>(format_command({MotorCommand::Kind::velocity, Axis::tilt, r}).size()))
-        << r;
-  }
+TEST(WireFormat, AVelocityRoundedForTheWireHasNoNegativeZero) {
   EXPECT_EQ(control::round_velocity_dps(-0.0004), 0.0);
   EXPECT_FALSE(std::signbit(control::round_velocity_dps(-0.0004)));
+  EXPECT_EQ(format_command({MotorCommand::Kind::velocity, Axis::tilt, control::round_velocity_dps(-0.0004)}),
+            "VT 0.000\r");
 }
 
 }  // namespace

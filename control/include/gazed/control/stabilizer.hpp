@@ -23,6 +23,7 @@
 #include "gazed/control/limits.hpp"
 #include "gazed/control/pid.hpp"
 #include "gazed/control/tuning.hpp"
+#include "gazed/kinematics/axis.hpp"
 #include "gazed/kinematics/head.hpp"
 #include "gazed/kinematics/head_geometry.hpp"
 
@@ -38,9 +39,9 @@ enum class Method : std::uint8_t { predictive, differencing, jacobian };
 const char* to_string(Method m);
 std::optional<Method> method_from_string(std::string_view name);
 
-/// Head axes in the order of every per-axis array here (PROTOCOLS.md letters T, L, R).
-enum class Axis : std::uint8_t { tilt = 0, left = 1, right = 2 };
-constexpr std::size_t index(Axis a) { return static_cast<std::size_t>(a); }
+/// Head axes in the order of every per-axis array here (kinematics/axis.hpp).
+using kin::Axis;
+using kin::axis_index;
 
 /// What the PID of the differencing and Jacobian methods is fed, and how its output becomes a
 /// command. The reports leave it open; docs/stabilization.md "PID input" compares both.
@@ -83,10 +84,8 @@ struct StabilizerConfig {
   kin::AngleRange controller_tilt_range{kin::deg_to_rad(-40.0), kin::deg_to_rad(40.0)};
   kin::AngleRange controller_pan_range{kin::deg_to_rad(-60.0), kin::deg_to_rad(60.0)};
 
-  /// The motor line (PROTOCOLS.md: 9600 baud 8N1) and the controller's timing.
-  double motor_baud = 9600;
-  double motor_bits_per_byte = 10;
-  /// From a command's last byte arriving to its execution: half the 5 ms execution period.
+  /// How late a command may run after the host expects it (the controller's tick, when the
+  /// host does not know its phase): the range approach allows twice this.
   double motor_delay_s = 0.0025;
   /// The controller's first-order velocity lag time constant.
   double motor_lag_s = 0.020;
@@ -149,6 +148,14 @@ struct StepResult {
   bool any_send() const { return axes[0].send || axes[1].send || axes[2].send; }
 };
 
+/// When the host expects each axis's next velocity command to run at the controller, s: its
+/// motor link's reckoning of the window, the line and the controller's ticks
+/// (drivers::MotorLink::predict_execution_s). The command takes effect then. The host frames
+/// the commands and knows the line; control does not, so it is told the times.
+struct MotorLineTiming {
+  AxisArray execution_s{};
+};
+
 class Stabilizer {
  public:
   explicit Stabilizer(const kin::HeadModel& head, const StabilizerConfig& config = {});
@@ -177,6 +184,8 @@ class Stabilizer {
   bool has_target() const { return has_target_; }
   /// The target's position at t_s.
   kin::Vec3 target_at(double t_s) const;
+  /// The target's LAB velocity, mm/s.
+  const kin::Vec3& target_velocity() const { return target_velocity_; }
 
   /// Switches method at the next sample, bumplessly.
   void set_method(Method m) { pending_method_ = m; }
@@ -197,16 +206,22 @@ class Stabilizer {
   void on_motors_stopped(double t_s);
 
   /// One sample: history, estimate, method, limits. t_now_s is when this step runs (stamp plus
-  /// the processing so far); line_backlog_s how long the motor line is still busy with bytes
-  /// already queued. Commands marked `send` are assumed sent now, in axis order.
-  const StepResult& step(const PoseSample& sample, double t_now_s, double line_backlog_s = 0.0);
+  /// the processing so far); `line` how the motor line delays the commands. Commands marked
+  /// `send` are assumed sent now, in axis order.
+  const StepResult& step(const PoseSample& sample, double t_now_s, const MotorLineTiming& line);
   /// No new sample: stops the head when the stream is stale.
-  const StepResult& tick(double t_now_s, double line_backlog_s = 0.0);
+  const StepResult& tick(double t_now_s, const MotorLineTiming& line);
+  /// The same for a caller without a motor line (the tests): every command runs
+  /// motor_delay_s after t_now_s.
+  const StepResult& step(const PoseSample& sample, double t_now_s) {
+    return step(sample, t_now_s, immediate_line(t_now_s));
+  }
+  const StepResult& tick(double t_now_s) { return tick(t_now_s, immediate_line(t_now_s)); }
   const StepResult& last() const { return result_; }
 
   const PoseHistory& history() const { return history_; }
   const PoseFilter& filter() const { return filter_; }
-  const AxisModel& axis_model(Axis a) const { return models_[index(a)]; }
+  const AxisModel& axis_model(Axis a) const { return models_[axis_index(a)]; }
   const kin::HeadModel& head() const { return head_; }
 
  private:
@@ -215,7 +230,8 @@ class Stabilizer {
     double hold_s = 0;                 // until the next command of the same axis
     double reaction_s = 0;             // for the range approach
   };
-  Timing timing(double t_now, double backlog) const;
+  Timing timing(double t_now, const MotorLineTiming& line) const;
+  MotorLineTiming immediate_line(double t_now_s) const;
   const AxisLimits& limits(std::size_t axis) const { return axis == 0 ? config_.tilt_limits : config_.pan_limits; }
   bool in_range(const AxisArray& aim) const;
   /// The method's desired velocities; false with result_.status set when there are none.

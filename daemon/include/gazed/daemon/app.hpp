@@ -4,8 +4,9 @@
 
 #include "gazed/config/config.hpp"
 #include "gazed/daemon/control_server.hpp"
-#include "gazed/engine/engine.hpp"
 #include "gazed/daemon/notify.hpp"
+#include "gazed/engine/engine.hpp"
+#include "gazed/engine/latency.hpp"
 #include "gazed/serial/byte_stream.hpp"
 #include "gazed/serial/clock.hpp"
 
@@ -26,11 +27,10 @@ namespace gazed::daemon {
 // The engine's vocabulary, as the shell speaks it.
 using engine::Engine;
 using engine::EngineSetup;
+using engine::kValPort;
 using engine::LogEvent;
 using engine::Phase;
 using engine::Port;
-using engine::Write;
-using engine::kValPort;
 
 /// Calibration offsets (`gazectl zero`), kept in calibration.path as YAML:
 /// `offsets_deg: {tilt: ., pan_left: ., pan_right: .}`. A missing file is all zeros.
@@ -65,18 +65,24 @@ class App {
   std::string start();
   /// The exit status once the loop has ended: 0 after a clean stop, 1 when the engine failed.
   int exit_code() const { return exit_code_; }
-  /// Status as the control socket shows it.
-  nlohmann::json status() const;
-  /// SIGHUP: re-read the file; a valid, reloadable one is swapped in, otherwise refused.
-  nlohmann::json reload();
+  /// SIGTERM/SIGINT (and --duration): S to the motors, then the loop ends.
   void shutdown();
   /// "stabilizing (predictive), 1234 samples, commanded tilt ... °/s": refreshed by the loop
   /// on every flush; safe to read from another thread.
   std::string summary_line() const;
 
  private:
+  /// Status as the control socket shows it.
+  nlohmann::json status() const;
+  /// SIGHUP: re-read the file; a valid, reloadable one is swapped in, otherwise refused.
+  nlohmann::json reload();
   double now_s() const;
   void flush();
+  /// Hands the engine's writes to the lines; the number of motor-line writes among them.
+  std::size_t write_out();
+  /// A control-socket request (parsed by control_json), answered.
+  nlohmann::json handle_request(const nlohmann::json& request);
+  void log_status_line();
   void schedule();
   void on_timer(const boost::system::error_code& ec);
   void on_stream_event(Port port, const serial::StreamEvent& e);
@@ -90,6 +96,9 @@ class App {
   serial::SteadyClock clock_;
   double start_s_ = 0;
   std::unique_ptr<Engine> engine_;
+  /// The host's own compute time: a VAL read's completion to the engine's motor bytes handed
+  /// to the line, on the steady clock (status "compute_us"; docs/performance.md).
+  engine::LatencyHistogram compute_;
   std::vector<std::unique_ptr<serial::ByteStream>> lines_;  ///< index = engine port
   std::unique_ptr<ControlServer> control_;
   Notifier notifier_;

@@ -19,8 +19,10 @@
 
 namespace gazed::drivers {
 
-/// What the link lets reach a motor (defaults: the simulator's limits, PROTOCOLS.md).
-struct MotorLimits {
+/// What the link lets reach a motor: slew targets and velocities beyond these are clamped to
+/// them (defaults: the simulator's limits, PROTOCOLS.md). Not config::MotorLimits, the
+/// daemon's `motors.limits` intervals, which the config binding turns into these.
+struct LinkLimits {
   double tilt_deg = 40.0;      ///< slew targets of T within [-tilt_deg, tilt_deg]
   double pan_deg = 60.0;       ///< slew targets of L and R within [-pan_deg, pan_deg]
   double velocity_dps = 90.0;  ///< |velocity| of any axis
@@ -41,7 +43,7 @@ struct MotorLinkConfig {
   /// A velocity equal to the last one sent for the axis (and not since disturbed by an error,
   /// a slew, a stop or a timeout) is not sent again.
   bool suppress_repeats = true;
-  MotorLimits limits;
+  LinkLimits limits;
   /// The line's and the controller's timing (wire time of a byte, the 5 ms tick): dates each
   /// reply's execution (MotorLinkReport::executed_s) and predicts when a command would run.
   ControllerTimingConfig timing;
@@ -149,7 +151,7 @@ class MotorLink {
   /// read-back of each axis keeps its time, the following ones use the new period) and the
   /// limits (a motion queued but not yet sent is clamped to them). Everything else of the
   /// configuration stays. Returns validate()'s error, changing nothing, for a bad period.
-  std::optional<std::string> retune(double position_period_s, const MotorLimits& limits);
+  std::optional<std::string> retune(double position_period_s, const LinkLimits& limits);
 
   /// The next line to write now, if the window and the state allow one. Also detects reply
   /// timeouts and schedules P read-backs, so call it at next_deadline_s() at the latest.
@@ -176,6 +178,9 @@ class MotorLink {
   void predict_execution_s(double now_s, const std::array<std::size_t, 3>& bytes,
                            std::array<double, 3>& execution_s) const;
   const ControllerTiming& timing() const { return timing_; }
+  /// True while a velocity or slew of `axis` waits for a slot in the window (set, not yet
+  /// handed out by poll(), nor dropped by stop()).
+  bool motion_queued(Axis axis) const { return motion_[axis_index(axis)].pending; }
   /// Latest read-back of an axis (nullopt before the first P reply).
   std::optional<MotorLinkReport> last_angle(Axis axis) const { return last_angle_[axis_index(axis)]; }
   const MotorLinkConfig& config() const { return config_; }
@@ -272,7 +277,7 @@ class MotorLinks {
   /// S on every line.
   void stop();
   /// MotorLink::retune on every line.
-  std::optional<std::string> retune(double position_period_s, const MotorLimits& limits);
+  std::optional<std::string> retune(double position_period_s, const LinkLimits& limits);
 
  private:
   static MotorLinkConfig config_for(MotorTopology topology, const MotorLinkConfig& base, std::size_t line);
