@@ -35,15 +35,6 @@ std::string_view to_string(FlowControl v) {
   return "?";
 }
 
-std::string_view to_string(Mode v) {
-  switch (v) {
-    case Mode::predictive: return "predictive";
-    case Mode::differencing: return "differencing";
-    case Mode::jacobian: return "jacobian";
-  }
-  return "?";
-}
-
 std::string_view to_string(LogLevel v) {
   switch (v) {
     case LogLevel::trace: return "trace";
@@ -82,7 +73,8 @@ kin::PumaModel ArmConfig::puma() const {
   if (dh) {
     for (std::size_t i = 0; i < 6; ++i) {
       const DhRow& r = (*dh)[i];
-      m.links[i] = kin::DhLink{r.d_mm, r.a_mm, kin::deg_to_rad(r.alpha_deg), kin::deg_to_rad(r.offset_deg), r.sign};
+      m.links[i] = kin::DhLink{r.d_mm, r.a_mm, kin::deg_to_rad(r.alpha_deg),
+                               kin::deg_to_rad(r.offset_deg), r.sign};
     }
   }
   if (base) m.lab_from_base = kin::relative_transform(kin::Loc::from_val(*base));
@@ -99,14 +91,6 @@ std::string_view to_string(Scenario v) {
     case Scenario::step: return "step";
     case Scenario::random: return "random";
     case Scenario::moving_target: return "moving-target";
-  }
-  return "?";
-}
-
-std::string_view to_string(PidInput v) {
-  switch (v) {
-    case PidInput::desired_velocity: return "desired_velocity";
-    case PidInput::velocity_error: return "velocity_error";
   }
   return "?";
 }
@@ -138,7 +122,8 @@ const std::vector<ParamInfo>& parameters() {
 
 const ParamInfo* find_parameter(std::string_view path) {
   const auto& infos = parameters();
-  const auto it = std::find_if(infos.begin(), infos.end(), [&](const ParamInfo& p) { return p.path == path; });
+  const auto it =
+      std::find_if(infos.begin(), infos.end(), [&](const ParamInfo& p) { return p.path == path; });
   return it == infos.end() ? nullptr : &*it;
 }
 
@@ -148,8 +133,10 @@ namespace {
 std::string cell(std::string_view s) {
   std::string out;
   for (char ch : s) {
-    if (ch == '|') out += "\\|";
-    else out += ch;
+    if (ch == '|')
+      out += "\\|";
+    else
+      out += ch;
   }
   return out;
 }
@@ -181,7 +168,8 @@ std::string to_yaml(const Config& config) {
   for (const detail::Decl& d : detail::declarations()) {
     std::vector<std::string> parts;
     std::string_view path = d.info.path;
-    for (std::size_t dot; (dot = path.find('.')) != std::string_view::npos; path.remove_prefix(dot + 1))
+    for (std::size_t dot; (dot = path.find('.')) != std::string_view::npos;
+         path.remove_prefix(dot + 1))
       parts.emplace_back(path.substr(0, dot));
     std::size_t common = 0;
     while (common < open.size() && common < parts.size() && open[common] == parts[common]) ++common;
@@ -236,7 +224,8 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
     for (std::size_t j = 1; j <= m; ++j) {
       const std::size_t cost = lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1;
       d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) && lower(a[i - 2]) == lower(b[j - 1]))
+      if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) &&
+          lower(a[i - 2]) == lower(b[j - 1]))
         d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   }
@@ -263,9 +252,10 @@ std::string quote(std::string_view s) {
 }
 
 std::string join_path(std::string_view base_dir, std::string_view p) {
-  std::string full = (p.starts_with('/') || base_dir.empty())
-                         ? std::string(p)
-                         : std::string(base_dir) + (base_dir.ends_with('/') ? "" : "/") + std::string(p);
+  std::string full =
+      (p.starts_with('/') || base_dir.empty())
+          ? std::string(p)
+          : std::string(base_dir) + (base_dir.ends_with('/') ? "" : "/") + std::string(p);
   // Drop "./" segments so that the same file always reads the same.
   for (std::size_t pos; (pos = full.find("/./")) != std::string::npos;) full.erase(pos, 2);
   if (full.starts_with("./") && full.size() > 2) full.erase(0, 2);

@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <climits>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <set>
@@ -38,7 +38,8 @@ struct Shape {
     for (const Decl& d : detail::declarations()) {
       std::string_view path = d.info.path;
       std::string prefix;
-      for (std::size_t dot; (dot = path.find('.')) != std::string_view::npos; path.remove_prefix(dot + 1)) {
+      for (std::size_t dot; (dot = path.find('.')) != std::string_view::npos;
+           path.remove_prefix(dot + 1)) {
         add_child(prefix, std::string(path.substr(0, dot)));
         prefix = join(prefix, path.substr(0, dot));
         sections.insert(prefix);
@@ -71,7 +72,8 @@ std::string unknown_key_message(std::string_view prefix, std::string_view name) 
       }
     }
   }
-  if (best_d <= std::max<std::size_t>(2, name.size() / 3)) return "unknown key (did you mean " + best + "?)";
+  if (best_d <= std::max<std::size_t>(2, name.size() / 3))
+    return "unknown key (did you mean " + best + "?)";
   // The same name in another section: "window" written under val.
   for (const Decl& d : detail::declarations()) {
     const std::string_view p = d.info.path;
@@ -82,7 +84,9 @@ std::string unknown_key_message(std::string_view prefix, std::string_view name) 
   if (const auto it = s.children.find(prefix); it != s.children.end()) {
     for (const std::string& c : it->second) known += (known.empty() ? "" : ", ") + c;
   }
-  return "unknown key; " + (prefix.empty() ? std::string("the sections are ") : join(prefix, "") + "* keys are ") + known;
+  return "unknown key; " +
+         (prefix.empty() ? std::string("the sections are ") : join(prefix, "") + "* keys are ") +
+         known;
 }
 
 // Where each key of the file was, and which values were refused.
@@ -112,7 +116,8 @@ void walk(const YAML::Node& node, const std::string& prefix, const YAML::Mark& a
     const std::string name = key.Scalar();
     const std::string path = join(prefix, name);
     if (const auto [f, inserted] = first_line.emplace(name, key.Mark().line + 1); !inserted) {
-      r.error(key.Mark(), path, "duplicate key (first given on line " + std::to_string(f->second) + ")");
+      r.error(key.Mark(), path,
+              "duplicate key (first given on line " + std::to_string(f->second) + ")");
       seen.refused.insert(path);
       continue;
     }
@@ -152,8 +157,10 @@ class Rules {
   }
   void error(const std::string& key, std::string message) {
     const auto it = seen_.marks.find(key);
-    if (it != seen_.marks.end()) r_.error(it->second, key, std::move(message));
-    else r_.error(key, std::move(message));
+    if (it != seen_.marks.end())
+      r_.error(it->second, key, std::move(message));
+    else
+      r_.error(key, std::move(message));
   }
   // The first of the keys the file gives (for the error's place), else the first key.
   std::string given(std::initializer_list<std::string> keys) const {
@@ -183,14 +190,18 @@ class Rules {
       list += (i == 0 ? "" : i + 1 == missing.size() ? " and " : ", ") + missing[i];
     error(given({"motors.tilt", "motors.left", "motors.right"}),
           list + (missing.size() == 1 ? " is" : " are") +
-              " missing: one controller per axis needs all of motors.tilt, motors.left and motors.right");
+              " missing: one controller per axis needs all of motors.tilt, motors.left and "
+              "motors.right");
   }
 
   void distinct_lines() {
-    if (!usable({"val.device", "motors.device", "motors.tilt", "motors.left", "motors.right"})) return;
+    if (!usable({"val.device", "motors.device", "motors.tilt", "motors.left", "motors.right"}))
+      return;
     const std::vector<std::pair<std::string, const std::string*>> lines{
-        {"val.device", &c_.val.device},     {"motors.device", &c_.motors.device},
-        {"motors.tilt", &c_.motors.tilt},   {"motors.left", &c_.motors.left},
+        {"val.device", &c_.val.device},
+        {"motors.device", &c_.motors.device},
+        {"motors.tilt", &c_.motors.tilt},
+        {"motors.left", &c_.motors.left},
         {"motors.right", &c_.motors.right}};
     for (std::size_t i = 0; i < lines.size(); ++i) {
       for (std::size_t j = 0; j < i; ++j) {
@@ -228,15 +239,16 @@ class Rules {
     }
     if (c_.watchdog.stream_timeout_ms < 2 * period_ms) {
       error(given({"watchdog.stream_timeout_ms", "val.poll_hz", "val.baud", "val.protocol"}),
-            std::to_string(c_.watchdog.stream_timeout_ms) + " ms is shorter than two VAL sample periods (2 x " +
-                number(period_ms) + " ms with " + why + "): the watchdog would stop the head between samples");
+            std::to_string(c_.watchdog.stream_timeout_ms) +
+                " ms is shorter than two VAL sample periods (2 x " + number(period_ms) +
+                " ms with " + why + "): the watchdog would stop the head between samples");
     }
   }
 
-  // The g-h-k form of config.hpp (FilterGains) is stable iff 0 < alpha < 2,
+  // The g-h-k form of control/estimator.hpp (AbgGains) is stable iff 0 < alpha < 2,
   // 0 < beta < 4 - 2 alpha and 0 <= gamma < alpha beta / (2 - alpha) (Jury's test on the
   // characteristic polynomial of its error dynamics; gamma = 0 is the alpha-beta filter).
-  void filter_stability(const std::string& s, const FilterGains& f) {
+  void filter_stability(const std::string& s, const control::AbgGains& f) {
     const std::string a = s + ".alpha", b = s + ".beta", g = s + ".gamma";
     if (!usable({a, b, g})) return;
     if (!(f.beta < 4 - 2 * f.alpha)) {
@@ -247,9 +259,10 @@ class Rules {
     }
     const double gamma_max = f.alpha * f.beta / (2 - f.alpha);
     if (!(f.gamma < gamma_max)) {
-      error(given({g, a, b}), "gamma " + number(f.gamma) +
-                                  " makes the filter unstable: it must be below alpha beta / (2 - alpha) = " +
-                                  number(gamma_max));
+      error(given({g, a, b}),
+            "gamma " + number(f.gamma) +
+                " makes the filter unstable: it must be below alpha beta / (2 - alpha) = " +
+                number(gamma_max));
     }
   }
 
@@ -263,8 +276,8 @@ class Rules {
     for (const auto& [key, range] : ranges) {
       if (!usable({m, key})) continue;
       if (!(range->max - range->min > 2 * margin)) {
-        error(given({m, key}), number(margin) + " deg at both ends leaves nothing of " + key + " [" +
-                                   number(range->min) + ", " + number(range->max) + "]");
+        error(given({m, key}), number(margin) + " deg at both ends leaves nothing of " + key +
+                                   " [" + number(range->min) + ", " + number(range->max) + "]");
       }
     }
   }
@@ -276,11 +289,13 @@ class Rules {
     const ArmConfig& a = c_.arm;
     if (a.model == ArmModel::custom && !a.dh) {
       error(given({"arm.model", "arm.dh"}),
-            "arm.model custom needs arm.dh: 6 rows [d_mm, a_mm, alpha_deg, offset_deg, sign], one per joint");
+            "arm.model custom needs arm.dh: 6 rows [d_mm, a_mm, alpha_deg, offset_deg, sign], one "
+            "per joint");
     } else if (a.model != ArmModel::custom && a.dh) {
-      error(given({"arm.dh", "arm.model"}), std::string("arm.dh is only read with arm.model custom; ") +
-                                                std::string(to_string(a.model)) +
-                                                " has its own table (set arm.model: custom to use this one)");
+      error(given({"arm.dh", "arm.model"}),
+            std::string("arm.dh is only read with arm.model custom; ") +
+                std::string(to_string(a.model)) +
+                " has its own table (set arm.model: custom to use this one)");
     }
   }
 

@@ -675,9 +675,11 @@ const std::vector<int> kBaudRates{
 constexpr std::array kProtocols{Protocol::robotalk, Protocol::probocom};
 constexpr std::array kParities{Parity::none, Parity::even, Parity::odd};
 constexpr std::array kFlowControls{FlowControl::none, FlowControl::rtscts, FlowControl::xonxoff};
-constexpr std::array kModes{Mode::predictive, Mode::differencing, Mode::jacobian};
+constexpr std::array kModes{control::Method::predictive, control::Method::differencing,
+                            control::Method::jacobian};
 constexpr std::array kArmModels{ArmModel::rochester_lab, ArmModel::puma560, ArmModel::custom};
-constexpr std::array kPidInputs{PidInput::desired_velocity, PidInput::velocity_error};
+constexpr std::array kPidInputs{control::PidInput::desired_velocity,
+                                control::PidInput::velocity_error};
 constexpr std::array kLogLevels{LogLevel::trace, LogLevel::debug,    LogLevel::info, LogLevel::warn,
                                 LogLevel::error, LogLevel::critical, LogLevel::off};
 constexpr std::array kScenarios{Scenario::circle, Scenario::sweep_y, Scenario::sweep_o,
@@ -718,8 +720,8 @@ void add_serial(std::vector<Decl>& t, const std::string& s, const std::string& l
 
 // The five gains of one TR394 5 PID.
 template <class Gains>
-void add_pid(std::vector<Decl>& t, const std::string& s, const std::string& axis, PidGains def,
-             Gains gains) {
+void add_pid(std::vector<Decl>& t, const std::string& s, const std::string& axis,
+             control::PidGains def, Gains gains) {
   t.push_back(real(
       s + ".kp", def.kp, {0, 100}, "", kStabilizer,
       axis + " proportional gain Kp (TR394 5)", [gains](auto& c) -> auto& { return gains(c).kp; }));
@@ -741,10 +743,10 @@ void add_pid(std::vector<Decl>& t, const std::string& s, const std::string& axis
       axis + " global gain Kg (TR394 5)", [gains](auto& c) -> auto& { return gains(c).kg; }));
 }
 
-// The three gains of one g-h-k filter (config.hpp FilterGains).
+// The three gains of one g-h-k filter (control/estimator.hpp AbgGains).
 template <class Gains>
 void add_filter(std::vector<Decl>& t, const std::string& s, const std::string& what,
-                FilterGains def, Gains gains) {
+                control::AbgGains def, Gains gains) {
   t.push_back(real(
       s + ".alpha", def.alpha, {0, 1, true}, "", kStabilizer,
       "predictive: " + what + " filter gain on the residual", [gains](auto& c) -> auto& {
@@ -877,7 +879,7 @@ std::vector<Decl> build_table() {
 
   // --- stabilization (TR394 5-7)
   t.push_back(choice(
-      "stabilization.mode", Mode::predictive, kModes, kStabilizer,
+      "stabilization.mode", control::Method::predictive, kModes, kStabilizer,
       "predictive (default), differencing (TR394 5, eq. 6) or jacobian (TR394 "
       "6.1); switches bumplessly",
       [](auto& c) -> auto& { return c.stabilization.mode; }));
@@ -900,7 +902,7 @@ std::vector<Decl> build_table() {
       "\"threshold\": 4)",
       [](auto& c) -> auto& { return c.stabilization.send_every; }));
   t.push_back(choice(
-      "stabilization.pid_input", PidInput::desired_velocity, kPidInputs, kStabilizer,
+      "stabilization.pid_input", control::PidInput::desired_velocity, kPidInputs, kStabilizer,
       "differencing/jacobian: the PID is fed the desired rate, or desired "
       "minus commanded rate",
       [](auto& c) -> auto& { return c.stabilization.pid_input; }));

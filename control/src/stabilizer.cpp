@@ -24,6 +24,14 @@ std::optional<Method> method_from_string(std::string_view name) {
   return std::nullopt;
 }
 
+const char* to_string(PidInput p) {
+  switch (p) {
+    case PidInput::desired_velocity: return "desired_velocity";
+    case PidInput::velocity_error: return "velocity_error";
+  }
+  return "unknown";
+}
+
 const char* to_string(Status s) {
   switch (s) {
     case Status::ok: return "ok";
@@ -55,7 +63,7 @@ ConfigError check_config(const StabilizerConfig& c) {
   if (c.window < 1) return {"window", "must be at least 1"};
   if (c.history_capacity <= c.window) return {"history_capacity", "must exceed window"};
   if (c.send_every < 1) return {"send_every", "must be at least 1"};
-  if (c.predictive_send_every < 1) return {"predictive_send_every", "must be at least 1"};
+  if (c.predictive.send_every < 1) return {"predictive.send_every", "must be at least 1"};
   if (!valid_pid(c.tilt_pid)) return {"tilt_pid", "gains must be finite with 0 <= c < 1"};
   if (!valid_pid(c.pan_pid)) return {"pan_pid", "gains must be finite with 0 <= c < 1"};
   if (!c.predictive.position.valid()) return {"predictive.position", "alpha-beta-gamma gains are not a stable filter"};
@@ -186,7 +194,8 @@ Stabilizer::Timing Stabilizer::timing(double t_now, double backlog) const {
     t += wire_time_s(bytes, config_.motor_baud, config_.motor_bits_per_byte);
     tm.t_effect[i] = t + config_.motor_delay_s;
   }
-  const int every = method_ == Method::predictive ? config_.predictive_send_every : config_.send_every;
+  const int every =
+      method_ == Method::predictive ? config_.predictive.send_every : config_.send_every;
   tm.hold_s = sample_interval_s() * every;
   // The axis keeps the command for a hold interval, then decelerates through the lag: the
   // range approach allows for both, plus half an interval for the discrete deceleration and
@@ -428,7 +437,8 @@ const StepResult& Stabilizer::step(const PoseSample& sample, double t_now, doubl
   // Entering a PID method: its PIDs start from the steady state of their present input, so
   // that no stale error or derivative kick reaches the command (bumpless transfer).
   if (switched) prime_pids_ = method_ != Method::predictive;
-  const int every = method_ == Method::predictive ? config_.predictive_send_every : config_.send_every;
+  const int every =
+      method_ == Method::predictive ? config_.predictive.send_every : config_.send_every;
   const bool send_sample = (method_samples_ - 1) % static_cast<std::uint64_t>(every) == 0;
 
   const Timing tm = timing(t_now, backlog);

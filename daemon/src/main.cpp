@@ -136,7 +136,8 @@ int main(int argc, char** argv) {
   }
   logger->info("gazed started ({}): target ({}, {}, {}) mm, mode {}", config_path,
                config.stabilization.target_lab_mm[0], config.stabilization.target_lab_mm[1],
-               config.stabilization.target_lab_mm[2], gazed::config::to_string(config.stabilization.mode));
+               config.stabilization.target_lab_mm[2],
+               gazed::control::to_string(config.stabilization.mode));
   boost::asio::steady_timer stop_timer(io);
   if (duration_s > 0) {
     stop_timer.expires_after(std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(duration_s)));

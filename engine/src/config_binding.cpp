@@ -12,29 +12,13 @@ namespace gazed::engine {
 control::StabilizerConfig stabilizer_config(const config::Config& c) {
   control::StabilizerConfig s;
   const auto& st = c.stabilization;
-  switch (st.mode) {
-    case config::Mode::predictive: s.method = control::Method::predictive; break;
-    case config::Mode::differencing: s.method = control::Method::differencing; break;
-    case config::Mode::jacobian: s.method = control::Method::jacobian; break;
-  }
+  s.method = st.mode;
   s.window = static_cast<std::size_t>(st.window);
   s.send_every = st.send_every;
-  s.predictive_send_every = st.predictive.send_every;
-  auto gains = [](const config::PidGains& g) {
-    return control::PidGains{g.kp, g.ki, g.kd, g.c, g.kg};
-  };
-  s.tilt_pid = gains(st.pid.tilt);
-  s.pan_pid = gains(st.pid.pan);
-  s.pid_input = st.pid_input == config::PidInput::desired_velocity
-                    ? control::PidInput::desired_velocity
-                    : control::PidInput::velocity_error;
-  auto abg = [](const config::FilterGains& g) {
-    return control::AbgGains{g.alpha, g.beta, g.gamma};
-  };
-  s.predictive.position = abg(st.predictive.position);
-  s.predictive.rotation = abg(st.predictive.rotation);
-  s.predictive.feedback_gain_per_s = st.predictive.feedback_gain_per_s;
-  s.predictive.readback_gain = st.predictive.readback_gain;
+  s.tilt_pid = st.pid.tilt;
+  s.pan_pid = st.pid.pan;
+  s.pid_input = st.pid_input;
+  s.predictive = st.predictive;
   s.history_capacity = std::max<std::size_t>(256, 2 * s.window + 8);
   const auto& lim = c.motors.limits;
   const double margin = st.range_margin_deg;

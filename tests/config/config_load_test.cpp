@@ -28,7 +28,8 @@ Error only_error(const LoadResult& r, const std::string& key) {
   for (const Error& e : r.errors) {
     if (e.key == key) found.push_back(e);
   }
-  EXPECT_EQ(found.size(), 1u) << "errors about " << key << ": " << ::testing::PrintToString(r.messages());
+  EXPECT_EQ(found.size(), 1u) << "errors about " << key << ": "
+                              << ::testing::PrintToString(r.messages());
   return found.empty() ? Error{} : found.front();
 }
 
@@ -72,19 +73,20 @@ TEST(ConfigDefaults, AreTheReportsAndProtocolsNumbers) {
   EXPECT_EQ(c.motors.delay_ms, 20.0);
   EXPECT_EQ(c.head.profile, "tr394");
   EXPECT_EQ(c.head.tool_kind, ToolKind::nulltool);
-  EXPECT_EQ(c.stabilization.mode, Mode::predictive);
+  EXPECT_EQ(c.stabilization.mode, control::Method::predictive);
   // TR394 7: target (2140, -170, 805); TR394 6.2: window 10, threshold 4.
   EXPECT_EQ(c.stabilization.target_lab_mm, (std::array<double, 3>{2140, -170, 805}));
   EXPECT_EQ(c.stabilization.target_velocity_lab_mm_s, (std::array<double, 3>{0, 0, 0}));
   EXPECT_EQ(c.stabilization.window, 10);
   EXPECT_EQ(c.stabilization.send_every, 4);
   // TR394 7: tilt (1.5, 0.1, 0.5, 0.46, 0.58), pan (1.0, 0.1, 0.5, 0.46, 0.58).
-  EXPECT_EQ(c.stabilization.pid.tilt, (PidGains{1.5, 0.1, 0.5, 0.46, 0.58}));
-  EXPECT_EQ(c.stabilization.pid.pan, (PidGains{1.0, 0.1, 0.5, 0.46, 0.58}));
-  EXPECT_EQ(c.stabilization.pid_input, PidInput::desired_velocity);
+  EXPECT_EQ(c.stabilization.pid.tilt, (control::PidGains{1.5, 0.1, 0.5, 0.46, 0.58}));
+  EXPECT_EQ(c.stabilization.pid.pan, (control::PidGains{1.0, 0.1, 0.5, 0.46, 0.58}));
+  EXPECT_EQ(c.stabilization.pid_input, control::PidInput::desired_velocity);
   // Fading-memory g-h-k gains for theta = 0.6 (docs/config.md, control/tuning.hpp).
   const double theta = 0.6;
-  for (const FilterGains& f : {c.stabilization.predictive.position, c.stabilization.predictive.rotation}) {
+  for (const control::AbgGains& f :
+       {c.stabilization.predictive.position, c.stabilization.predictive.rotation}) {
     EXPECT_NEAR(f.alpha, 1 - std::pow(theta, 3), 1e-12);
     EXPECT_NEAR(f.beta, 1.5 * std::pow(1 - theta, 2) * (1 + theta), 1e-12);
     EXPECT_NEAR(f.gamma, std::pow(1 - theta, 3) / 2, 1e-12);
@@ -243,19 +245,19 @@ TEST(ConfigLoad, EveryKeyReachesItsOwnField) {
   EXPECT_EQ((*c.arm.dh)[5], (DhRow{0, 0, 0, 90, -1}));
   EXPECT_EQ(c.arm.base, (std::array<double, 6>{10, 20, 30, 0, 0, 45}));
   EXPECT_EQ(c.arm.t6, (std::array<double, 6>{0, 0, 100, 90, -90, 0}));
-  EXPECT_EQ(c.stabilization.mode, Mode::jacobian);
+  EXPECT_EQ(c.stabilization.mode, control::Method::jacobian);
   EXPECT_EQ(c.stabilization.target_lab_mm, (std::array<double, 3>{11300, -82.55, 1214.3}));
   EXPECT_EQ(c.stabilization.target_velocity_lab_mm_s, (std::array<double, 3>{1, -2, 3}));
   EXPECT_EQ(c.stabilization.window, 12);
   EXPECT_EQ(c.stabilization.send_every, 3);
-  EXPECT_EQ(c.stabilization.pid.tilt, (PidGains{1.1, 0.2, 0.3, 0.4, 0.5}));
-  EXPECT_EQ(c.stabilization.pid.pan, (PidGains{2.1, 0.25, 0.35, 0.45, 0.55}));
-  EXPECT_EQ(c.stabilization.pid_input, PidInput::velocity_error);
+  EXPECT_EQ(c.stabilization.pid.tilt, (control::PidGains{1.1, 0.2, 0.3, 0.4, 0.5}));
+  EXPECT_EQ(c.stabilization.pid.pan, (control::PidGains{2.1, 0.25, 0.35, 0.45, 0.55}));
+  EXPECT_EQ(c.stabilization.pid_input, control::PidInput::velocity_error);
   EXPECT_EQ(c.stabilization.bumpless_tau_ms, 150.0);
   EXPECT_EQ(c.stabilization.restart_gap_ms, 700.0);
   EXPECT_EQ(c.stabilization.range_margin_deg, 2.0);
-  EXPECT_EQ(c.stabilization.predictive.position, (FilterGains{0.5, 0.2, 0.01}));
-  EXPECT_EQ(c.stabilization.predictive.rotation, (FilterGains{0.6, 0.25, 0.02}));
+  EXPECT_EQ(c.stabilization.predictive.position, (control::AbgGains{0.5, 0.2, 0.01}));
+  EXPECT_EQ(c.stabilization.predictive.rotation, (control::AbgGains{0.6, 0.25, 0.02}));
   EXPECT_EQ(c.stabilization.predictive.feedback_gain_per_s, 3.0);
   EXPECT_EQ(c.stabilization.predictive.readback_gain, 0.5);
   EXPECT_EQ(c.stabilization.predictive.send_every, 2);
@@ -295,7 +297,8 @@ TEST(ConfigErrors, UnknownKeySuggestsTheCloseSibling) {
   EXPECT_EQ(e.column, 3);
   EXPECT_THAT(e.message, HasSubstr("unknown key"));
   EXPECT_THAT(e.message, HasSubstr("did you mean stabilization.window?"));
-  EXPECT_EQ(format(e), "gazed.yaml:3: stabilization.windw: unknown key (did you mean stabilization.window?)");
+  EXPECT_EQ(format(e),
+            "gazed.yaml:3: stabilization.windw: unknown key (did you mean stabilization.window?)");
 }
 
 TEST(ConfigErrors, UnknownKeySuggestsTheSameNameInAnotherSection) {
@@ -344,24 +347,34 @@ TEST(ConfigErrors, BelowAndAboveTheBounds) {
   EXPECT_EQ(above.message, "256 is above the maximum 255");
   EXPECT_EQ(only_error(parse("val: {poll_hz: 0.5}\n"), "val.poll_hz").message,
             "0.5 is below the minimum 1");
-  EXPECT_EQ(only_error(parse("motors: {limits: {velocity_dps: 0}}\n"), "motors.limits.velocity_dps").message,
+  EXPECT_EQ(only_error(parse("motors: {limits: {velocity_dps: 0}}\n"), "motors.limits.velocity_dps")
+                .message,
             "0 must be greater than 0");
-  EXPECT_EQ(only_error(parse("motors: {limits: {velocity_dps: 361}}\n"), "motors.limits.velocity_dps").message,
-            "361 is above the maximum 360");
-  EXPECT_EQ(only_error(parse("stabilization: {pid: {pan: {c: 1}}}\n"), "stabilization.pid.pan.c").message,
-            "1 must be less than 1");  // c = 1 would integrate without decay (TR394 5's c < 1)
-  EXPECT_EQ(only_error(parse("stabilization: {pid: {tilt: {kp: -1}}}\n"), "stabilization.pid.tilt.kp").message,
-            "-1 is below the minimum 0");
+  EXPECT_EQ(
+      only_error(parse("motors: {limits: {velocity_dps: 361}}\n"), "motors.limits.velocity_dps")
+          .message,
+      "361 is above the maximum 360");
+  EXPECT_EQ(
+      only_error(parse("stabilization: {pid: {pan: {c: 1}}}\n"), "stabilization.pid.pan.c").message,
+      "1 must be less than 1");  // c = 1 would integrate without decay (TR394 5's c < 1)
+  EXPECT_EQ(
+      only_error(parse("stabilization: {pid: {tilt: {kp: -1}}}\n"), "stabilization.pid.tilt.kp")
+          .message,
+      "-1 is below the minimum 0");
   // An integer beyond int64 does not wrap into the range.
   EXPECT_THAT(only_error(parse("control: {max_line_bytes: 99999999999999999999}\n"),
-                         "control.max_line_bytes").message,
+                         "control.max_line_bytes")
+                  .message,
               HasSubstr("too large"));
-  EXPECT_EQ(only_error(parse("val: {reopen_backoff_ms: [100, 4294967396]}\n"), "val.reopen_backoff_ms").message,
-            "longest: 4294967396 is above the maximum 600000");
+  EXPECT_EQ(
+      only_error(parse("val: {reopen_backoff_ms: [100, 4294967396]}\n"), "val.reopen_backoff_ms")
+          .message,
+      "longest: 4294967396 is above the maximum 600000");
 }
 
 TEST(ConfigErrors, ListsAndPairs) {
-  const Error n = only_error(parse("stabilization:\n  target_lab_mm: [1, 2]\n"), "stabilization.target_lab_mm");
+  const Error n =
+      only_error(parse("stabilization:\n  target_lab_mm: [1, 2]\n"), "stabilization.target_lab_mm");
   EXPECT_EQ(n.line, 2);
   EXPECT_EQ(n.message, "expected 3 numbers [x, y, z], got 2 numbers");
   // Each bad element is reported at its own column.
@@ -371,22 +384,29 @@ TEST(ConfigErrors, ListsAndPairs) {
   EXPECT_EQ(r.errors[0].column, 22);
   EXPECT_EQ(r.errors[1].message, "z: 1000000000 is above the maximum 100000");
   EXPECT_EQ(r.errors[1].column, 27);
-  EXPECT_EQ(only_error(parse("motors: {limits: {tilt_deg: [40, -40]}}\n"), "motors.limits.tilt_deg").message,
+  EXPECT_EQ(only_error(parse("motors: {limits: {tilt_deg: [40, -40]}}\n"), "motors.limits.tilt_deg")
+                .message,
             "min 40 must be below max -40");
-  EXPECT_EQ(only_error(parse("motors: {limits: {pan_deg: [10, 10]}}\n"), "motors.limits.pan_deg").message,
-            "min 10 must be below max 10");
-  EXPECT_EQ(only_error(parse("val: {reopen_backoff_ms: [500, 100]}\n"), "val.reopen_backoff_ms").message,
-            "first 500 must be at most longest 100");
-  const LoadResult equal = parse("val: {reopen_backoff_ms: [500, 500]}\n");  // a fixed delay is fine
+  EXPECT_EQ(
+      only_error(parse("motors: {limits: {pan_deg: [10, 10]}}\n"), "motors.limits.pan_deg").message,
+      "min 10 must be below max 10");
+  EXPECT_EQ(
+      only_error(parse("val: {reopen_backoff_ms: [500, 100]}\n"), "val.reopen_backoff_ms").message,
+      "first 500 must be at most longest 100");
+  const LoadResult equal =
+      parse("val: {reopen_backoff_ms: [500, 500]}\n");  // a fixed delay is fine
   ASSERT_TRUE(equal.ok());
   EXPECT_EQ(equal.config->val.reopen_backoff_ms, (Interval<int>{500, 500}));
-  EXPECT_EQ(only_error(parse("motors: {limits: {pan_deg: [-60]}}\n"), "motors.limits.pan_deg").message,
-            "expected 2 numbers [min, max], got 1 number");
+  EXPECT_EQ(
+      only_error(parse("motors: {limits: {pan_deg: [-60]}}\n"), "motors.limits.pan_deg").message,
+      "expected 2 numbers [min, max], got 1 number");
 }
 
 TEST(ConfigErrors, BadChoiceNamesTheAllowedValues) {
   const Error e = only_error(parse("stabilization: {mode: predictiv}\n"), "stabilization.mode");
-  EXPECT_EQ(e.message, "\"predictiv\" is not one of predictive, differencing, jacobian (did you mean predictive?)");
+  EXPECT_EQ(
+      e.message,
+      "\"predictiv\" is not one of predictive, differencing, jacobian (did you mean predictive?)");
   const Error l = only_error(parse("log: {level: verbose}\n"), "log.level");
   EXPECT_EQ(l.message, "\"verbose\" is not one of trace, debug, info, warn, error, critical, off");
   EXPECT_THAT(only_error(parse("val: {baud: 9601}\n"), "val.baud").message,
@@ -406,7 +426,8 @@ TEST(ConfigErrors, NonFiniteNumbersAreRefused) {
     const Error e = only_error(parse(std::string("val: {poll_hz: ") + v + "}\n"), "val.poll_hz");
     EXPECT_THAT(e.message, HasSubstr("is not a finite number")) << v;
   }
-  const Error e = only_error(parse("stabilization: {target_lab_mm: [0, .nan, 0]}\n"), "stabilization.target_lab_mm");
+  const Error e = only_error(parse("stabilization: {target_lab_mm: [0, .nan, 0]}\n"),
+                             "stabilization.target_lab_mm");
   EXPECT_EQ(e.message, "y: '.nan' is not a finite number");
 }
 
@@ -452,17 +473,18 @@ TEST(ConfigErrors, SeveralErrorsAreReportedAtOnceWithTheirLines) {
       "  target_lab_mm: [1, 2, x]\n";    // 13
   const LoadResult r = parse(text);
   EXPECT_FALSE(r.ok());
-  EXPECT_EQ(r.messages(), (std::vector<std::string>{
-                              "gazed.yaml:4: val.baud: 9601 is not one of 50, 75, 110, 134, 150, "
-                              "200, 300, 600, 1200, 1800, 2400, 4800, 9600, 19200, 38400, 57600, "
-                              "115200, 230400, 460800, 500000, 576000, 921600, 1000000, 1152000, "
-                              "1500000, 2000000, 2500000, 3000000, 3500000, 4000000",
-                              "gazed.yaml:5: val.protocl: unknown key (did you mean val.protocol?)",
-                              "gazed.yaml:9: log.level: \"verbose\" is not one of trace, debug, info, "
-                              "warn, error, critical, off",
-                              "gazed.yaml:12: stabilization.window: 0 is below the minimum 2",
-                              "gazed.yaml:13: stabilization.target_lab_mm: z: expected a number, got 'x'",
-                          }));
+  EXPECT_EQ(r.messages(),
+            (std::vector<std::string>{
+                "gazed.yaml:4: val.baud: 9601 is not one of 50, 75, 110, 134, 150, "
+                "200, 300, 600, 1200, 1800, 2400, 4800, 9600, 19200, 38400, 57600, "
+                "115200, 230400, 460800, 500000, 576000, 921600, 1000000, 1152000, "
+                "1500000, 2000000, 2500000, 3000000, 3500000, 4000000",
+                "gazed.yaml:5: val.protocl: unknown key (did you mean val.protocol?)",
+                "gazed.yaml:9: log.level: \"verbose\" is not one of trace, debug, info, "
+                "warn, error, critical, off",
+                "gazed.yaml:12: stabilization.window: 0 is below the minimum 2",
+                "gazed.yaml:13: stabilization.target_lab_mm: z: expected a number, got 'x'",
+            }));
 }
 
 TEST(ConfigErrors, AFileThatCannotBeReadIsOneError) {
@@ -480,22 +502,26 @@ TEST(ConfigValues, MotorsOnOneLineOrOnePerAxis) {
   EXPECT_FALSE(one.config->motors.per_axis());
   EXPECT_FALSE(one.config->motors.simulated());
 
-  const LoadResult axes = parse("motors:\n  tilt: /dev/ttyUSB0\n  left: /dev/ttyUSB1\n  right: /dev/ttyUSB2\n");
+  const LoadResult axes =
+      parse("motors:\n  tilt: /dev/ttyUSB0\n  left: /dev/ttyUSB1\n  right: /dev/ttyUSB2\n");
   ASSERT_TRUE(axes.ok()) << ::testing::PrintToString(axes.messages());
   EXPECT_TRUE(axes.config->motors.per_axis());
   EXPECT_FALSE(axes.config->motors.simulated());
   EXPECT_EQ(axes.config->motors.left, "/dev/ttyUSB1");
 
-  const Error both = only_error(parse("motors: {device: /dev/ttyS1, tilt: /dev/ttyUSB0}\n"), "motors.device");
+  const Error both =
+      only_error(parse("motors: {device: /dev/ttyS1, tilt: /dev/ttyUSB0}\n"), "motors.device");
   EXPECT_THAT(both.message, HasSubstr("not both"));
-  const Error missing = only_error(parse("motors:\n  tilt: /dev/ttyUSB0\n  right: /dev/ttyUSB2\n"), "motors.tilt");
+  const Error missing =
+      only_error(parse("motors:\n  tilt: /dev/ttyUSB0\n  right: /dev/ttyUSB2\n"), "motors.tilt");
   EXPECT_EQ(missing.line, 2);
   EXPECT_THAT(missing.message, HasSubstr("motors.left is missing"));
-  const Error same = only_error(
-      parse("motors: {tilt: /dev/ttyUSB0, left: /dev/ttyUSB0, right: /dev/ttyUSB2}\n"), "motors.left");
+  const Error same =
+      only_error(parse("motors: {tilt: /dev/ttyUSB0, left: /dev/ttyUSB0, right: /dev/ttyUSB2}\n"),
+                 "motors.left");
   EXPECT_THAT(same.message, HasSubstr("is also motors.tilt"));
-  const Error shared = only_error(parse("val: {device: /dev/ttyS0}\nmotors: {device: /dev/ttyS0}\n"),
-                                  "motors.device");
+  const Error shared = only_error(
+      parse("val: {device: /dev/ttyS0}\nmotors: {device: /dev/ttyS0}\n"), "motors.device");
   EXPECT_EQ(shared.line, 2);
   EXPECT_THAT(shared.message, HasSubstr("is also val.device"));
 }
@@ -541,7 +567,8 @@ TEST(ConfigValues, HeadProfileIsANameOrAPath) {
   EXPECT_EQ(abs.config->head.profile, "/opt/head");
   EXPECT_THAT(only_error(parse("head: {profile: tr349}\n"), "head.profile").message,
               HasSubstr("did you mean tr394?"));
-  EXPECT_EQ(only_error(parse("head: {profile: \"\"}\n"), "head.profile").message, "must not be empty");
+  EXPECT_EQ(only_error(parse("head: {profile: \"\"}\n"), "head.profile").message,
+            "must not be empty");
 }
 
 TEST(ConfigValues, PathsAreTakenFromTheFilesFolder) {
@@ -554,12 +581,14 @@ TEST(ConfigValues, PathsAreTakenFromTheFilesFolder) {
   ASSERT_TRUE(empty.ok());
   EXPECT_FALSE(empty.config->record.enabled());
   EXPECT_EQ(empty.config->calibration.path, "");
-  EXPECT_EQ(only_error(parse("control: {socket: \"\"}\n"), "control.socket").message, "must not be empty");
+  EXPECT_EQ(only_error(parse("control: {socket: \"\"}\n"), "control.socket").message,
+            "must not be empty");
   // sun_path holds 108 bytes with its terminating NUL.
   const std::string dir = "/run/" + std::string(90, 'd') + "/";
   EXPECT_TRUE(parse("control: {socket: " + dir + "gazed.sk}\n").ok());  // 96 + 8 = 104 bytes
-  EXPECT_THAT(only_error(parse("control: {socket: " + dir + "gazed.socket.x}\n"), "control.socket").message,
-              HasSubstr("110 bytes long"));
+  EXPECT_THAT(
+      only_error(parse("control: {socket: " + dir + "gazed.socket.x}\n"), "control.socket").message,
+      HasSubstr("110 bytes long"));
 }
 
 TEST(ConfigValues, SocketModeIsOctal) {

@@ -140,7 +140,7 @@ SwitchSteps switch_steps(double bumpless_tau_ms) {
   ClosedLoop loop(o);
   loop.run_until(20.0);
   config::Config next = loop.engine().config();
-  next.stabilization.mode = config::Mode::differencing;
+  next.stabilization.mode = control::Method::differencing;
   auto read = [&](double t) {
     const auto c = loop.engine().status(t)["commanded_dps"];
     return std::array<double, 3>{c["tilt"], c["pan_left"], c["pan_right"]};
@@ -311,7 +311,7 @@ struct ReloadRun {
 
 /// On the circle from `from`; at 20 s a reload switches to `to` and changes the PID gains and
 /// the predictive feedback gain, with the given bumpless_tau_ms.
-ReloadRun reload_gains_and_mode(config::Mode from, config::Mode to, double bumpless_tau_ms) {
+ReloadRun reload_gains_and_mode(control::Method from, control::Method to, double bumpless_tau_ms) {
   auto o = circle_options();
   o.config.stabilization.mode = from;
   o.config.stabilization.bumpless_tau_ms = bumpless_tau_ms;
@@ -347,8 +347,10 @@ ReloadRun reload_gains_and_mode(config::Mode from, config::Mode to, double bumpl
 TEST(EngineReload, NewGainsAndModeAreAppliedWithoutAVelocityJump) {
   // Differencing (TR394 5) to predictive with new gains. A 1 s transfer spreads the change over
   // 26 commands; without a transfer the command jumps at once by several steady steps.
-  const ReloadRun with = reload_gains_and_mode(config::Mode::differencing, config::Mode::predictive, 1000);
-  const ReloadRun without = reload_gains_and_mode(config::Mode::differencing, config::Mode::predictive, 0);
+  const ReloadRun with =
+      reload_gains_and_mode(control::Method::differencing, control::Method::predictive, 1000);
+  const ReloadRun without =
+      reload_gains_and_mode(control::Method::differencing, control::Method::predictive, 0);
   EXPECT_EQ(with.applied,
             (std::vector<std::string>{"stabilization.mode", "stabilization.pid.tilt.kg", "stabilization.pid.pan.kp",
                                       "stabilization.predictive.feedback_gain_per_s"}));
@@ -365,8 +367,10 @@ TEST(EngineReload, NewPidGainsInTheSameModeContinueTheLastCommand) {
   // Differencing with new gains: the first command after the reload is the last one (the PIDs
   // keep their state, the transfer takes the difference), where without the transfer the new
   // gains move it at once.
-  const ReloadRun with = reload_gains_and_mode(config::Mode::differencing, config::Mode::differencing, 200);
-  const ReloadRun without = reload_gains_and_mode(config::Mode::differencing, config::Mode::differencing, 0);
+  const ReloadRun with =
+      reload_gains_and_mode(control::Method::differencing, control::Method::differencing, 200);
+  const ReloadRun without =
+      reload_gains_and_mode(control::Method::differencing, control::Method::differencing, 0);
   EXPECT_EQ(with.applied, (std::vector<std::string>{"stabilization.pid.tilt.kg", "stabilization.pid.pan.kp",
                                                      "stabilization.predictive.feedback_gain_per_s"}));
   ::testing::Test::RecordProperty("with_first_dps", std::to_string(with.first));

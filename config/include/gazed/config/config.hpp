@@ -12,6 +12,9 @@
 // loading when the file was given by an absolute path (a relative path in the file is taken
 // relative to the file's folder).
 
+#include "gazed/control/method.hpp"
+#include "gazed/control/pid.hpp"
+#include "gazed/control/tuning.hpp"
 #include "gazed/kinematics/loc.hpp"
 #include "gazed/kinematics/puma.hpp"
 
@@ -33,11 +36,18 @@ struct Interval {
 
 // --- Enumerations (each with its YAML spelling; to_string and the table agree by construction)
 
-enum class Protocol : std::uint8_t { robotalk, probocom };         ///< PROTOCOLS.md
+enum class Protocol : std::uint8_t { robotalk, probocom };  ///< PROTOCOLS.md
 enum class Parity : std::uint8_t { none, even, odd };
 enum class FlowControl : std::uint8_t { none, rtscts, xonxoff };
-enum class Mode : std::uint8_t { predictive, differencing, jacobian };  ///< TR394 5, 6; predictive
-enum class LogLevel : std::uint8_t { trace, debug, info, warn, error, critical, off };  ///< spdlog's
+enum class LogLevel : std::uint8_t {
+  trace,
+  debug,
+  info,
+  warn,
+  error,
+  critical,
+  off
+};                                                                     ///< spdlog's
 enum class ToolKind : std::uint8_t { nulltool, flange_tool, custom };  ///< VAL's TOOL setting
 /// The arm's DH table for precision points (shared/reference/puma-dh.md, docs/kinematics.md).
 enum class ArmModel : std::uint8_t { rochester_lab, puma560, custom };
@@ -47,7 +57,6 @@ enum class Scenario : std::uint8_t { circle, sweep_y, sweep_o, step, random, mov
 std::string_view to_string(Protocol v);
 std::string_view to_string(Parity v);
 std::string_view to_string(FlowControl v);
-std::string_view to_string(Mode v);
 std::string_view to_string(LogLevel v);
 std::string_view to_string(ToolKind v);
 std::string_view to_string(ArmModel v);
@@ -66,22 +75,22 @@ inline constexpr std::array<double, 6> kFlangeToolVal{0, 0, 0, -180, 0, -90};
 /// RS-232 settings shared by the VAL line and the motor line(s) (PROTOCOLS.md: 9600 8N1, no
 /// flow control by default).
 struct SerialSettings {
-  int baud;                          ///< one of the standard termios rates
-  int data_bits;                     ///< 5..8
+  int baud;       ///< one of the standard termios rates
+  int data_bits;  ///< 5..8
   Parity parity;
-  int stop_bits;                     ///< 1 or 2
+  int stop_bits;  ///< 1 or 2
   FlowControl flow_control;
-  Interval<int> reopen_backoff_ms;   ///< [first retry delay, longest delay]; doubles in between
+  Interval<int> reopen_backoff_ms;  ///< [first retry delay, longest delay]; doubles in between
   /// Bits on the wire per byte: start bit, data bits, parity bit if any, stop bits.
   int bits_per_byte() const { return 1 + data_bits + (parity == Parity::none ? 0 : 1) + stop_bits; }
 };
 
 /// `val:` the VAL II controller's line (TR394 4).
 struct ValConfig : SerialSettings {
-  std::string device;       ///< tty path; empty: the VAL side is simulated
+  std::string device;  ///< tty path; empty: the VAL side is simulated
   Protocol protocol;
-  double poll_hz;           ///< probocom request rate (TR394 4: about 15 Hz)
-  int reply_timeout_ms;     ///< probocom: a request unanswered this long is a timeout
+  double poll_hz;        ///< probocom request rate (TR394 4: about 15 Hz)
+  int reply_timeout_ms;  ///< probocom: a request unanswered this long is a timeout
   bool simulated() const { return device.empty(); }
 };
 
@@ -100,12 +109,12 @@ struct MotorsConfig : SerialSettings {
   std::string tilt;
   std::string left;
   std::string right;
-  int buffer_size;        ///< the controller's input buffer (PROTOCOLS.md: 8)
-  int in_flight;          ///< unanswered commands the host allows itself, <= buffer_size
-  double readback_hz;     ///< `P` angle read-back rate; 0: no read-back (dead reckoning)
-  int reply_timeout_ms;   ///< a command unanswered this long: the window is resynchronised
+  int buffer_size;       ///< the controller's input buffer (PROTOCOLS.md: 8)
+  int in_flight;         ///< unanswered commands the host allows itself, <= buffer_size
+  double readback_hz;    ///< `P` angle read-back rate; 0: no read-back (dead reckoning)
+  int reply_timeout_ms;  ///< a command unanswered this long: the window is resynchronised
   MotorLimits limits;
-  double delay_ms;        ///< configured motor delay: command sent to velocity reached
+  double delay_ms;  ///< configured motor delay: command sent to velocity reached
   bool per_axis() const { return !tilt.empty() || !left.empty() || !right.empty(); }
   bool simulated() const { return device.empty() && !per_axis(); }
 };
@@ -142,67 +151,32 @@ struct ArmConfig {
   ArmModel model;
   std::optional<std::array<DhRow, 6>> dh;     ///< the table; given exactly when model is custom
   std::optional<std::array<double, 6>> base;  ///< LAB from the DH base frame; absent: the model's
-  std::optional<std::array<double, 6>> t6;    ///< the DH end frame relative to T6; absent: the model's
+  std::optional<std::array<double, 6>>
+      t6;  ///< the DH end frame relative to T6; absent: the model's
   /// The model the daemon uses: the named table (or `dh`) with `base` and `t6` applied.
   kin::PumaModel puma() const;
 };
 
-/// One PID of TR394 5: m_n = Kg (Kp e_n + Ki sum_k c^(n-k) e_k + Kd (e_n - e_(n-1)) / dt).
-struct PidGains {
-  double kp;  ///< proportional gain
-  double ki;  ///< integral gain (on the decayed sum of errors)
-  double kd;  ///< differential gain, s
-  double c;   ///< integral decay constant, 0..1
-  double kg;  ///< global gain
-  bool operator==(const PidGains&) const = default;
-};
-
+/// The PIDs of TR394 5 (control/pid.hpp's gains).
 struct PidConfig {
-  PidGains tilt;
-  PidGains pan;  ///< both pans
+  control::PidGains tilt;
+  control::PidGains pan;  ///< both pans
 };
-
-/// Gains of one alpha-beta-gamma filter in the g-h-k form (Bar-Shalom and Fortmann, cited in
-/// TR394 8), with dt the interval between samples:
-///   predict  x- = x + v dt + a dt^2/2,  v- = v + a dt,  a- = a
-///   correct  r = z - x-;  x = x- + alpha r;  v = v- + beta r / dt;  a = a- + 2 gamma r / dt^2
-struct FilterGains {
-  double alpha;
-  double beta;
-  double gamma;  ///< 0: an alpha-beta filter
-  bool operator==(const FilterGains&) const = default;
-};
-
-/// `stabilization.predictive:` the predictive method's parameters (control/'s
-/// PredictiveTuning; docs/config.md "Predictive parameters").
-struct PredictiveConfig {
-  FilterGains position;  ///< the filter on the LAB position of TOOL, per axis
-  FilterGains rotation;  ///< the filter on the orientation (residual as a rotation vector)
-  /// Feedback on the angle error (aim at the predicted pose minus the motors' angles): commanded
-  /// rate = feed-forward rate + feedback_gain_per_s * angle error.
-  double feedback_gain_per_s;
-  /// Share of a read-back's disagreement with the dead-reckoned motor angle taken at once.
-  double readback_gain;
-  int send_every;  ///< a velocity command every n samples
-};
-
-/// What the PID of differencing and jacobian is fed (TR394 leaves it open; docs/stabilization.md).
-enum class PidInput : std::uint8_t {
-  desired_velocity,  ///< e_n = the desired aim rate; the command is the PID output
-  velocity_error,    ///< e_n = desired - current commanded rate; the command is that rate + output
-};
-std::string_view to_string(PidInput v);
 
 /// `stabilization:` method and target (TR394 5-7).
+/// The method (control::Method), the PID input (control::PidInput) and the predictive method's
+/// parameters (control::PredictiveTuning: two alpha-beta-gamma filters in the g-h-k form of
+/// control/estimator.hpp, the feedback and read-back gains, the send cadence) are control/'s
+/// own types; docs/config.md "Predictive parameters".
 struct StabilizationConfig {
-  Mode mode;
+  control::Method mode;
   std::array<double, 3> target_lab_mm;
   std::array<double, 3> target_velocity_lab_mm_s;
-  int window;       ///< samples between the two differenced locations (TR394 6.2: 10)
-  int send_every;   ///< differencing/jacobian: a command every n samples (TR394 6.2 "threshold": 4)
-  PidInput pid_input;
+  int window;      ///< samples between the two differenced locations (TR394 6.2: 10)
+  int send_every;  ///< differencing/jacobian: a command every n samples (TR394 6.2 "threshold": 4)
+  control::PidInput pid_input;
   PidConfig pid;
-  PredictiveConfig predictive;
+  control::PredictiveTuning predictive;
   double bumpless_tau_ms;   ///< after a mode switch, the command blends into the new one's
   double restart_gap_ms;    ///< a gap this long between samples restarts history and filter
   double range_margin_deg;  ///< the stabilizer keeps this far inside motors.limits' ranges
@@ -215,11 +189,11 @@ struct WatchdogConfig {
 
 /// `control:` the control socket (gazectl).
 struct ControlConfig {
-  std::string socket;       ///< Unix socket path
-  int socket_mode;          ///< permission bits, e.g. 0660 (octal)
-  int max_line_bytes;       ///< longest request line accepted
-  int max_clients;          ///< simultaneous connections
-  double max_watch_hz;      ///< highest status-stream rate a `watch` client may ask for
+  std::string socket;   ///< Unix socket path
+  int socket_mode;      ///< permission bits, e.g. 0660 (octal)
+  int max_line_bytes;   ///< longest request line accepted
+  int max_clients;      ///< simultaneous connections
+  double max_watch_hz;  ///< highest status-stream rate a `watch` client may ask for
 };
 
 /// `record:` capture of the serial traffic (PROTOCOLS.md "Captures").

@@ -26,6 +26,7 @@ struct AbgGains {
   /// Finite, alpha in (0, 1], beta > 0, gamma >= 0, and a stable filter: every eigenvalue of
   /// the error transition (I - K H) F at a constant interval inside the unit circle.
   bool valid() const;
+  bool operator==(const AbgGains&) const = default;
 };
 
 /// The estimated pose and its rates at a time.

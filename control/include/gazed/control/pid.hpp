@@ -15,6 +15,7 @@ struct PidGains {
   double kd = 0.5;
   double c = 0.46;
   double kg = 0.58;
+  bool operator==(const PidGains&) const = default;
 };
 
 /// TR394 7: tilt (1.5, 0.1, 0.5, 0.46, 0.58) and pan (1.0, 0.1, 0.5, 0.46, 0.58).

@@ -21,6 +21,7 @@
 #include "gazed/control/gaze_rate.hpp"
 #include "gazed/control/history.hpp"
 #include "gazed/control/limits.hpp"
+#include "gazed/control/method.hpp"
 #include "gazed/control/pid.hpp"
 #include "gazed/control/tuning.hpp"
 #include "gazed/kinematics/head.hpp"
@@ -34,24 +35,9 @@
 
 namespace gazed::control {
 
-enum class Method : std::uint8_t { predictive, differencing, jacobian };
-const char* to_string(Method m);
-std::optional<Method> method_from_string(std::string_view name);
-
 /// Head axes in the order of every per-axis array here (PROTOCOLS.md letters T, L, R).
 enum class Axis : std::uint8_t { tilt = 0, left = 1, right = 2 };
 constexpr std::size_t index(Axis a) { return static_cast<std::size_t>(a); }
-
-/// What the PID of the differencing and Jacobian methods is fed, and how its output becomes a
-/// command. The reports leave it open; docs/stabilization.md "PID input" compares both.
-enum class PidInput : std::uint8_t {
-  /// e_n = the desired aim rate; the command is m_n (TR394 5 and Fig. 16: the PID smooths the
-  /// differenced velocity and its output is what goes to the motors). The default.
-  desired_velocity,
-  /// e_n = desired rate - the axis's current commanded rate; the command is that rate + m_n
-  /// (a reading of TR394 6.1's "desired and current actual eye velocities").
-  velocity_error,
-};
 
 struct StabilizerConfig {
   Method method = Method::predictive;
@@ -59,8 +45,6 @@ struct StabilizerConfig {
   std::size_t window = 10;
   /// Differencing and Jacobian: a velocity command every n samples (TR394 6.2 "threshold": 4).
   int send_every = 4;
-  /// Predictive: a velocity command every n samples.
-  int predictive_send_every = 1;
   PidGains tilt_pid = kTr394TiltGains;
   PidGains pan_pid = kTr394PanGains;  ///< both pans
   PidInput pid_input = PidInput::desired_velocity;

@@ -18,6 +18,9 @@ struct PredictiveTuning {
   double feedback_gain_per_s = 10.0;
   /// Share of a read-back's disagreement with the dead-reckoned angle that is taken at once.
   double readback_gain = 1.0;
+  /// A velocity command every n samples.
+  int send_every = 1;
+  bool operator==(const PredictiveTuning&) const = default;
 };
 
 inline const PredictiveTuning kPredictiveTuning{};
