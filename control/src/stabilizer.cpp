@@ -57,9 +57,17 @@ bool valid_pid(const PidGains& g) {
          std::isfinite(g.c) && g.c >= 0 && g.c < 1;
 }
 
+bool known(Method m) {
+  return m == Method::predictive || m == Method::differencing || m == Method::jacobian;
+}
+
+bool known(PidInput p) { return p == PidInput::desired_velocity || p == PidInput::velocity_error; }
+
 }  // namespace
 
 ConfigError check_config(const StabilizerConfig& c) {
+  if (!known(c.method)) return {"method", "is not set (predictive, differencing or jacobian)"};
+  if (!known(c.pid_input)) return {"pid_input", "is not set (desired_velocity or velocity_error)"};
   if (c.window < 1) return {"window", "must be at least 1"};
   if (c.history_capacity <= c.window) return {"history_capacity", "must exceed window"};
   if (c.send_every < 1) return {"send_every", "must be at least 1"};

@@ -19,7 +19,7 @@ control::StabilizerConfig stabilizer_config(const config::Config& c) {
   s.pan_pid = st.pid.pan;
   s.pid_input = st.pid_input;
   s.predictive = st.predictive;
-  s.history_capacity = std::max<std::size_t>(256, 2 * s.window + 8);
+  s.history_capacity = std::max(s.history_capacity, 2 * s.window + 8);
   const auto& lim = c.motors.limits;
   const double margin = st.range_margin_deg;
   auto axis_limits = [&](const config::Interval<double>& range) {
@@ -29,6 +29,12 @@ control::StabilizerConfig stabilizer_config(const config::Config& c) {
   };
   s.tilt_limits = axis_limits(lim.tilt_deg);
   s.pan_limits = axis_limits(lim.pan_deg);
+  // motors.limits are the controller's own limits (PROTOCOLS.md): where it stops an axis.
+  auto range = [](const config::Interval<double>& r) {
+    return kin::AngleRange{kin::deg_to_rad(r.min), kin::deg_to_rad(r.max)};
+  };
+  s.controller_tilt_range = range(lim.tilt_deg);
+  s.controller_pan_range = range(lim.pan_deg);
   s.motor_baud = c.motors.baud;
   s.motor_bits_per_byte = c.motors.bits_per_byte();
   // motors.delay_ms is the motor's velocity lag (first-order time constant,

@@ -102,7 +102,7 @@ TEST(PoseFilter, SmoothsRoundingNoise) {
 }
 
 TEST(PoseFilter, RejectsOutOfOrderAndNonFiniteSamples) {
-  PoseFilter f;
+  PoseFilter f(AbgGains::fading_memory(0.6), AbgGains::fading_memory(0.6));
   EXPECT_TRUE(f.update(1.0, kin::Vec3(1, 2, 3), kin::Mat3::Identity()));
   EXPECT_FALSE(f.update(1.0, kin::Vec3(1, 2, 3), kin::Mat3::Identity()));
   EXPECT_FALSE(f.update(0.5, kin::Vec3(1, 2, 3), kin::Mat3::Identity()));

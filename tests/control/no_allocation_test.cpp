@@ -2,6 +2,8 @@
 // operator new in this test binary is counted.
 #include "gazed/control/stabilizer.hpp"
 
+#include "shipped.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -28,7 +30,7 @@ namespace {
 
 TEST(NoAllocation, StepTickAndReconfigureDoNotAllocate) {
   const kin::HeadModel head;
-  Stabilizer s(head);
+  Stabilizer s(head, test::shipped_config());
   const kin::Vec3 target(2140, -170, 805);
   s.set_motor_angles(head.aim(kin::Loc::from_val(1300, 52, 780, -6.4, -90, 0), target).angles, 0.0);
   s.set_target(target, kin::Vec3(0, 10, 0), 0.0);

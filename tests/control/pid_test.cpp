@@ -10,17 +10,11 @@
 namespace gazed::control {
 namespace {
 
-TEST(Pid, DefaultGainsAreTr394Sections7) {
-  // TR394 7: tilt (Kp, Ki, Kd, c, Kg) = (1.5, 0.1, 0.5, 0.46, 0.58); pans (1.0, 0.1, 0.5, 0.46, 0.58).
-  EXPECT_EQ(kTr394TiltGains.kp, 1.5);
-  EXPECT_EQ(kTr394PanGains.kp, 1.0);
-  for (const PidGains& g : {kTr394TiltGains, kTr394PanGains}) {
-    EXPECT_EQ(g.ki, 0.1);
-    EXPECT_EQ(g.kd, 0.5);
-    EXPECT_EQ(g.c, 0.46);
-    EXPECT_EQ(g.kg, 0.58);
-  }
-}
+// TR394 7's gains: tilt (Kp, Ki, Kd, c, Kg) = (1.5, 0.1, 0.5, 0.46, 0.58), pans (1.0, 0.1, 0.5,
+// 0.46, 0.58). (That gazed ships them is config's to test:
+// ConfigDefaults.AreTheReportsAndProtocolsNumbers.)
+constexpr PidGains kTr394TiltGains{1.5, 0.1, 0.5, 0.46, 0.58};
+constexpr PidGains kTr394PanGains{1.0, 0.1, 0.5, 0.46, 0.58};
 
 TEST(Pid, HandWorkedSequence) {
   Pid pid(kTr394PanGains);

@@ -3,6 +3,8 @@
 // feed-forward. A lagged AxisModel per axis stands in for the motors.
 #include "gazed/control/stabilizer.hpp"
 
+#include "shipped.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +14,8 @@
 
 namespace gazed::control {
 namespace {
+
+using test::shipped_config;
 
 const kin::Vec3 kTarget(2140, -170, 805);  // TR394 7
 
@@ -27,7 +31,8 @@ struct Harness {
   double t = 0;
   int n = 0;
 
-  explicit Harness(const StabilizerConfig& cfg = {}, const kin::Loc& start = circle(0.0))
+  explicit Harness(const StabilizerConfig& cfg = shipped_config(),
+                   const kin::Loc& start = circle(0.0))
       : stab(head, cfg),
         plant{AxisModel(cfg.motor_lag_s, -10, 10), AxisModel(cfg.motor_lag_s, -10, 10),
               AxisModel(cfg.motor_lag_s, -10, 10)} {
@@ -55,32 +60,33 @@ struct Harness {
 };
 
 TEST(StabilizerConfig, ErrorsNameTheField) {
-  StabilizerConfig c;
+  const StabilizerConfig shipped = shipped_config();
+  StabilizerConfig c = shipped;
   EXPECT_TRUE(check_config(c).ok());
   c.window = 0;
   EXPECT_STREQ(check_config(c).field, "window");
-  c = {};
+  c = shipped;
   c.send_every = 0;
   EXPECT_STREQ(check_config(c).field, "send_every");
-  c = {};
+  c = shipped;
   c.tilt_pid.c = 1.0;
   EXPECT_STREQ(check_config(c).field, "tilt_pid");
-  c = {};
+  c = shipped;
   c.predictive.position = AbgGains{0.5, 3.9, 0.2};
   EXPECT_STREQ(check_config(c).field, "predictive.position");
-  c = {};
+  c = shipped;
   c.pan_limits.min_rad = c.pan_limits.max_rad;
   EXPECT_STREQ(check_config(c).field, "pan_limits");
-  c = {};
+  c = shipped;
   c.motor_baud = 0;
   EXPECT_STREQ(check_config(c).field, "motor_baud");
-  c = {};
+  c = shipped;
   c.history_capacity = c.window;
   EXPECT_STREQ(check_config(c).field, "history_capacity");
 }
 
 TEST(Stabilizer, AnInvalidConfigurationNeverSends) {
-  StabilizerConfig c;
+  StabilizerConfig c = shipped_config();
   c.window = 0;
   Harness h(c);
   for (int i = 0; i < 20; ++i) {
@@ -92,7 +98,7 @@ TEST(Stabilizer, AnInvalidConfigurationNeverSends) {
 
 TEST(Stabilizer, NothingIsSentBeforeTheAnglesAreKnown) {
   const kin::HeadModel head;
-  Stabilizer s(head);
+  Stabilizer s(head, shipped_config());
   s.set_target(kTarget, kin::Vec3::Zero(), 0.0);
   for (int i = 1; i < 10; ++i) {
     const StepResult& r = s.step(PoseSample{0.04 * i, 0.0385, circle(0.04 * i)}, 0.04 * i);
@@ -130,7 +136,7 @@ TEST(Stabilizer, NothingNonFiniteOrBeyondTheLimitsLeavesUnderRandomInput) {
   // Wild locations (some not finite), targets anywhere, method switches, holds: every command
   // is finite and within the velocity bound, successive commands of an axis differ by no more
   // than the acceleration bound allows, and the motors never leave the angle range.
-  StabilizerConfig cfg;
+  StabilizerConfig cfg = shipped_config();
   Harness h(cfg);
   std::mt19937_64 gen(99);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -209,8 +215,9 @@ TEST(Stabilizer, MethodSwitchesAreBumpless) {
   for (Method from : methods) {
     for (Method to : methods) {
       if (from == to) continue;
-      StabilizerConfig cfg;
+      StabilizerConfig cfg = shipped_config();
       cfg.method = from;
+      cfg.bumpless_tau_s = 0.3;  // the bound below is worked for this time constant
       StabilizerConfig cfg_to = cfg;
       cfg_to.method = to;
       Harness ref_from(cfg), ref_to(cfg_to);
@@ -306,7 +313,7 @@ TEST(Stabilizer, AStaleStreamStopsTheHead) {
 TEST(Stabilizer, DifferencingSettlesToThePidsStaticGain) {
   // TR394 8's sweep: a nearly constant pan rate of 0.1 rad/s. With e_n the differenced rate,
   // the command settles at Kg (Kp + Ki / (1 - c)) e = 0.58 (1 + 0.1 / 0.54) e for the pans.
-  StabilizerConfig cfg;
+  StabilizerConfig cfg = shipped_config();
   cfg.method = Method::differencing;
   cfg.send_every = 1;
   const kin::Vec3 target(11300, -82.55, 1214.3);
@@ -324,7 +331,7 @@ TEST(Stabilizer, DifferencingSettlesToThePidsStaticGain) {
 }
 
 TEST(Stabilizer, PidMethodsSendEveryNthSample) {
-  StabilizerConfig cfg;
+  StabilizerConfig cfg = shipped_config();
   cfg.method = Method::differencing;
   Harness h(cfg);
   std::vector<int> sends;
@@ -339,7 +346,7 @@ TEST(Stabilizer, PredictiveFeedsForwardTheAimRate) {
   // pan rate where it takes effect, and the motors stay on the aim.
   const kin::Vec3 target(11300, -82.55, 1214.3);
   auto sweep = [](double t) { return kin::Loc::from_val(1300, 500.0 * t, 1000, -6.4, -90, 0); };
-  StabilizerConfig cfg;
+  StabilizerConfig cfg = shipped_config();
   kin::HeadModel head;
   Stabilizer s(head, cfg);
   AxisModel plant(cfg.motor_lag_s, -10, 10);
@@ -365,7 +372,7 @@ TEST(Stabilizer, AMovingTargetIsFollowed) {
   const kin::Loc still = kin::Loc::from_val(1300, -98, 780, -6.4, -90, 0);
   const kin::Vec3 v(0, 40, 0);
   kin::HeadModel head;
-  Stabilizer s(head);
+  Stabilizer s(head, shipped_config());
   s.set_motor_angles(head.aim(still, kTarget).angles, 0);
   s.set_target(kTarget, v, 0.0);
   StepResult r;
@@ -401,7 +408,7 @@ struct Sweep {
     return sum;
   }
   static StabilizerConfig config() {
-    StabilizerConfig cfg;
+    StabilizerConfig cfg = shipped_config();
     cfg.method = Method::differencing;
     cfg.send_every = 1;
     return cfg;
@@ -490,7 +497,7 @@ TEST(StabilizerReconfigure, AnInvalidConfigurationIsRefusedAndChangesNothing) {
   bad.tilt_pid.c = 1.5;
   const ConfigError e = h.stab.reconfigure(bad);
   EXPECT_STREQ(e.field, "tilt_pid");
-  EXPECT_EQ(h.stab.config().tilt_pid.c, kTr394TiltGains.c);
+  EXPECT_EQ(h.stab.config().tilt_pid, shipped_config().tilt_pid);
   EXPECT_TRUE(h.stab.config_error().ok());
   EXPECT_EQ(h.feed(circle(h.t + 0.0385)).status, Status::ok);
 }

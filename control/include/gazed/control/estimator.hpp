@@ -10,16 +10,19 @@
 //   predict  x- = x + v dt + a dt^2/2,  v- = v + a dt,  a- = a
 //   correct  r = z - x-;  x = x- + alpha r;  v = v- + beta r / dt;  a = a- + 2 gamma r / dt^2
 
+#include "gazed/control/not_set.hpp"
 #include "gazed/kinematics/transform.hpp"
 
 #include <cstddef>
 
 namespace gazed::control {
 
+/// Unset gains are NaN (not_set.hpp): gazed's are stabilization.predictive.* of config's
+/// parameter table.
 struct AbgGains {
-  double alpha = 0.5;
-  double beta = 0.1;
-  double gamma = 0.005;
+  double alpha = kNotSet;
+  double beta = kNotSet;
+  double gamma = kNotSet;
   /// The critically damped (fading-memory) gains of discount theta in [0, 1): alpha = 1 - th^3,
   /// beta = 1.5 (1 - th)^2 (1 + th), gamma = 0.5 (1 - th)^3. Larger theta: more smoothing, more lag.
   static AbgGains fading_memory(double theta);
@@ -48,7 +51,7 @@ inline constexpr double kMinUpdateIntervalS = 1e-3;
 
 class PoseFilter {
  public:
-  explicit PoseFilter(const AbgGains& position = AbgGains{}, const AbgGains& rotation = AbgGains{})
+  PoseFilter(const AbgGains& position, const AbgGains& rotation)
       : position_gains_(position), rotation_gains_(rotation) {}
 
   void reset() { count_ = 0; }

@@ -4,13 +4,17 @@
 // an end of the range, the allowed speed towards it shrinks so that the axis can still stop
 // inside: the controller itself would stop the axis hard at its own limit (PROTOCOLS.md).
 
+#include "gazed/control/not_set.hpp"
+
 namespace gazed::control {
 
+/// Unset bounds are NaN (not_set.hpp), which valid() refuses: gazed's come from motors.limits
+/// and stabilization.range_margin_deg of config's parameter table.
 struct AxisLimits {
-  double min_rad = -1.0;
-  double max_rad = 1.0;
-  double max_velocity_rad_s = 1.0;
-  double max_acceleration_rad_s2 = 10.0;
+  double min_rad = kNotSet;
+  double max_rad = kNotSet;
+  double max_velocity_rad_s = kNotSet;
+  double max_acceleration_rad_s2 = kNotSet;
   bool valid() const;
 };
 

@@ -14,6 +14,8 @@ enum class Method : std::uint8_t { predictive, differencing, jacobian };
 /// "predictive", "differencing", "jacobian"; "unknown" for a value that is none of them.
 const char* to_string(Method m);
 std::optional<Method> method_from_string(std::string_view name);
+/// No method: what StabilizerConfig::method holds until it is set (check_config refuses it).
+inline constexpr Method kMethodNotSet = static_cast<Method>(0xff);
 
 /// What the PID of the differencing and Jacobian methods is fed, and how its output becomes a
 /// command. The reports leave it open; docs/stabilization.md "PID input" compares both.
@@ -27,5 +29,7 @@ enum class PidInput : std::uint8_t {
 };
 /// "desired_velocity", "velocity_error"; "unknown" for a value that is neither.
 const char* to_string(PidInput p);
+/// No input: what StabilizerConfig::pid_input holds until it is set (check_config refuses it).
+inline constexpr PidInput kPidInputNotSet = static_cast<PidInput>(0xff);
 
 }  // namespace gazed::control

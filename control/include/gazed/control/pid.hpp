@@ -6,25 +6,24 @@
 // with dt the sampling interval (seconds). The decayed sum is kept as I_n = c I_(n-1) + e_n.
 // The first update has no e_(n-1): its derivative term is zero (no kick from an unknown past).
 
+#include "gazed/control/not_set.hpp"
+
 namespace gazed::control {
 
-/// TR394 5: (K_p, K_i, K_d, c, K_g). K_d is in seconds (it multiplies a rate of change).
+/// TR394 5: (K_p, K_i, K_d, c, K_g). K_d is in seconds (it multiplies a rate of change). Unset
+/// gains are NaN (not_set.hpp): gazed's are stabilization.pid.* of config's parameter table.
 struct PidGains {
-  double kp = 1.0;
-  double ki = 0.1;
-  double kd = 0.5;
-  double c = 0.46;
-  double kg = 0.58;
+  double kp = kNotSet;
+  double ki = kNotSet;
+  double kd = kNotSet;
+  double c = kNotSet;
+  double kg = kNotSet;
   bool operator==(const PidGains&) const = default;
 };
 
-/// TR394 7: tilt (1.5, 0.1, 0.5, 0.46, 0.58) and pan (1.0, 0.1, 0.5, 0.46, 0.58).
-inline constexpr PidGains kTr394TiltGains{1.5, 0.1, 0.5, 0.46, 0.58};
-inline constexpr PidGains kTr394PanGains{1.0, 0.1, 0.5, 0.46, 0.58};
-
 class Pid {
  public:
-  explicit Pid(const PidGains& gains = PidGains{}) : gains_(gains) {}
+  explicit Pid(const PidGains& gains) : gains_(gains) {}
 
   /// One iteration: the error e_n and the interval dt since the previous one (s). A dt that is
   /// not positive and finite gives a zero derivative term for this iteration.

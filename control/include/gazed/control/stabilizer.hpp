@@ -22,6 +22,7 @@
 #include "gazed/control/history.hpp"
 #include "gazed/control/limits.hpp"
 #include "gazed/control/method.hpp"
+#include "gazed/control/not_set.hpp"
 #include "gazed/control/pid.hpp"
 #include "gazed/control/tuning.hpp"
 #include "gazed/kinematics/head.hpp"
@@ -39,49 +40,55 @@ namespace gazed::control {
 enum class Axis : std::uint8_t { tilt = 0, left = 1, right = 2 };
 constexpr std::size_t index(Axis a) { return static_cast<std::size_t>(a); }
 
+/// The stabilizer's configuration. Its tunable fields carry no values: each starts unset (NaN,
+/// a count of 0, kMethodNotSet, kPidInputNotSet; not_set.hpp), which check_config() refuses
+/// naming the field, so a field nobody set fails loudly. gazed's values are config's parameter
+/// table's, through engine::stabilizer_config (docs/config.md "Where the keys go"). The fields
+/// with a value here are not parameters: properties of the controller and the read-back
+/// (PROTOCOLS.md) and the least size of the history ring.
 struct StabilizerConfig {
-  Method method = Method::predictive;
-  /// Samples between the two differenced locations (TR394 6.2: 10).
-  std::size_t window = 10;
-  /// Differencing and Jacobian: a velocity command every n samples (TR394 6.2 "threshold": 4).
-  int send_every = 4;
-  PidGains tilt_pid = kTr394TiltGains;
-  PidGains pan_pid = kTr394PanGains;  ///< both pans
-  PidInput pid_input = PidInput::desired_velocity;
-  PredictiveTuning predictive = kPredictiveTuning;
-  /// Pose history ring capacity (> window).
+  Method method = kMethodNotSet;
+  /// Samples between the two differenced locations (TR394 6.2 uses 10).
+  std::size_t window = 0;
+  /// Differencing and Jacobian: a velocity command every n samples (TR394 6.2 "threshold").
+  int send_every = 0;
+  PidGains tilt_pid;
+  PidGains pan_pid;  ///< both pans
+  PidInput pid_input = kPidInputNotSet;
+  PredictiveTuning predictive;
+  /// Pose history ring capacity (> window); the binding makes it at least 2 window + 8.
   std::size_t history_capacity = 256;
 
-  /// What the stabilizer never commands beyond: 1° inside the controller's default limits
-  /// (PROTOCOLS.md: tilt ±40°, pans ±60°, |v| <= 90°/s).
-  AxisLimits tilt_limits{kin::deg_to_rad(-39.0), kin::deg_to_rad(39.0), kin::deg_to_rad(90.0),
-                         kin::deg_to_rad(1000.0)};
-  AxisLimits pan_limits{kin::deg_to_rad(-59.0), kin::deg_to_rad(59.0), kin::deg_to_rad(90.0),
-                        kin::deg_to_rad(1000.0)};
+  /// What the stabilizer never commands beyond (motors.limits shrunk by
+  /// stabilization.range_margin_deg at both ends, their velocity and acceleration bounds).
+  AxisLimits tilt_limits;
+  AxisLimits pan_limits;
 
   /// The axes stop this far inside the range: the read-back's resolution (0.001°) and the
   /// uncertainty of when the controller executes a command leave the model that far off.
   double range_margin_rad = kin::deg_to_rad(0.002);
-  /// Where the controller itself stops an axis (PROTOCOLS.md defaults): the dead-reckoned
-  /// model stops there too.
-  kin::AngleRange controller_tilt_range{kin::deg_to_rad(-40.0), kin::deg_to_rad(40.0)};
-  kin::AngleRange controller_pan_range{kin::deg_to_rad(-60.0), kin::deg_to_rad(60.0)};
+  /// Where the controller itself stops an axis (its configured limits, motors.limits): the
+  /// dead-reckoned model stops there too. Fixed at construction (reconfigure keeps them).
+  kin::AngleRange controller_tilt_range{kNotSet, kNotSet};
+  kin::AngleRange controller_pan_range{kNotSet, kNotSet};
 
-  /// The motor line (PROTOCOLS.md: 9600 baud 8N1) and the controller's timing.
-  double motor_baud = 9600;
-  double motor_bits_per_byte = 10;
-  /// From a command's last byte arriving to its execution: half the 5 ms execution period.
+  /// The motor line: baud and bits on the wire per byte (motors.baud and its framing; fixed at
+  /// construction).
+  double motor_baud = kNotSet;
+  double motor_bits_per_byte = kNotSet;
+  /// From a command's last byte arriving to its execution: half the controller's 5 ms
+  /// execution period (PROTOCOLS.md "Motor controller").
   double motor_delay_s = 0.0025;
-  /// The controller's first-order velocity lag time constant.
-  double motor_lag_s = 0.020;
+  /// The controller's first-order velocity lag time constant (motors.delay_ms).
+  double motor_lag_s = kNotSet;
 
   /// No sample for this long: the head is stopped (tick()) and the status is no_data.
-  double stale_after_s = 0.25;
+  double stale_after_s = kNotSet;
   /// A gap this long between samples restarts the history and the filter.
-  double restart_gap_s = 0.5;
+  double restart_gap_s = kNotSet;
   /// After a method switch the command moves from the old method's towards the new method's
-  /// with this time constant (bumpless transfer).
-  double bumpless_tau_s = 0.3;
+  /// with this time constant (bumpless transfer); 0: at once.
+  double bumpless_tau_s = kNotSet;
 };
 
 /// A configuration problem: the field and what is wrong with it; ok() when there is none.
@@ -135,7 +142,7 @@ struct StepResult {
 
 class Stabilizer {
  public:
-  explicit Stabilizer(const kin::HeadModel& head, const StabilizerConfig& config = {});
+  Stabilizer(const kin::HeadModel& head, const StabilizerConfig& config);
 
   const StabilizerConfig& config() const { return config_; }
   const ConfigError& config_error() const { return config_error_; }

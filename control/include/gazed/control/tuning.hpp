@@ -1,28 +1,27 @@
 #pragma once
-// The predictive method's tuned parameters: the one place they are set. How they were chosen,
-// and the simulator runs that justify them, are in docs/stabilization.md "Tuning".
+// The predictive method's parameters (stabilizer.hpp, docs/stabilization.md "predictive"). The
+// struct carries no values: what gazed ships is stabilization.predictive.* of config's parameter
+// table (docs/config.md "Predictive parameters"; today the fading-memory gains of theta 0.6 for
+// both filters, feedback 10/s, read-back gain 1, a command every sample).
 
 #include "gazed/control/estimator.hpp"
+#include "gazed/control/not_set.hpp"
 
 namespace gazed::control {
 
 struct PredictiveTuning {
-  /// Alpha-beta-gamma gains of the pose filter, position and orientation (estimator.hpp).
-  /// Positions come rounded to 0.1 mm (0.007° at the TR394 7 target distance): a light filter.
-  AbgGains position{AbgGains::fading_memory(0.3)};
-  /// O, A, T come rounded to 0.1°, straight into the gaze and amplified by the prediction: a
-  /// heavier one.
-  AbgGains rotation{AbgGains::fading_memory(0.5)};
+  /// Alpha-beta-gamma gains of the pose filter on the LAB position of TOOL (estimator.hpp).
+  AbgGains position;
+  /// The same on the orientation (the residual taken as a rotation vector).
+  AbgGains rotation;
   /// Feedback on the angle error (aim at the predicted pose minus the motor's angle), 1/s: the
   /// commanded rate is the feed-forward rate plus this times the error.
-  double feedback_gain_per_s = 10.0;
+  double feedback_gain_per_s = kNotSet;
   /// Share of a read-back's disagreement with the dead-reckoned angle that is taken at once.
-  double readback_gain = 1.0;
-  /// A velocity command every n samples.
-  int send_every = 1;
+  double readback_gain = kNotSet;
+  /// A velocity command every n samples (0: not set).
+  int send_every = 0;
   bool operator==(const PredictiveTuning&) const = default;
 };
-
-inline const PredictiveTuning kPredictiveTuning{};
 
 }  // namespace gazed::control
