@@ -17,19 +17,25 @@ CheckResult check_config_file(const std::string& path) {
   if (c.head.profile_is_path()) {
     const HeadFileResult head = load_head_file(c.head.profile);
     if (!head.ok()) {
-      for (const std::string& e : head.errors) result.messages.push_back(path + ": head.profile: " + e);
+      for (const std::string& e : head.errors)
+        result.messages.push_back(path + ": head.profile: " + e);
       return result;
     }
   }
   result.ok = true;
   const std::string motors = c.motors.simulated() ? "simulated"
-                             : c.motors.per_axis() ? c.motors.tilt + ", " + c.motors.left + ", " + c.motors.right
-                                                   : c.motors.device;
+                             : c.motors.per_axis()
+                                 ? c.motors.tilt + ", " + c.motors.left + ", " + c.motors.right
+                                 : c.motors.device;
   result.messages.push_back(path + ": OK");
-  result.messages.push_back("  val: " + (c.val.simulated() ? std::string("simulated (") + std::string(to_string(c.simulator.scenario)) + ")"
-                                                            : c.val.device + " " + std::string(to_string(c.val.protocol))));
+  result.messages.push_back(
+      "  val: " +
+      (c.val.simulated()
+           ? std::string("simulated (") + std::string(to_string(c.simulator.scenario)) + ")"
+           : c.val.device + " " + std::string(to_string(c.val.protocol))));
   result.messages.push_back("  motors: " + motors);
-  result.messages.push_back("  head: " + c.head.profile + ", tool " + std::string(to_string(c.head.tool_kind)));
+  result.messages.push_back("  head: " + c.head.profile + ", tool " +
+                            std::string(to_string(c.head.tool_kind)));
   result.messages.push_back("  stabilization: " + std::string(to_string(c.stabilization.mode)));
   return result;
 }

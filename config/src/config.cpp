@@ -185,25 +185,6 @@ std::string to_yaml(const Config& config) {
 
 namespace detail {
 
-void Reporter::error(const YAML::Mark& mark, std::string key, std::string message) {
-  Error e;
-  e.file = file_;
-  e.line = mark.line >= 0 ? mark.line + 1 : 0;
-  e.column = mark.column >= 0 && mark.line >= 0 ? mark.column + 1 : 0;
-  e.key = std::move(key);
-  e.message = std::move(message);
-  errors_.push_back(std::move(e));
-}
-
-void Reporter::error(std::string key, std::string message) {
-  error(YAML::Mark::null_mark(), std::move(key), std::move(message));
-}
-
-YAML::Mark Place::mark() const {
-  if (value.IsDefined() && !value.IsNull() && value.Mark().line >= 0) return value.Mark();
-  return key.Mark();
-}
-
 const Decl* find_declaration(std::string_view path) {
   static const std::unordered_map<std::string_view, const Decl*> index = [] {
     std::unordered_map<std::string_view, const Decl*> m;
@@ -212,43 +193,6 @@ const Decl* find_declaration(std::string_view path) {
   }();
   const auto it = index.find(path);
   return it == index.end() ? nullptr : it->second;
-}
-
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  const auto lower = [](char ch) { return std::tolower(static_cast<unsigned char>(ch)); };
-  const std::size_t n = a.size(), m = b.size();
-  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
-  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= n; ++i) {
-    for (std::size_t j = 1; j <= m; ++j) {
-      const std::size_t cost = lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) &&
-          lower(a[i - 2]) == lower(b[j - 1]))
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  }
-  return d[n][m];
-}
-
-std::string quote(std::string_view s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    const auto u = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (u < 0x20 || u == 0x7f) {
-      static constexpr char kHex[] = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[u >> 4];
-      out += kHex[u & 0xf];
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
 }
 
 std::string join_path(std::string_view base_dir, std::string_view p) {

@@ -61,32 +61,22 @@ const Shape& shape() {
 // "stabilization.windw: unknown key (did you mean stabilization.window?)"
 std::string unknown_key_message(std::string_view prefix, std::string_view name) {
   const Shape& s = shape();
-  std::string best;
-  std::size_t best_d = std::string::npos;
-  if (const auto it = s.children.find(prefix); it != s.children.end()) {
-    for (const std::string& c : it->second) {
-      const std::size_t d = detail::edit_distance(name, c);
-      if (d < best_d) {
-        best_d = d;
-        best = join(prefix, c);
-      }
-    }
-  }
-  if (best_d <= std::max<std::size_t>(2, name.size() / 3))
-    return "unknown key (did you mean " + best + "?)";
+  static const std::vector<std::string> kNone;
+  const auto it = s.children.find(prefix);
+  const std::vector<std::string>& known = it != s.children.end() ? it->second : kNone;
+  if (detail::nearest(name, known))
+    return detail::unknown_key(name, known, prefix.empty() ? "" : join(prefix, ""));
   // The same name in another section: "window" written under val.
   for (const Decl& d : detail::declarations()) {
     const std::string_view p = d.info.path;
     if (p.size() > name.size() && p.ends_with(name) && p[p.size() - name.size() - 1] == '.')
       return "unknown key (did you mean " + d.info.path + "?)";
   }
-  std::string known;
-  if (const auto it = s.children.find(prefix); it != s.children.end()) {
-    for (const std::string& c : it->second) known += (known.empty() ? "" : ", ") + c;
-  }
+  std::string list;
+  for (const std::string& c : known) list += (list.empty() ? "" : ", ") + c;
   return "unknown key; " +
          (prefix.empty() ? std::string("the sections are ") : join(prefix, "") + "* keys are ") +
-         known;
+         list;
 }
 
 // Where each key of the file was, and which values were refused.
@@ -105,31 +95,19 @@ void walk(const YAML::Node& node, const std::string& prefix, const YAML::Mark& a
                            : "expected a mapping of " + prefix + ".* keys, got " + got);
     return;
   }
-  std::unordered_map<std::string, int> first_line;
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    const YAML::Node key = it->first;
-    const YAML::Node value = it->second;
-    if (!key.IsScalar()) {
-      r.error(key.Mark(), prefix, "a key must be a plain name, not a list or mapping");
-      continue;
-    }
-    const std::string name = key.Scalar();
-    const std::string path = join(prefix, name);
-    if (const auto [f, inserted] = first_line.emplace(name, key.Mark().line + 1); !inserted) {
-      r.error(key.Mark(), path,
-              "duplicate key (first given on line " + std::to_string(f->second) + ")");
-      seen.refused.insert(path);
-      continue;
-    }
-    seen.marks.emplace(path, key.Mark());
-    if (const Decl* d = detail::find_declaration(path)) {
-      if (!d->parse(Place{key, value}, config, r)) seen.refused.insert(path);
-    } else if (shape().sections.contains(path)) {
-      walk(value, path, key.Mark(), config, r, seen);
-    } else {
-      r.error(key.Mark(), path, unknown_key_message(prefix, name));
-    }
-  }
+  detail::for_each_key(
+      node, prefix, r,
+      [&](const std::string& path, const Place& place) {
+        seen.marks.emplace(path, place.key.Mark());
+        if (const Decl* d = detail::find_declaration(path)) {
+          if (!d->parse(place, config, r)) seen.refused.insert(path);
+        } else if (shape().sections.contains(path)) {
+          walk(place.value, path, place.key.Mark(), config, r, seen);
+        } else {
+          r.error(place.key.Mark(), path, unknown_key_message(prefix, place.key.Scalar()));
+        }
+      },
+      [&](const std::string& path) { seen.refused.insert(path); });
 }
 
 // --- Rules between fields (docs/config.md "Rules between keys")
@@ -322,10 +300,10 @@ std::string folder_of(const std::string& path) {
 
 std::string format(const Error& e) {
   std::string s = e.file;
-  if (e.line > 0) s += ":" + std::to_string(e.line);
-  s += ": ";
-  if (!e.key.empty()) s += e.key + ": ";
-  return s + e.message;
+  if (e.line > 0) s.append(":").append(std::to_string(e.line));
+  s.append(": ");
+  if (!e.key.empty()) s.append(e.key).append(": ");
+  return s.append(e.message);
 }
 
 std::vector<std::string> LoadResult::messages() const {
@@ -338,16 +316,11 @@ LoadResult parse_config(std::string_view yaml_text, std::string_view file_name,
                         std::string_view base_dir) {
   Reporter r{std::string(file_name), std::string(base_dir)};
   Config config = defaults();
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml_text));
-  } catch (const YAML::Exception& e) {
-    r.error(e.mark, "", "YAML syntax error: " + e.msg);
-    return LoadResult{std::nullopt, r.take_errors()};
-  }
+  const std::optional<YAML::Node> root = detail::parse_yaml(yaml_text, r);
+  if (!root) return LoadResult{std::nullopt, r.take_errors()};
   Seen seen;
   try {
-    walk(root, "", YAML::Mark::null_mark(), config, r, seen);
+    walk(*root, "", YAML::Mark::null_mark(), config, r, seen);
   } catch (const YAML::Exception& e) {  // yaml-cpp may still throw on odd trees; never escape
     r.error(e.mark, "", "YAML error: " + e.msg);
   }
@@ -362,22 +335,10 @@ LoadResult parse_config(std::string_view yaml_text, std::string_view file_name,
 }
 
 LoadResult load_config_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    Error e;
-    e.file = path;
-    e.message = std::string("cannot read the file: ") + std::strerror(errno);
-    return LoadResult{std::nullopt, {e}};
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
-    Error e;
-    e.file = path;
-    e.message = "error while reading the file";
-    return LoadResult{std::nullopt, {e}};
-  }
-  return parse_config(text.str(), path, folder_of(path));
+  Reporter r{path};
+  const std::optional<std::string> text = detail::read_text_file(path, r);
+  if (!text) return LoadResult{std::nullopt, r.take_errors()};
+  return parse_config(*text, path, folder_of(path));
 }
 
 }  // namespace gazed::config

@@ -2,6 +2,8 @@
 // Expectations are the ERRATA table's numbers and the file texts written here.
 #include "gazed/config/head_file.hpp"
 
+#include "gazed/config/load.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -84,21 +86,22 @@ TEST(HeadFile, MissingOffsetsWithoutBaseAreNamed) {
   const HeadFileResult r = parse_head_yaml("alt_offset_mm: -65.1\n", "m.yaml");
   ASSERT_FALSE(r.ok());
   ASSERT_EQ(r.errors.size(), 6u) << r.error_message();  // six of the seven offsets missing
-  EXPECT_THAT(r.error_message(), HasSubstr("m.yaml:1: missing key tool_x_offset_mm"));
-  EXPECT_THAT(r.error_message(), HasSubstr("missing key az_offset_mm"));
+  EXPECT_THAT(r.error_message(), HasSubstr("m.yaml:1: tool_x_offset_mm: missing"));
+  EXPECT_THAT(r.error_message(), HasSubstr("az_offset_mm: missing"));
 }
 
 TEST(HeadFile, UnknownKeyNamesKeyAndLine) {
   const HeadFileResult r = parse_head_yaml("base: tr394\n\nalt_ofset_mm: -65.1\n", "u.yaml");
   ASSERT_FALSE(r.ok());
   ASSERT_EQ(r.errors.size(), 1u);
-  EXPECT_THAT(r.errors[0], HasSubstr("u.yaml:3: unknown key 'alt_ofset_mm'"));
+  EXPECT_EQ(r.errors[0], "u.yaml:3: alt_ofset_mm: unknown key (did you mean alt_offset_mm?)");
 }
 
 TEST(HeadFile, UnknownCameraKey) {
   const HeadFileResult r = parse_head_yaml("base: tr394\ncamera:\n  focal: 900\n", "u.yaml");
   ASSERT_FALSE(r.ok());
-  EXPECT_THAT(r.error_message(), HasSubstr("u.yaml:3: unknown key 'camera.focal'"));
+  EXPECT_EQ(r.error_message(),
+            "u.yaml:3: camera.focal: unknown key; the keys are f_px, s, phys_pixel_shift_px");
 }
 
 TEST(HeadFile, WrongTypes) {
@@ -107,14 +110,21 @@ TEST(HeadFile, WrongTypes) {
     const char* expected;
   };
   const Case cases[] = {
-      {"base: tr394\nalt_offset_mm: abc\n", "w.yaml:2: alt_offset_mm: expected a number, got 'abc'"},
-      {"base: tr394\nalt_offset_mm: \"-65\"\n", "w.yaml:2: alt_offset_mm: expected a number, got the string"},
-      {"base: tr394\nalt_offset_mm: [1, 2]\n", "w.yaml:2: alt_offset_mm: expected a number, got a list"},
-      {"base: tr394\nalt_offset_mm:\n", "alt_offset_mm: expected a number, got a null"},
-      {"base: tr394\ntilt_range_deg: 40\n", "w.yaml:2: tilt_range_deg: expected a list [min, max]"},
-      {"base: tr394\npan_range_deg: [1, 2, 3]\n", "w.yaml:2: pan_range_deg: expected a list [min, max]"},
-      {"base: tr394\ncamera: 5\n", "w.yaml:2: camera: expected a mapping"},
-      {"base: [tr394]\n", "w.yaml:1: base: unknown profile"},
+      {"base: tr394\nalt_offset_mm: abc\n",
+       "w.yaml:2: alt_offset_mm: expected a number, got 'abc'"},
+      {"base: tr394\nalt_offset_mm: \"-65\"\n",
+       "w.yaml:2: alt_offset_mm: expected a number, got the quoted string \"-65\""},
+      {"base: tr394\nalt_offset_mm: [1, 2]\n",
+       "w.yaml:2: alt_offset_mm: expected a number, got a list"},
+      {"base: tr394\nalt_offset_mm:\n", "w.yaml:2: alt_offset_mm: expected a number, got nothing"},
+      {"base: tr394\ntilt_range_deg: 40\n",
+       "w.yaml:2: tilt_range_deg: expected 2 numbers [min, max], got '40'"},
+      {"base: tr394\npan_range_deg: [1, 2, 3]\n",
+       "w.yaml:2: pan_range_deg: expected 2 numbers [min, max], got 3 numbers"},
+      {"base: tr394\ncamera: 5\n",
+       "w.yaml:2: camera: expected a mapping of f_px, s, phys_pixel_shift_px"},
+      {"base: [tr394]\n",
+       "w.yaml:1: base: expected a profile name (tr394, tr394-text, tr259), got a list"},
       {"- 1\n- 2\n", "w.yaml:1: expected a mapping"},
       {"", "w.yaml: expected a mapping"},
   };
@@ -133,17 +143,26 @@ TEST(HeadFile, NonFiniteAndOutOfRangeValues) {
     const char* expected;
   };
   const Case cases[] = {
-      {"base: tr394\nalt_offset_mm: .nan\n", "w.yaml:2: alt_offset_mm: must be finite, got .nan"},
-      {"base: tr394\nleft_offset_mm: -.inf\n", "w.yaml:2: left_offset_mm: must be finite"},
-      {"base: tr394\nleft_offset_mm: nan\n", "w.yaml:2: left_offset_mm: must be finite"},
-      {"base: tr394\nright_offset_mm: 1e400\n", "w.yaml:2: right_offset_mm: 1e400 is out of the range"},
-      {"base: tr394\nright_offset_mm: 6000\n", "w.yaml:2: right_offset_mm: 6000 mm is out of range"},
-      {"base: tr394\ncamera:\n  f_px: 0\n", "w.yaml:3: camera.f_px: must be > 0"},
-      {"base: tr394\ncamera:\n  s: -1.2\n", "w.yaml:3: camera.s: must be > 0"},
-      {"base: tr394\ncamera:\n  phys_pixel_shift_px: -1\n", "camera.phys_pixel_shift_px: must be >= 0"},
-      {"base: tr394\ntilt_range_deg: [40, -40]\n", "w.yaml:2: tilt_range_deg: [40, -40] must have"},
-      {"base: tr394\npan_range_deg: [-200, 60]\n", "pan_range_deg: [-200, 60] must have"},
-      {"base: tr394\npan_range_deg: [-60, .inf]\n", "pan_range_deg[1]: must be finite"},
+      {"base: tr394\nalt_offset_mm: .nan\n",
+       "w.yaml:2: alt_offset_mm: '.nan' is not a finite number"},
+      {"base: tr394\nleft_offset_mm: -.inf\n",
+       "w.yaml:2: left_offset_mm: '-.inf' is not a finite number"},
+      {"base: tr394\nleft_offset_mm: nan\n",
+       "w.yaml:2: left_offset_mm: 'nan' is not a finite number"},
+      {"base: tr394\nright_offset_mm: 1e400\n",
+       "w.yaml:2: right_offset_mm: '1e400' is not a finite number"},
+      {"base: tr394\nright_offset_mm: 6000\n",
+       "w.yaml:2: right_offset_mm: 6000 is above the maximum 5000"},
+      {"base: tr394\ncamera:\n  f_px: 0\n", "w.yaml:3: camera.f_px: 0 must be greater than 0"},
+      {"base: tr394\ncamera:\n  s: -1.2\n", "w.yaml:3: camera.s: -1.2 must be greater than 0"},
+      {"base: tr394\ncamera:\n  phys_pixel_shift_px: -1\n",
+       "w.yaml:3: camera.phys_pixel_shift_px: -1 is below the minimum 0"},
+      {"base: tr394\ntilt_range_deg: [40, -40]\n",
+       "w.yaml:2: tilt_range_deg: min 40 must be below max -40"},
+      {"base: tr394\npan_range_deg: [-200, 60]\n",
+       "w.yaml:2: pan_range_deg: min: -200 is below the minimum -180"},
+      {"base: tr394\npan_range_deg: [-60, .inf]\n",
+       "w.yaml:2: pan_range_deg: max: '.inf' is not a finite number"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.text);
@@ -153,17 +172,43 @@ TEST(HeadFile, NonFiniteAndOutOfRangeValues) {
   }
 }
 
+// The head file and gazed.yaml are read by the same readers: a mistake made in either gets the
+// same message (after the file, line and key). gazed.yaml's val.poll_hz and the head file's
+// alt_offset_mm are both plain numbers.
+TEST(HeadFile, TheSameMistakeGetsTheConfigLoadersMessage) {
+  for (const char* value : {"abc", "\"15\"", ".nan", "-.INF", "1e400", "[1, 2]", "{a: 1}", ""}) {
+    SCOPED_TRACE(value);
+    const LoadResult config =
+        parse_config(std::string("val:\n  poll_hz: ") + value + "\n", "c.yaml");
+    const HeadFileResult head =
+        parse_head_yaml(std::string("base: tr394\nalt_offset_mm: ") + value + "\n", "h.yaml");
+    ASSERT_EQ(config.errors.size(), 1u);
+    ASSERT_EQ(head.errors.size(), 1u);
+    EXPECT_EQ(head.errors[0], "h.yaml:2: alt_offset_mm: " + config.errors[0].message);
+    EXPECT_EQ(format(config.errors[0]), "c.yaml:2: val.poll_hz: " + config.errors[0].message);
+  }
+  const LoadResult config = parse_config("val:\n  poll_hz: 15\n  poll_hz: 16\n", "c.yaml");
+  const HeadFileResult head =
+      parse_head_yaml("base: tr394\nalt_offset_mm: 1\nalt_offset_mm: 2\n", "h.yaml");
+  ASSERT_EQ(config.errors.size(), 1u);
+  ASSERT_EQ(head.errors.size(), 1u);
+  EXPECT_EQ(config.errors[0].message, "duplicate key (first given on line 2)");
+  EXPECT_EQ(head.errors[0], "h.yaml:3: alt_offset_mm: " + config.errors[0].message);
+}
+
 TEST(HeadFile, RepeatedKeyAndUnknownBase) {
   const HeadFileResult r =
       parse_head_yaml("base: tr999\nalt_offset_mm: 1\nalt_offset_mm: 2\n", "d.yaml");
   ASSERT_FALSE(r.ok());
-  EXPECT_THAT(r.error_message(), HasSubstr("d.yaml:1: base: unknown profile 'tr999' (known: tr394, tr394-text, tr259)"));
-  EXPECT_THAT(r.error_message(), HasSubstr("d.yaml:3: alt_offset_mm: repeated key"));
+  EXPECT_THAT(r.error_message(),
+              HasSubstr("d.yaml:1: base: \"tr999\" is not one of tr394, tr394-text, tr259"));
+  EXPECT_THAT(r.error_message(),
+              HasSubstr("d.yaml:3: alt_offset_mm: duplicate key (first given on line 2)"));
 }
 
 TEST(HeadFile, EveryErrorIsCollected) {
-  const HeadFileResult r = parse_head_yaml(
-      "base: tr394\nalt_offset_mm: x\nfoo: 1\ncamera:\n  f_px: -1\n", "e.yaml");
+  const HeadFileResult r =
+      parse_head_yaml("base: tr394\nalt_offset_mm: x\nfoo: 1\ncamera:\n  f_px: -1\n", "e.yaml");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.errors.size(), 3u) << r.error_message();
 }
@@ -205,13 +250,13 @@ TEST(HeadFile, ErrorsFromDiskCarryThePath) {
   const TempFile f("base: tr394\nbogus: 1\n");
   const HeadFileResult r = load_head_file(f.path());
   ASSERT_FALSE(r.ok());
-  EXPECT_THAT(r.error_message(), HasSubstr(f.path() + ":2: unknown key 'bogus'"));
+  EXPECT_THAT(r.error_message(), HasSubstr(f.path() + ":2: bogus: unknown key"));
 }
 
 TEST(HeadFile, MissingFile) {
   const HeadFileResult r = load_head_file("/nonexistent/gazed/head.yaml");
   ASSERT_FALSE(r.ok());
-  EXPECT_THAT(r.error_message(), HasSubstr("/nonexistent/gazed/head.yaml: cannot open head file"));
+  EXPECT_THAT(r.error_message(), HasSubstr("/nonexistent/gazed/head.yaml: cannot read the file: "));
 }
 
 TEST(ResolveHeadProfile, NamesGiveTheErrataSets) {
@@ -238,7 +283,8 @@ TEST(ResolveHeadProfile, PathGivesTheFile) {
 TEST(ResolveHeadProfile, NeitherNameNorFile) {
   const HeadFileResult r = resolve_head_profile("tr395");
   ASSERT_FALSE(r.ok());
-  EXPECT_THAT(r.error_message(), HasSubstr("'tr395' is neither a head profile (tr394, tr394-text, tr259)"));
+  EXPECT_THAT(r.error_message(),
+              HasSubstr("'tr395' is neither a head profile (tr394, tr394-text, tr259)"));
 }
 
 }  // namespace

@@ -21,7 +21,8 @@
 //
 // Every problem in a file is collected (unknown or repeated key, wrong type, non-finite or
 // out-of-range value, missing key, unreadable file, YAML syntax) and reported as
-// "<file>:<line>: <message>". Loading never throws.
+// "<file>:<line>: <key>: <message>", with the messages gazed.yaml's loader gives for the same
+// mistakes (the readers are shared). Loading never throws.
 
 #include "gazed/kinematics/head_geometry.hpp"
 
@@ -35,7 +36,7 @@ namespace gazed::config {
 /// A geometry, or the reasons there is none. Exactly one of the two is set.
 struct HeadFileResult {
   std::optional<kin::HeadGeometry> geometry;
-  std::vector<std::string> errors;  ///< each "<file>:<line>: <message>"
+  std::vector<std::string> errors;  ///< each "<file>:<line>: <key>: <message>" (load.hpp format)
 
   bool ok() const { return geometry.has_value(); }
   /// All errors on one line, separated by "; ".

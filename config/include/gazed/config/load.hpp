@@ -20,7 +20,8 @@ struct Error {
   std::string message;  ///< e.g. "0 is below the minimum 2"
 };
 
-/// "gazed.yaml:12: stabilization.window: 0 is below the minimum 2" (no line: "gazed.yaml: key: ...").
+/// "gazed.yaml:12: stabilization.window: 0 is below the minimum 2" (no line: "gazed.yaml: key:
+/// ...").
 std::string format(const Error& e);
 
 /// A loaded configuration, or the errors that refused it (never both).
