@@ -1,5 +1,6 @@
 #include "gazed/daemon/app.hpp"
 
+#include "gazed/config/calibration.hpp"
 #include "gazed/config/load.hpp"
 #include "gazed/config/reload.hpp"
 #include "gazed/drivers/capture.hpp"
@@ -16,49 +17,6 @@ namespace gazed::daemon {
 
 namespace asio = boost::asio;
 using Level = LogEvent::Level;
-
-// --- Calibration file ------------------------------------------------------------------------
-
-CalibrationFile load_calibration(const std::string& path) {
-  CalibrationFile c;
-  if (path.empty() || !std::filesystem::exists(path)) return c;
-  try {
-    const YAML::Node root = YAML::LoadFile(path);
-    const YAML::Node o = root["offsets_deg"];
-    const char* names[3] = {"tilt", "pan_left", "pan_right"};
-    for (std::size_t i = 0; i < 3; ++i) {
-      if (!o || !o[names[i]]) throw std::runtime_error(std::string("offsets_deg.") + names[i] + " is missing");
-      const double v = o[names[i]].as<double>();
-      if (!std::isfinite(v) || std::abs(v) > 30.0)
-        throw std::runtime_error(std::string("offsets_deg.") + names[i] + " must be finite and within ±30°");
-      c.offsets_deg[i] = v;
-    }
-  } catch (const std::exception& e) {
-    c.offsets_deg = {};
-    c.error = path + ": " + e.what() + " (calibration ignored: offsets 0)";
-  }
-  return c;
-}
-
-std::string save_calibration(const std::string& path, const std::array<double, 3>& o) {
-  if (path.empty()) return "calibration.path is empty: calibration not saved";
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) return "cannot write " + tmp;
-    char buf[256];
-    std::snprintf(buf, sizeof buf,
-                  "# gazed calibration (gazectl zero): motor angle minus kinematic angle, degrees\n"
-                  "offsets_deg: {tilt: %.6f, pan_left: %.6f, pan_right: %.6f}\n",
-                  o[0], o[1], o[2]);
-    out << buf;
-    if (!out.flush()) return "cannot write " + tmp;
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return "cannot rename " + tmp + " to " + path + ": " + ec.message();
-  return {};
-}
 
 // --- Helpers ---------------------------------------------------------------------------------
 
@@ -140,8 +98,9 @@ App::App(asio::io_context& io, AppOptions options, LogSink log)
       exit_timer_(io),
       signals_(io, SIGINT, SIGTERM, SIGHUP) {
   start_s_ = now_s();
-  const CalibrationFile cal = load_calibration(options_.config.calibration.path);
-  if (!cal.error.empty()) log(Level::warn, cal.error);
+  const config::CalibrationLoad cal = config::load_calibration(options_.config.calibration.path);
+  // this->: the parameter `log`, moved from above, hides App::log here.
+  if (!cal.ok()) this->log(Level::warn, cal.error_message() + " (calibration ignored: offsets 0)");
   engine_ = std::make_unique<Engine>(EngineSetup{options_.config, options_.geometry, cal.offsets_deg}, start_s_);
 }
 
@@ -334,9 +293,9 @@ void App::flush() {
   }
   for (auto& e : engine_->take_events()) log(e.level, e.message);
   if (auto cal = engine_->take_calibration_change()) {
-    const std::string err = save_calibration(options_.config.calibration.path, *cal);
-    log(err.empty() ? Level::info : Level::error,
-        err.empty() ? "calibration saved to " + options_.config.calibration.path : err);
+    const auto err = config::save_calibration(options_.config.calibration.path, *cal);
+    log(err ? Level::error : Level::info,
+        err ? *err : "calibration saved to " + options_.config.calibration.path);
   }
   if (const double t = now_s(); t - summary_s_ >= 0.2) {  // for the screen: 5 Hz is plenty
     summary_s_ = t;

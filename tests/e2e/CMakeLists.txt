@@ -3,8 +3,9 @@
 # a time (RUN_SERIAL: a parallel ctest must not disturb their timing), each with its timeout.
 #
 #   ctest --preset ci -L e2e
-add_executable(e2e_tests e2e_test.cpp record_test.cpp)
-target_link_libraries(e2e_tests PRIVATE gazed::sim_devices gazed::drivers nlohmann_json::nlohmann_json
+add_executable(e2e_tests e2e_test.cpp record_test.cpp calibration_test.cpp)
+target_link_libraries(e2e_tests PRIVATE gazed::sim_devices gazed::drivers gazed::config
+  nlohmann_json::nlohmann_json
   GTest::gtest GTest::gtest_main gazed_warnings)
 target_compile_definitions(e2e_tests PRIVATE
   GAZED_E2E_GAZED="$<TARGET_FILE:gazed>"

@@ -32,16 +32,6 @@ using engine::Port;
 using engine::Write;
 using engine::kValPort;
 
-/// Calibration offsets (`gazectl zero`), kept in calibration.path as YAML:
-/// `offsets_deg: {tilt: ., pan_left: ., pan_right: .}`. A missing file is all zeros.
-struct CalibrationFile {
-  std::array<double, 3> offsets_deg{};
-  std::string error;  ///< why the file could not be read (empty: fine or absent)
-};
-CalibrationFile load_calibration(const std::string& path);
-/// Writes the file atomically (temporary + rename). Returns an error message or empty.
-std::string save_calibration(const std::string& path, const std::array<double, 3>& offsets_deg);
-
 struct AppOptions {
   std::string config_path;  ///< re-read on SIGHUP and `reload`
   config::Config config;
