@@ -95,12 +95,7 @@ std::string_view to_string(Scenario v) {
   return "?";
 }
 
-bool is_head_file_path(std::string_view profile) {
-  return profile.find('/') != std::string_view::npos || profile.ends_with(".yaml") ||
-         profile.ends_with(".yml");
-}
-
-bool HeadConfig::profile_is_path() const { return is_head_file_path(profile); }
+bool HeadConfig::profile_is_path() const { return detail::is_head_file_path(profile); }
 
 Config defaults() {
   static const Config d = [] {
@@ -118,13 +113,6 @@ const std::vector<ParamInfo>& parameters() {
     return v;
   }();
   return infos;
-}
-
-const ParamInfo* find_parameter(std::string_view path) {
-  const auto& infos = parameters();
-  const auto it =
-      std::find_if(infos.begin(), infos.end(), [&](const ParamInfo& p) { return p.path == path; });
-  return it == infos.end() ? nullptr : &*it;
 }
 
 namespace {
@@ -162,28 +150,12 @@ std::string markdown_table() {
   return t;
 }
 
-std::string to_yaml(const Config& config) {
-  std::string out;
-  std::vector<std::string> open;  // the sections the previous key sits in
-  for (const detail::Decl& d : detail::declarations()) {
-    std::vector<std::string> parts;
-    std::string_view path = d.info.path;
-    for (std::size_t dot; (dot = path.find('.')) != std::string_view::npos;
-         path.remove_prefix(dot + 1))
-      parts.emplace_back(path.substr(0, dot));
-    std::size_t common = 0;
-    while (common < open.size() && common < parts.size() && open[common] == parts[common]) ++common;
-    open.resize(common);
-    for (std::size_t i = common; i < parts.size(); ++i) {
-      out += std::string(2 * i, ' ') + parts[i] + ":\n";
-      open.push_back(parts[i]);
-    }
-    out += std::string(2 * parts.size(), ' ') + std::string(path) + ": " + d.format(config) + "\n";
-  }
-  return out;
-}
-
 namespace detail {
+
+bool is_head_file_path(std::string_view profile) {
+  return profile.find('/') != std::string_view::npos || profile.ends_with(".yaml") ||
+         profile.ends_with(".yml");
+}
 
 const Decl* find_declaration(std::string_view path) {
   static const std::unordered_map<std::string_view, const Decl*> index = [] {

@@ -35,6 +35,8 @@ std::string profile_list() {
 }
 
 constexpr double kHuge = std::numeric_limits<double>::max();
+/// Largest |offset| accepted, mm: a head is not metres wide.
+constexpr double kMaxHeadOffsetMm = 5000.0;
 
 /// [min, max] in degrees into a range in radians; min < max, both within [-180, 180].
 void read_range(const Place& p, const std::string& key, kin::AngleRange& into, Reporter& r) {

@@ -6,6 +6,13 @@
 #include "gazed/kinematics/head_geometry.hpp"
 
 namespace gazed::config::detail {
+namespace {
+
+// The named TOOLs as VAL locations (X, Y, Z mm, O, A, T deg), TR259 3.2 and TR394 2.1.
+constexpr std::array<double, 6> kNulltoolVal{0, 0, 0, 90, -90, 0};
+constexpr std::array<double, 6> kFlangeToolVal{0, 0, 0, -180, 0, -90};
+
+}  // namespace
 
 Decl info(std::string path, std::string type, std::string allowed, std::string unit,
           Retunes reloadable, std::string description) {

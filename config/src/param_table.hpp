@@ -25,9 +25,12 @@ struct Decl {
   std::function<std::string(const Config&)> format;
 };
 
-/// The table, in declaration order; sections are contiguous (to_yaml relies on it).
+/// The table, in declaration (and file) order.
 const std::vector<Decl>& declarations();
 const Decl* find_declaration(std::string_view path);
+
+/// How head.profile tells a head file from a profile name (HeadConfig::profile_is_path).
+bool is_head_file_path(std::string_view profile);
 
 /// `base_dir/p` for a relative p (base_dir empty: p unchanged), with "./" segments removed.
 std::string join_path(std::string_view base_dir, std::string_view p);

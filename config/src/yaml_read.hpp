@@ -31,7 +31,6 @@ class Reporter {
   /// An error with no place in the file (a missing key, a rule between defaulted keys).
   void error(std::string key, std::string message);
 
-  const std::string& file() const { return file_; }
   const std::string& base_dir() const { return base_dir_; }
   bool empty() const { return errors_.empty(); }
   std::vector<Error> take_errors() { return std::move(errors_); }

@@ -8,6 +8,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <numbers>
@@ -280,12 +281,40 @@ TEST(ConfigLoad, EveryKeyReachesItsOwnField) {
   EXPECT_EQ(diff(defaults(), c).size(), parameters().size() - 3);
 }
 
-TEST(ConfigLoad, ToYamlLoadsBackToTheSameConfig) {
-  for (const Config& c : {defaults(), *parse(kEveryKeyChanged).config}) {
-    const LoadResult back = parse_config(to_yaml(c), "dump.yaml");
-    ASSERT_TRUE(back.ok()) << ::testing::PrintToString(back.messages()) << to_yaml(c);
-    EXPECT_TRUE(diff(c, *back.config).empty()) << to_yaml(c);
+// Sets the dotted `path` of a YAML map (a handle: yaml-cpp nodes share their contents) to the
+// value written as `yaml_value`.
+void put(YAML::Node map, const std::string& path, const std::string& yaml_value) {
+  const auto dot = path.find('.');
+  if (dot == std::string::npos) {
+    map[path] = YAML::Load(yaml_value);
+    return;
   }
+  put(map[path.substr(0, dot)], path.substr(dot + 1), yaml_value);
+}
+
+std::string emit(const YAML::Node& root) {
+  YAML::Emitter out;
+  out << root;
+  return out.c_str();
+}
+
+// The values a reload prints (FieldChange's old and new text) and the docs' defaults are YAML
+// that loads back to the same field: put into one file by yaml-cpp here, they give the same
+// configuration again.
+TEST(ConfigLoad, TheValuesAReloadPrintsLoadBackToTheSameConfig) {
+  const Config c = *parse(kEveryKeyChanged).config;
+  YAML::Node changes(YAML::NodeType::Map);
+  for (const FieldChange& ch : diff(defaults(), c)) put(changes, ch.path, ch.new_value);
+  const LoadResult back = parse_config(emit(changes), "changes.yaml");
+  ASSERT_TRUE(back.ok()) << ::testing::PrintToString(back.messages()) << emit(changes);
+  for (const FieldChange& d : diff(c, *back.config))
+    ADD_FAILURE() << d.path << ": " << d.old_value << " read back as " << d.new_value;
+
+  YAML::Node printed(YAML::NodeType::Map);
+  for (const ParamInfo& p : parameters()) put(printed, p.path, p.default_value);
+  const LoadResult defaults_back = parse_config(emit(printed), "defaults.yaml");
+  ASSERT_TRUE(defaults_back.ok()) << ::testing::PrintToString(defaults_back.messages());
+  EXPECT_TRUE(diff(defaults(), *defaults_back.config).empty()) << emit(printed);
 }
 
 // --- 3. Errors: each kind, with its line and key

@@ -62,14 +62,6 @@ std::string_view to_string(ToolKind v);
 std::string_view to_string(ArmModel v);
 std::string_view to_string(Scenario v);
 
-/// How head.profile tells a head file from a profile name: a path contains '/' or ends in
-/// ".yaml" or ".yml"; anything else is a built-in profile name.
-bool is_head_file_path(std::string_view profile);
-
-/// The named TOOLs as VAL locations (X, Y, Z mm, O, A, T deg), TR259 3.2 and TR394 2.1.
-inline constexpr std::array<double, 6> kNulltoolVal{0, 0, 0, 90, -90, 0};
-inline constexpr std::array<double, 6> kFlangeToolVal{0, 0, 0, -180, 0, -90};
-
 // --- Sections
 
 /// RS-232 settings shared by the VAL line and the motor line(s) (PROTOCOLS.md: 9600 8N1, no
@@ -127,7 +119,9 @@ struct HeadConfig {
   /// The TOOL as a VAL location relative to T6: X, Y, Z mm and O, A, T deg (for the named tools
   /// their VAL values: NULLTOOL (0,0,0,90,-90,0), FLANGE_TOOL (0,0,0,-180,0,-90)).
   std::array<double, 6> tool_val;
-  bool profile_is_path() const;  ///< see is_head_file_path
+  /// Whether `profile` is a head file's path: it contains '/' or ends in ".yaml" or ".yml"
+  /// (anything else is a built-in profile name).
+  bool profile_is_path() const;
   kin::Loc tool() const { return kin::Loc::from_val(tool_val); }
 };
 

@@ -5,6 +5,7 @@
 // File format (lengths mm, angles degrees: units in the key names):
 //
 //   base: tr394                  # optional: start from a built-in profile
+//                                # offsets within ±5000 mm (a head is not metres wide)
 //   alt_offset_mm: -65.1         # the seven offsets are required unless `base` is given
 //   tool_x_offset_mm: 64.0
 //   tool_y_offset_mm: -149.2
@@ -42,9 +43,6 @@ struct HeadFileResult {
   /// All errors on one line, separated by "; ".
   std::string error_message() const;
 };
-
-/// Largest |offset| accepted, mm: a head is not metres wide.
-inline constexpr double kMaxHeadOffsetMm = 5000.0;
 
 /// Parses YAML text; `source` names it in messages (normally the file's path).
 HeadFileResult parse_head_yaml(std::string_view yaml_text, std::string_view source);

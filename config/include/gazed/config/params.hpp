@@ -1,7 +1,7 @@
 #pragma once
 // The parameter table: every configuration key declared once (STYLE.md
 // "Parameters declared once", after MoveIt Servo and ros2_control). The loader,
-// the validator, the defaults, to_yaml(), the reload rules and the table of
+// the validator, the defaults, the reload rules and the table of
 // docs/config.md all come from it.
 
 #include "gazed/config/config.hpp"
@@ -39,14 +39,8 @@ struct ParamInfo {
 /// Every declared parameter, in declaration (and file) order.
 const std::vector<ParamInfo>& parameters();
 
-/// The parameter of that dotted path, or nullptr.
-const ParamInfo* find_parameter(std::string_view path);
-
 /// The markdown table of docs/config.md: | key | type | default | allowed |
 /// unit | reload | description |.
 std::string markdown_table();
-
-/// The whole configuration as YAML text that loads back to the same Config.
-std::string to_yaml(const Config& config);
 
 }  // namespace gazed::config
