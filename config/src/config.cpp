@@ -35,15 +35,6 @@ std::string_view to_string(FlowControl v) {
   return "?";
 }
 
-std::string_view to_string(Mode v) {
-  switch (v) {
-    case Mode::predictive: return "predictive";
-    case Mode::differencing: return "differencing";
-    case Mode::jacobian: return "jacobian";
-  }
-  return "?";
-}
-
 std::string_view to_string(LogLevel v) {
   switch (v) {
     case LogLevel::trace: return "trace";
@@ -82,7 +73,8 @@ kin::PumaModel ArmConfig::puma() const {
   if (dh) {
     for (std::size_t i = 0; i < 6; ++i) {
       const DhRow& r = (*dh)[i];
-      m.links[i] = kin::DhLink{r.d_mm, r.a_mm, kin::deg_to_rad(r.alpha_deg), kin::deg_to_rad(r.offset_deg), r.sign};
+      m.links[i] = kin::DhLink{r.d_mm, r.a_mm, kin::deg_to_rad(r.alpha_deg),
+                               kin::deg_to_rad(r.offset_deg), r.sign};
     }
   }
   if (base) m.lab_from_base = kin::relative_transform(kin::Loc::from_val(*base));
@@ -104,20 +96,7 @@ std::string_view to_string(Scenario v) {
   return "?";
 }
 
-std::string_view to_string(PidInput v) {
-  switch (v) {
-    case PidInput::desired_velocity: return "desired_velocity";
-    case PidInput::velocity_error: return "velocity_error";
-  }
-  return "?";
-}
-
-bool is_head_file_path(std::string_view profile) {
-  return profile.find('/') != std::string_view::npos || profile.ends_with(".yaml") ||
-         profile.ends_with(".yml");
-}
-
-bool HeadConfig::profile_is_path() const { return is_head_file_path(profile); }
+bool HeadConfig::profile_is_path() const { return detail::is_head_file_path(profile); }
 
 Config defaults() {
   static const Config d = [] {
@@ -137,20 +116,16 @@ const std::vector<ParamInfo>& parameters() {
   return infos;
 }
 
-const ParamInfo* find_parameter(std::string_view path) {
-  const auto& infos = parameters();
-  const auto it = std::find_if(infos.begin(), infos.end(), [&](const ParamInfo& p) { return p.path == path; });
-  return it == infos.end() ? nullptr : &*it;
-}
-
 namespace {
 
 // A markdown table cell: '|' escaped, code spans for the values.
 std::string cell(std::string_view s) {
   std::string out;
   for (char ch : s) {
-    if (ch == '|') out += "\\|";
-    else out += ch;
+    if (ch == '|')
+      out += "\\|";
+    else
+      out += ch;
   }
   return out;
 }
@@ -164,6 +139,28 @@ std::string code(std::string_view s) {
 
 }  // namespace
 
+std::string to_yaml(const Config& config) {
+  std::string out;
+  std::vector<std::string> open;  // the sections the previous key sits in
+  for (const detail::Decl& d : detail::declarations()) {
+    std::vector<std::string> parts;
+    std::string_view path = d.info.path;
+    for (std::size_t dot; (dot = path.find('.')) != std::string_view::npos;
+         path.remove_prefix(dot + 1))
+      parts.emplace_back(path.substr(0, dot));
+    std::size_t common = 0;
+    while (common < open.size() && common < parts.size() && open[common] == parts[common])
+      ++common;
+    open.resize(common);
+    for (std::size_t i = common; i < parts.size(); ++i) {
+      out += std::string(2 * i, ' ') + parts[i] + ":\n";
+      open.push_back(parts[i]);
+    }
+    out += std::string(2 * parts.size(), ' ') + std::string(path) + ": " + d.format(config) + "\n";
+  }
+  return out;
+}
+
 std::string markdown_table() {
   std::string t =
       "| key | type | default | allowed | unit | reload | description |\n"
@@ -176,45 +173,11 @@ std::string markdown_table() {
   return t;
 }
 
-std::string to_yaml(const Config& config) {
-  std::string out;
-  std::vector<std::string> open;  // the sections the previous key sits in
-  for (const detail::Decl& d : detail::declarations()) {
-    std::vector<std::string> parts;
-    std::string_view path = d.info.path;
-    for (std::size_t dot; (dot = path.find('.')) != std::string_view::npos; path.remove_prefix(dot + 1))
-      parts.emplace_back(path.substr(0, dot));
-    std::size_t common = 0;
-    while (common < open.size() && common < parts.size() && open[common] == parts[common]) ++common;
-    open.resize(common);
-    for (std::size_t i = common; i < parts.size(); ++i) {
-      out += std::string(2 * i, ' ') + parts[i] + ":\n";
-      open.push_back(parts[i]);
-    }
-    out += std::string(2 * parts.size(), ' ') + std::string(path) + ": " + d.format(config) + "\n";
-  }
-  return out;
-}
-
 namespace detail {
 
-void Reporter::error(const YAML::Mark& mark, std::string key, std::string message) {
-  Error e;
-  e.file = file_;
-  e.line = mark.line >= 0 ? mark.line + 1 : 0;
-  e.column = mark.column >= 0 && mark.line >= 0 ? mark.column + 1 : 0;
-  e.key = std::move(key);
-  e.message = std::move(message);
-  errors_.push_back(std::move(e));
-}
-
-void Reporter::error(std::string key, std::string message) {
-  error(YAML::Mark::null_mark(), std::move(key), std::move(message));
-}
-
-YAML::Mark Place::mark() const {
-  if (value.IsDefined() && !value.IsNull() && value.Mark().line >= 0) return value.Mark();
-  return key.Mark();
+bool is_head_file_path(std::string_view profile) {
+  return profile.find('/') != std::string_view::npos || profile.ends_with(".yaml") ||
+         profile.ends_with(".yml");
 }
 
 const Decl* find_declaration(std::string_view path) {
@@ -227,46 +190,11 @@ const Decl* find_declaration(std::string_view path) {
   return it == index.end() ? nullptr : it->second;
 }
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  const auto lower = [](char ch) { return std::tolower(static_cast<unsigned char>(ch)); };
-  const std::size_t n = a.size(), m = b.size();
-  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
-  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= n; ++i) {
-    for (std::size_t j = 1; j <= m; ++j) {
-      const std::size_t cost = lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) && lower(a[i - 2]) == lower(b[j - 1]))
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  }
-  return d[n][m];
-}
-
-std::string quote(std::string_view s) {
-  std::string out = "\"";
-  for (char ch : s) {
-    const auto u = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (u < 0x20 || u == 0x7f) {
-      static constexpr char kHex[] = "0123456789abcdef";
-      out += "\\x";
-      out += kHex[u >> 4];
-      out += kHex[u & 0xf];
-    } else {
-      out += ch;
-    }
-  }
-  return out + "\"";
-}
-
 std::string join_path(std::string_view base_dir, std::string_view p) {
-  std::string full = (p.starts_with('/') || base_dir.empty())
-                         ? std::string(p)
-                         : std::string(base_dir) + (base_dir.ends_with('/') ? "" : "/") + std::string(p);
+  std::string full =
+      (p.starts_with('/') || base_dir.empty())
+          ? std::string(p)
+          : std::string(base_dir) + (base_dir.ends_with('/') ? "" : "/") + std::string(p);
   // Drop "./" segments so that the same file always reads the same.
   for (std::size_t pos; (pos = full.find("/./")) != std::string::npos;) full.erase(pos, 2);
   if (full.starts_with("./") && full.size() > 2) full.erase(0, 2);

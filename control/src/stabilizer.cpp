@@ -24,6 +24,14 @@ std::optional<Method> method_from_string(std::string_view name) {
   return std::nullopt;
 }
 
+const char* to_string(PidInput p) {
+  switch (p) {
+    case PidInput::desired_velocity: return "desired_velocity";
+    case PidInput::velocity_error: return "velocity_error";
+  }
+  return "unknown";
+}
+
 const char* to_string(Status s) {
   switch (s) {
     case Status::ok: return "ok";
@@ -49,13 +57,21 @@ bool valid_pid(const PidGains& g) {
          std::isfinite(g.c) && g.c >= 0 && g.c < 1;
 }
 
+bool known(Method m) {
+  return m == Method::predictive || m == Method::differencing || m == Method::jacobian;
+}
+
+bool known(PidInput p) { return p == PidInput::desired_velocity || p == PidInput::velocity_error; }
+
 }  // namespace
 
 ConfigError check_config(const StabilizerConfig& c) {
+  if (!known(c.method)) return {"method", "is not set (predictive, differencing or jacobian)"};
+  if (!known(c.pid_input)) return {"pid_input", "is not set (desired_velocity or velocity_error)"};
   if (c.window < 1) return {"window", "must be at least 1"};
   if (c.history_capacity <= c.window) return {"history_capacity", "must exceed window"};
   if (c.send_every < 1) return {"send_every", "must be at least 1"};
-  if (c.predictive_send_every < 1) return {"predictive_send_every", "must be at least 1"};
+  if (c.predictive.send_every < 1) return {"predictive.send_every", "must be at least 1"};
   if (!valid_pid(c.tilt_pid)) return {"tilt_pid", "gains must be finite with 0 <= c < 1"};
   if (!valid_pid(c.pan_pid)) return {"pan_pid", "gains must be finite with 0 <= c < 1"};
   if (!c.predictive.position.valid()) return {"predictive.position", "alpha-beta-gamma gains are not a stable filter"};
@@ -186,7 +202,8 @@ Stabilizer::Timing Stabilizer::timing(double t_now, const MotorLineTiming& line)
     const double e = line.execution_s[i];
     tm.t_effect[i] = std::isfinite(e) && e >= t_now ? e : t_now + config_.motor_delay_s;
   }
-  const int every = method_ == Method::predictive ? config_.predictive_send_every : config_.send_every;
+  const int every =
+      method_ == Method::predictive ? config_.predictive.send_every : config_.send_every;
   tm.hold_s = sample_interval_s() * every;
   // The axis keeps the command for a hold interval, then decelerates through the lag: the
   // range approach allows for both, plus half an interval for the discrete deceleration and
@@ -429,7 +446,8 @@ const StepResult& Stabilizer::step(const PoseSample& sample, double t_now,
   // Entering a PID method: its PIDs start from the steady state of their present input, so
   // that no stale error or derivative kick reaches the command (bumpless transfer).
   if (switched) prime_pids_ = method_ != Method::predictive;
-  const int every = method_ == Method::predictive ? config_.predictive_send_every : config_.send_every;
+  const int every =
+      method_ == Method::predictive ? config_.predictive.send_every : config_.send_every;
   const bool send_sample = (method_samples_ - 1) % static_cast<std::uint64_t>(every) == 0;
 
   const Timing tm = timing(t_now, line);

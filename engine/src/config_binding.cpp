@@ -14,30 +14,14 @@ namespace gazed::engine {
 control::StabilizerConfig stabilizer_config(const config::Config& c) {
   control::StabilizerConfig s;
   const auto& st = c.stabilization;
-  switch (st.mode) {
-    case config::Mode::predictive: s.method = control::Method::predictive; break;
-    case config::Mode::differencing: s.method = control::Method::differencing; break;
-    case config::Mode::jacobian: s.method = control::Method::jacobian; break;
-  }
+  s.method = st.mode;
   s.window = static_cast<std::size_t>(st.window);
   s.send_every = st.send_every;
-  s.predictive_send_every = st.predictive.send_every;
-  auto gains = [](const config::PidGains& g) {
-    return control::PidGains{g.kp, g.ki, g.kd, g.c, g.kg};
-  };
-  s.tilt_pid = gains(st.pid.tilt);
-  s.pan_pid = gains(st.pid.pan);
-  s.pid_input = st.pid_input == config::PidInput::desired_velocity
-                    ? control::PidInput::desired_velocity
-                    : control::PidInput::velocity_error;
-  auto abg = [](const config::FilterGains& g) {
-    return control::AbgGains{g.alpha, g.beta, g.gamma};
-  };
-  s.predictive.position = abg(st.predictive.position);
-  s.predictive.rotation = abg(st.predictive.rotation);
-  s.predictive.feedback_gain_per_s = st.predictive.feedback_gain_per_s;
-  s.predictive.readback_gain = st.predictive.readback_gain;
-  s.history_capacity = std::max<std::size_t>(256, 2 * s.window + 8);
+  s.tilt_pid = st.pid.tilt;
+  s.pan_pid = st.pid.pan;
+  s.pid_input = st.pid_input;
+  s.predictive = st.predictive;
+  s.history_capacity = std::max(s.history_capacity, 2 * s.window + 8);
   const auto& lim = c.motors.limits;
   const double margin = st.range_margin_deg;
   auto axis_limits = [&](const config::Interval<double>& range) {
@@ -50,6 +34,12 @@ control::StabilizerConfig stabilizer_config(const config::Config& c) {
   // The controller runs a command at its next 5 ms tick (PROTOCOLS.md): when the host cannot
   // say which, half a tick late on average.
   s.motor_delay_s = drivers::kControllerTickS / 2.0;
+  // motors.limits are the controller's own limits (PROTOCOLS.md): where it stops an axis.
+  auto range = [](const config::Interval<double>& r) {
+    return kin::AngleRange{kin::deg_to_rad(r.min), kin::deg_to_rad(r.max)};
+  };
+  s.controller_tilt_range = range(lim.tilt_deg);
+  s.controller_pan_range = range(lim.pan_deg);
   // motors.delay_ms is the motor's velocity lag (first-order time constant,
   // PROTOCOLS.md).
   s.motor_lag_s = c.motors.delay_ms / 1000.0;

@@ -18,7 +18,7 @@ namespace {
 /// starts from rest (kStartRampS) while gazed's filter is still settling, and that start-up
 /// transient (0.16° at 0.5 s with the shipped filter) is not stabilization. The bounds below
 /// are those of sim's own host, which started on target and counted from 0.
-LoopOptions circle(config::Mode m, const config::Config& base = config::defaults()) {
+LoopOptions circle(control::Method m, const config::Config& base = config::defaults()) {
   config::Config c = base;
   c.simulator.scenario = config::Scenario::circle;
   c.stabilization.mode = m;
@@ -30,14 +30,14 @@ LoopOptions circle(config::Mode m, const config::Config& base = config::defaults
 constexpr double kTenMinutesS = 600.0;
 
 TEST(Acceptance, PredictiveOnTheCircle) {
-  const LoopResult p = run_closed_loop(circle(config::Mode::predictive), kTenMinutesS);
+  const LoopResult p = run_closed_loop(circle(control::Method::predictive), kTenMinutesS);
   EXPECT_LE(p.world.rms_deg, 0.05);
   EXPECT_LE(p.world.max_deg, 0.15);
   EXPECT_LE(std::fabs(p.world.drift_deg), 0.02);
   EXPECT_EQ(p.world.faults, 0U);
   EXPECT_EQ(p.final_phase, engine::Phase::stabilizing);
   // At least 20 times lower RMS than the reports' differencing + PID in the same world.
-  const LoopResult d = run_closed_loop(circle(config::Mode::differencing), kTenMinutesS);
+  const LoopResult d = run_closed_loop(circle(control::Method::differencing), kTenMinutesS);
   EXPECT_GE(d.world.rms_deg, 20.0 * p.world.rms_deg)
       << d.world.rms_deg << " vs " << p.world.rms_deg;
 }
@@ -78,7 +78,7 @@ TEST(Acceptance, TheJacobianMethodDriftsDifferencingDoesNot) {
   // --val-field-width 8 --motor-baud 19200): differencing's change is bounded by a tenth of
   // the Jacobian's in the same world instead.
   std::array<std::array<double, 3>, 2> change{};  // differencing, jacobian
-  for (config::Mode m : {config::Mode::differencing, config::Mode::jacobian}) {
+  for (control::Method m : {control::Method::differencing, control::Method::jacobian}) {
     config::Config c = config::defaults();
     c.motors.baud = 19200;
     LoopOptions o = circle(m, c);
@@ -86,7 +86,7 @@ TEST(Acceptance, TheJacobianMethodDriftsDifferencingDoesNot) {
     const auto means = per_revolution_means(o);
     ASSERT_GT(means.size(), 50U);
     for (std::size_t a = 0; a < 3; ++a)
-      change[m == config::Mode::jacobian][a] = means.back()[a] - means[1][a];
+      change[m == control::Method::jacobian][a] = means.back()[a] - means[1][a];
   }
   const std::array<double, 3>& jc = change[1];
   EXPECT_GT(std::fabs(jc[0]), 5.0);  // the tilt wanders off
@@ -97,14 +97,14 @@ TEST(Acceptance, TheJacobianMethodDriftsDifferencingDoesNot) {
     EXPECT_LT(std::fabs(change[0][a]), 0.1 * jacobian_change) << "differencing, axis " << a;
   // In the default world, by the drift measure, the Jacobian's drift is still more
   // than ten times differencing's.
-  const LoopResult d = run_closed_loop(circle(config::Mode::differencing), kTenMinutesS);
-  const LoopResult j = run_closed_loop(circle(config::Mode::jacobian), kTenMinutesS);
+  const LoopResult d = run_closed_loop(circle(control::Method::differencing), kTenMinutesS);
+  const LoopResult j = run_closed_loop(circle(control::Method::jacobian), kTenMinutesS);
   EXPECT_GT(j.world.drift_deg, 5.0);
   EXPECT_GT(std::fabs(j.world.drift_deg), 10.0 * std::fabs(d.world.drift_deg));
 }
 
 TEST(Acceptance, PredictiveDoesNotDriftInAnyAxisOverTenMinutes) {
-  const auto means = per_revolution_means(circle(config::Mode::predictive));
+  const auto means = per_revolution_means(circle(control::Method::predictive));
   for (std::size_t a = 0; a < 3; ++a)
     EXPECT_LT(std::fabs(means.back()[a] - means[1][a]), 0.005) << a;
 }

@@ -16,7 +16,7 @@ namespace gazed::sim {
 namespace {
 
 /// gazed's defaults in the world of a scenario, as gazesim runs them.
-LoopOptions run_of(const char* scenario, config::Mode mode,
+LoopOptions run_of(const char* scenario, control::Method mode,
                    const config::Config& base = config::defaults()) {
   config::Config c = base;
   c.simulator.scenario = *config_enum<config::Scenario>(scenario);
@@ -43,7 +43,7 @@ Recorded record(const LoopOptions& o, double seconds) {
 
 TEST(ClosedLoop, SameSeedSameResultBitForBit) {
   for (const char* scenario : {"random", "circle"}) {
-    LoopOptions o = run_of(scenario, config::Mode::predictive);
+    LoopOptions o = run_of(scenario, control::Method::predictive);
     o.world.seed = 42;
     o.read_jitter_s = 0.004;
     o.world.val.noise_mm = 0.2;
@@ -116,7 +116,7 @@ TEST(WorldConfig, TheHeadStartsOnTheTargetOfTheScenario) {
   // start_aim_deg points both optic axes at the target from the pose at t = 0: the ground truth
   // of a world started there is zero error at t = 0.
   for (const char* scenario : {"circle", "sweep-y", "random"}) {
-    LoopOptions o = run_of(scenario, config::Mode::predictive);
+    LoopOptions o = run_of(scenario, control::Method::predictive);
     DeviceWorld w(o.world, 0.0);
     w.advance(0.0);
     ASSERT_EQ(w.stats().truth_samples, 1u) << "the sample at t = 0 was taken";
@@ -131,22 +131,22 @@ TEST(WorldConfig, TheHeadStartsOnTheTargetOfTheScenario) {
 }
 
 TEST(ClosedLoop, WhatTheWorldCannotBeIsNamed) {
-  LoopOptions o = run_of("circle", config::Mode::predictive);
+  LoopOptions o = run_of("circle", control::Method::predictive);
   EXPECT_EQ(check(o), "");
   o.world.scenario = "spiral";
   EXPECT_NE(check(o).find("unknown scenario 'spiral' (circle, "), std::string::npos) << check(o);
   EXPECT_THROW(ClosedLoop{o}, std::invalid_argument);
-  o = run_of("circle", config::Mode::predictive);
+  o = run_of("circle", control::Method::predictive);
   o.world.val.field_width = 15;
   EXPECT_NE(check(o).find("field width must be 0 .. 14"), std::string::npos) << check(o);
-  o = run_of("circle", config::Mode::predictive);
+  o = run_of("circle", control::Method::predictive);
   o.read_jitter_s = -1;
   EXPECT_NE(check(o).find("read_jitter_s"), std::string::npos);
 }
 
 TEST(ClosedLoop, AConfigurationTheEngineRefusesFailsAtTheStartAsGazedDoes) {
   // Past the loader (which would refuse it: tests/config), the engine itself names the field.
-  LoopOptions o = run_of("circle", config::Mode::predictive);
+  LoopOptions o = run_of("circle", control::Method::predictive);
   o.config.stabilization.window = 0;
   ClosedLoop loop(o);
   loop.run_until(1.0);
@@ -161,7 +161,7 @@ LoopOptions fast_lines(const char* scenario, int in_flight) {
   config::Config c = config::defaults();
   c.val.baud = c.motors.baud = 115200;
   c.motors.in_flight = in_flight;
-  return run_of(scenario, config::Mode::predictive, c);
+  return run_of(scenario, control::Method::predictive, c);
 }
 
 TEST(ClosedLoop, GazedNeverHasMoreUnansweredCommandsThanItsWindow) {
@@ -199,7 +199,7 @@ TEST(ClosedLoop, AControllerFaultIsClearedWithSAndGazedCarriesOn) {
 TEST(ClosedLoop, ProbocomRunsAtItsPollingRate) {
   config::Config c = config::defaults();
   c.val.protocol = config::Protocol::probocom;
-  const LoopResult r = run_closed_loop(run_of("circle", config::Mode::predictive, c), 30.0);
+  const LoopResult r = run_closed_loop(run_of("circle", control::Method::predictive, c), 30.0);
   // gazed requests on a grid of 1 / val.poll_hz with one request outstanding: never faster than
   // 15 Hz; a request waits at most for VAL's next loop pass (60 ms) plus "L\r" and the ~26
   // bytes of the reply at 9600 baud (2.1 + 27 ms): never slower than one per 90 ms.
@@ -211,7 +211,7 @@ TEST(ClosedLoop, ProbocomRunsAtItsPollingRate) {
 }
 
 TEST(ClosedLoop, RobotalkAt9600BaudDeliversAbout26FramesASecond) {
-  const LoopResult r = run_closed_loop(run_of("circle", config::Mode::predictive), 10.0);
+  const LoopResult r = run_closed_loop(run_of("circle", control::Method::predictive), 10.0);
   // Frames of 36-38 bytes back to back: 37.5-39.6 ms each.
   EXPECT_GT(r.mean_sample_interval_s, 0.0375);
   EXPECT_LT(r.mean_sample_interval_s, 0.0396);
@@ -223,8 +223,8 @@ TEST(ClosedLoop, TheMotorsStayInsideTheStabilizersRangeUnderRandomMotion) {
   // stop inside, never at the controller's stops. gazed's motor link takes one bound per axis
   // kind (|angle| <= the smaller end), so the ranges are symmetric: ±(|tilt| + 3°) and for the
   // pans ±(the larger |pan| + 3°); the two pans converge, one near each end.
-  for (config::Mode m :
-       {config::Mode::predictive, config::Mode::differencing, config::Mode::jacobian}) {
+  for (control::Method m :
+       {control::Method::predictive, control::Method::differencing, control::Method::jacobian}) {
     for (std::int64_t seed : {1, 2}) {
       config::Config c = config::defaults();
       c.simulator.seed = seed;
@@ -244,8 +244,8 @@ TEST(ClosedLoop, TheMotorsStayInsideTheStabilizersRangeUnderRandomMotion) {
       });
       const double bound[3] = {tilt - margin, pan - margin, pan - margin};
       for (std::size_t k = 0; k < 3; ++k) {
-        EXPECT_LE(hi[k], bound[k] + 1e-9) << config::to_string(m) << " axis " << k;
-        EXPECT_GE(lo[k], -bound[k] - 1e-9) << config::to_string(m) << " axis " << k;
+        EXPECT_LE(hi[k], bound[k] + 1e-9) << control::to_string(m) << " axis " << k;
+        EXPECT_GE(lo[k], -bound[k] - 1e-9) << control::to_string(m) << " axis " << k;
         EXPECT_LE(r.world.max_abs_commanded_dps[k], 90.0);
       }
       EXPECT_EQ(r.controller.limit_stops, 0U);
@@ -265,10 +265,10 @@ TEST(ClosedLoop, DeadReckoningWithoutReadBacksDoesNotDrift) {
   // The bound is the same run with gazed's read-backs (5 Hz per axis), not an absolute
   // figure: dead reckoning must do as well as reading the angles back.
   config::Config c = config::defaults();
-  LoopOptions with = run_of("circle", config::Mode::predictive, c);
+  LoopOptions with = run_of("circle", control::Method::predictive, c);
   with.read_jitter_s = 0.003;
   c.motors.readback_hz = 0;
-  LoopOptions without = run_of("circle", config::Mode::predictive, c);
+  LoopOptions without = run_of("circle", control::Method::predictive, c);
   without.read_jitter_s = 0.003;
   // Without read-backs the start-up slew is confirmed by its deadline only (5 s, the angles
   // being unknown), during which the arm moves on: both runs are judged from 10 s.
@@ -283,7 +283,7 @@ TEST(ClosedLoop, DeadReckoningWithoutReadBacksDoesNotDrift) {
 
 TEST(ClosedLoop, TheScenariosTargetsReachGazedByReload) {
   // moving-target: a new leg every 5 s; the operator gives each as it starts (as gazectl would).
-  LoopOptions o = run_of("moving-target", config::Mode::predictive);
+  LoopOptions o = run_of("moving-target", control::Method::predictive);
   ClosedLoop loop(o);
   const std::unique_ptr<Scenario> s = make_scenario("moving-target", 1);
   for (double t : {1.0, 7.0, 12.0, 17.0, 21.0}) {
@@ -302,8 +302,8 @@ TEST(ClosedLoop, TheScenariosTargetsReachGazedByReload) {
 }
 
 TEST(ClosedLoop, MethodSwitchesDuringARun) {
-  LoopOptions o = run_of("circle", config::Mode::differencing);
-  o.switches = {{20.0, config::Mode::jacobian}, {10.0, config::Mode::predictive}};  // any order
+  LoopOptions o = run_of("circle", control::Method::differencing);
+  o.switches = {{20.0, control::Method::jacobian}, {10.0, control::Method::predictive}};  // any order
   std::vector<TruthRecord> rec;
   const LoopResult r = run_closed_loop(o, 30.0, [&](const TruthRecord& t) { rec.push_back(t); });
   ASSERT_GE(rec.size(), 29999u);  // every ms

@@ -190,7 +190,7 @@ TEST(GazekinAim, Tr259ProfileAndHeadFileAgree) {
   const CliResult bad = gazekin({"aim", "--loc", kLoc, "--target", target, "--head", name});
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(bad.out, "");
-  EXPECT_THAT(bad.err, HasSubstr(std::string("gazekin: --head: ") + name + ":2: unknown key 'bogus_key'"));
+  EXPECT_THAT(bad.err, HasSubstr(std::string("gazekin: --head: ") + name + ":2: bogus_key: unknown key"));
   std::remove(name);
 }
 
@@ -346,7 +346,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{{"aim", "--loc", kExpLoc, "--target", "1500,-2000,805"}, "--target: pans"},
         BadCase{{"aim", "--loc", kExpLoc, "--target", "1400,-98,2500"}, "--target: tilt"},
         BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170,805", "--profile", "tr999"}, "--profile: 'tr999' is neither a head profile"},
-        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170,805", "--head", "/nonexistent/head.yaml"}, "--head: /nonexistent/head.yaml: cannot open head file"},
+        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170,805", "--head", "/nonexistent/head.yaml"}, "--head: /nonexistent/head.yaml: cannot read the file"},
         BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170,805", "--tool", "0,0,0"}, "--tool: expected 6 numbers, got 3"},
         BadCase{{"aim", "--target", "2140,-170,805"}, "--loc is required"},
         BadCase{{"jacobian", "--loc", kExpLoc, "--target", "2140,-170"}, "--target: expected 3 numbers, got 2"},
@@ -357,7 +357,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{{"mat2loc", "--matrix", "-1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1"}, "--matrix: not a rigid transform: the rotation part is a reflection"},
         BadCase{{"mat2loc", "--matrix", "1,0,0,0,0,1,0,0,0,0,1,0,0,0,1,1"}, "--matrix: not a rigid transform: the last row must be 0,0,0,1"},
         BadCase{{"camera", "--loc", kExpLoc, "--head", "0,0"}, "--head: expected 3 numbers, got 2"},
-        BadCase{{"camera", "--loc", kExpLoc, "--head", "0,0,0", "--head-file", "/nonexistent/h.yaml"}, "--head-file: /nonexistent/h.yaml: cannot open"},
+        BadCase{{"camera", "--loc", kExpLoc, "--head", "0,0,0", "--head-file", "/nonexistent/h.yaml"}, "--head-file: /nonexistent/h.yaml: cannot read the file"},
         BadCase{{"project", "--loc", kExpLoc, "--head", "0,0,0", "--point", "0,-98,780"}, "--point: behind the left camera"},
         BadCase{{"triangulate", "--loc", kExpLoc, "--head", "0,0,0", "--pixel-left", "255", "--pixel-right", "255,255"}, "--pixel-left: expected 2 numbers, got 1"},
         BadCase{{"triangulate", "--loc", kExpLoc, "--head", "0,0,0", "--pixel-left", "255,255", "--pixel-right", "255,255", "--method", "midpoint"}, "cannot triangulate: rays parallel"},

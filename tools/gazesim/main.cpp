@@ -38,7 +38,7 @@ Json stats_json(const sim::ErrorStats& s) {
 }
 
 std::string_view method_of(const gazesim::Run& run) {
-  return config::to_string(run.loop.config.stabilization.mode);
+  return control::to_string(run.loop.config.stabilization.mode);
 }
 
 Json result_json(const gazesim::Run& run, const sim::LoopResult& r) {

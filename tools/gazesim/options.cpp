@@ -40,9 +40,9 @@ bool set_named(const std::optional<std::string>& name, const std::string& what, 
   return false;
 }
 
-config::FilterGains fading_memory(double theta) {
+control::AbgGains fading_memory(double theta) {
   const control::AbgGains g = control::AbgGains::fading_memory(theta);
-  return config::FilterGains{g.alpha, g.beta, g.gamma};
+  return control::AbgGains{g.alpha, g.beta, g.gamma};
 }
 
 /// The overrides of gazed's settings, each onto the one field it means.
@@ -94,7 +94,7 @@ bool parse_switches(const std::vector<std::string>& switches, std::vector<sim::M
     const auto colon = s.find(':');
     const auto mode = colon == std::string::npos
                           ? std::nullopt
-                          : sim::config_enum<config::Mode>(s.substr(colon + 1));
+                          : sim::config_enum<control::Method>(s.substr(colon + 1));
     char* end = nullptr;
     const double t = colon == std::string::npos ? 0.0 : std::strtod(s.c_str(), &end);
     if (!mode || end != s.c_str() + colon || !(t >= 0)) {

@@ -5,6 +5,7 @@
 // File format (lengths mm, angles degrees: units in the key names):
 //
 //   base: tr394                  # optional: start from a built-in profile
+//                                # offsets within ±5000 mm (a head is not metres wide)
 //   alt_offset_mm: -65.1         # the seven offsets are required unless `base` is given
 //   tool_x_offset_mm: 64.0
 //   tool_y_offset_mm: -149.2
@@ -21,7 +22,8 @@
 //
 // Every problem in a file is collected (unknown or repeated key, wrong type, non-finite or
 // out-of-range value, missing key, unreadable file, YAML syntax) and reported as
-// "<file>:<line>: <message>". Loading never throws.
+// "<file>:<line>: <key>: <message>", with the messages gazed.yaml's loader gives for the same
+// mistakes (the readers are shared). Loading never throws.
 
 #include "gazed/kinematics/head_geometry.hpp"
 
@@ -35,15 +37,12 @@ namespace gazed::config {
 /// A geometry, or the reasons there is none. Exactly one of the two is set.
 struct HeadFileResult {
   std::optional<kin::HeadGeometry> geometry;
-  std::vector<std::string> errors;  ///< each "<file>:<line>: <message>"
+  std::vector<std::string> errors;  ///< each "<file>:<line>: <key>: <message>" (load.hpp format)
 
   bool ok() const { return geometry.has_value(); }
   /// All errors on one line, separated by "; ".
   std::string error_message() const;
 };
-
-/// Largest |offset| accepted, mm: a head is not metres wide.
-inline constexpr double kMaxHeadOffsetMm = 5000.0;
 
 /// Parses YAML text; `source` names it in messages (normally the file's path).
 HeadFileResult parse_head_yaml(std::string_view yaml_text, std::string_view source);

@@ -21,6 +21,8 @@
 #include "gazed/control/gaze_rate.hpp"
 #include "gazed/control/history.hpp"
 #include "gazed/control/limits.hpp"
+#include "gazed/control/method.hpp"
+#include "gazed/control/not_set.hpp"
 #include "gazed/control/pid.hpp"
 #include "gazed/control/tuning.hpp"
 #include "gazed/kinematics/axis.hpp"
@@ -35,68 +37,55 @@
 
 namespace gazed::control {
 
-enum class Method : std::uint8_t { predictive, differencing, jacobian };
-const char* to_string(Method m);
-std::optional<Method> method_from_string(std::string_view name);
-
 /// Head axes in the order of every per-axis array here (kinematics/axis.hpp).
 using kin::Axis;
 using kin::axis_index;
 
-/// What the PID of the differencing and Jacobian methods is fed, and how its output becomes a
-/// command. The reports leave it open; docs/stabilization.md "PID input" compares both.
-enum class PidInput : std::uint8_t {
-  /// e_n = the desired aim rate; the command is m_n (TR394 5 and Fig. 16: the PID smooths the
-  /// differenced velocity and its output is what goes to the motors). The default.
-  desired_velocity,
-  /// e_n = desired rate - the axis's current commanded rate; the command is that rate + m_n
-  /// (a reading of TR394 6.1's "desired and current actual eye velocities").
-  velocity_error,
-};
-
+/// The stabilizer's configuration. Its tunable fields carry no values: each starts unset (NaN,
+/// a count of 0, kMethodNotSet, kPidInputNotSet; not_set.hpp), which check_config() refuses
+/// naming the field, so a field nobody set fails loudly. gazed's values are config's parameter
+/// table's, through engine::stabilizer_config (docs/config.md "Where the keys go"). The fields
+/// with a value here are not parameters: properties of the controller and the read-back
+/// (PROTOCOLS.md) and the least size of the history ring.
 struct StabilizerConfig {
-  Method method = Method::predictive;
-  /// Samples between the two differenced locations (TR394 6.2: 10).
-  std::size_t window = 10;
-  /// Differencing and Jacobian: a velocity command every n samples (TR394 6.2 "threshold": 4).
-  int send_every = 4;
-  /// Predictive: a velocity command every n samples.
-  int predictive_send_every = 1;
-  PidGains tilt_pid = kTr394TiltGains;
-  PidGains pan_pid = kTr394PanGains;  ///< both pans
-  PidInput pid_input = PidInput::desired_velocity;
-  PredictiveTuning predictive = kPredictiveTuning;
-  /// Pose history ring capacity (> window).
+  Method method = kMethodNotSet;
+  /// Samples between the two differenced locations (TR394 6.2 uses 10).
+  std::size_t window = 0;
+  /// Differencing and Jacobian: a velocity command every n samples (TR394 6.2 "threshold").
+  int send_every = 0;
+  PidGains tilt_pid;
+  PidGains pan_pid;  ///< both pans
+  PidInput pid_input = kPidInputNotSet;
+  PredictiveTuning predictive;
+  /// Pose history ring capacity (> window); the binding makes it at least 2 window + 8.
   std::size_t history_capacity = 256;
 
-  /// What the stabilizer never commands beyond: 1° inside the controller's default limits
-  /// (PROTOCOLS.md: tilt ±40°, pans ±60°, |v| <= 90°/s).
-  AxisLimits tilt_limits{kin::deg_to_rad(-39.0), kin::deg_to_rad(39.0), kin::deg_to_rad(90.0),
-                         kin::deg_to_rad(1000.0)};
-  AxisLimits pan_limits{kin::deg_to_rad(-59.0), kin::deg_to_rad(59.0), kin::deg_to_rad(90.0),
-                        kin::deg_to_rad(1000.0)};
+  /// What the stabilizer never commands beyond (motors.limits shrunk by
+  /// stabilization.range_margin_deg at both ends, their velocity and acceleration bounds).
+  AxisLimits tilt_limits;
+  AxisLimits pan_limits;
 
   /// The axes stop this far inside the range: the read-back's resolution (0.001°) and the
   /// uncertainty of when the controller executes a command leave the model that far off.
   double range_margin_rad = kin::deg_to_rad(0.002);
-  /// Where the controller itself stops an axis (PROTOCOLS.md defaults): the dead-reckoned
-  /// model stops there too.
-  kin::AngleRange controller_tilt_range{kin::deg_to_rad(-40.0), kin::deg_to_rad(40.0)};
-  kin::AngleRange controller_pan_range{kin::deg_to_rad(-60.0), kin::deg_to_rad(60.0)};
+  /// Where the controller itself stops an axis (its configured limits, motors.limits): the
+  /// dead-reckoned model stops there too. Fixed at construction (reconfigure keeps them).
+  kin::AngleRange controller_tilt_range{kNotSet, kNotSet};
+  kin::AngleRange controller_pan_range{kNotSet, kNotSet};
 
   /// How late a command may run after the host expects it (the controller's tick, when the
   /// host does not know its phase): the range approach allows twice this.
   double motor_delay_s = 0.0025;
-  /// The controller's first-order velocity lag time constant.
-  double motor_lag_s = 0.020;
+  /// The controller's first-order velocity lag time constant (motors.delay_ms).
+  double motor_lag_s = kNotSet;
 
   /// No sample for this long: the head is stopped (tick()) and the status is no_data.
-  double stale_after_s = 0.25;
+  double stale_after_s = kNotSet;
   /// A gap this long between samples restarts the history and the filter.
-  double restart_gap_s = 0.5;
+  double restart_gap_s = kNotSet;
   /// After a method switch the command moves from the old method's towards the new method's
-  /// with this time constant (bumpless transfer).
-  double bumpless_tau_s = 0.3;
+  /// with this time constant (bumpless transfer); 0: at once.
+  double bumpless_tau_s = kNotSet;
 };
 
 /// A configuration problem: the field and what is wrong with it; ok() when there is none.
@@ -158,7 +147,7 @@ struct MotorLineTiming {
 
 class Stabilizer {
  public:
-  explicit Stabilizer(const kin::HeadModel& head, const StabilizerConfig& config = {});
+  Stabilizer(const kin::HeadModel& head, const StabilizerConfig& config);
 
   const StabilizerConfig& config() const { return config_; }
   const ConfigError& config_error() const { return config_error_; }

@@ -28,7 +28,7 @@ namespace gazed::sim {
 /// At t_s the operator switches the method (stabilization.mode by Engine::reload: bumpless).
 struct ModeSwitch {
   double t_s = 0;
-  config::Mode mode = config::Mode::predictive;
+  control::Method mode = control::Method::predictive;
 };
 
 struct LoopOptions {

@@ -31,14 +31,19 @@ std::array<double, 3> start_aim_deg(const DeviceWorldConfig& world);
 /// first on target (truth_from_ready).
 LoopOptions simulation_options(const config::Config& config, const kin::HeadGeometry& geometry);
 
-/// The names of one of config's enumerations (Scenario, Mode, Protocol, PidInput, ...) as
-/// config::to_string() spells them, in order. config's enumerations run from 0 without gaps,
-/// and to_string() gives "?" past the last.
+/// The names of one of the configuration's enumerations (Scenario, Method, Protocol, PidInput,
+/// ...) as their to_string() spells them, in order. They run from 0 without gaps, and
+/// to_string() gives "?" (config's) or "unknown" (control's) past the last.
 template <class E>
 std::vector<std::string_view> config_enum_names() {
+  using config::to_string;
+  using control::to_string;
   std::vector<std::string_view> names;
-  for (unsigned i = 0; i < 256 && config::to_string(static_cast<E>(i)) != "?"; ++i)
-    names.push_back(config::to_string(static_cast<E>(i)));
+  for (unsigned i = 0; i < 256; ++i) {
+    const std::string_view n = to_string(static_cast<E>(i));
+    if (n == "?" || n == "unknown") break;
+    names.push_back(n);
+  }
   return names;
 }
 
