@@ -45,6 +45,24 @@ bool finite(const PoseEstimate& e) {
 
 }  // namespace
 
+namespace {
+
+/// The start of a track (Brookner, "Tracking and Kalman Filtering Made Easy", 1998, 1.3 and
+/// Table 6.3-1): the expanding-memory (least-squares) gains of a second-degree filter for the
+/// n-th measurement, n = 0, 1, 2, ..., while they exceed the fading-memory ones; the filter then
+/// goes on with those. Fixed gains from the third sample left the velocity and acceleration
+/// to converge for several samples, a transient of 0.07 deg at the start of TR394's circle.
+/// The third sample (n = 2) gets 1, 3/2, 1/2: a quadratic through three samples.
+AbgGains start_of_track(const AbgGains& fading, std::uint64_t n) {
+  const double d = static_cast<double>(n);
+  const double den = (d + 1.0) * (d + 2.0) * (d + 3.0);
+  const AbgGains expanding{3.0 * (3.0 * d * d + 3.0 * d + 2.0) / den, 18.0 * (2.0 * d + 1.0) / den,
+                           30.0 / den};
+  return expanding.alpha > fading.alpha ? expanding : fading;
+}
+
+}  // namespace
+
 bool PoseFilter::update(double t_s, const kin::Vec3& p, const kin::Mat3& r) {
   if (!std::isfinite(t_s) || !p.allFinite() || !r.allFinite()) return false;
   if (count_ > 0 && !(t_s - state_.t_s >= kMinUpdateIntervalS)) return false;
@@ -69,7 +87,7 @@ bool PoseFilter::update(double t_s, const kin::Vec3& p, const kin::Mat3& r) {
   }
   // Position.
   {
-    const AbgGains& g = position_gains_;
+    const AbgGains g = start_of_track(position_gains_, count_);
     const kin::Vec3 x_pred = s.position_lab + s.velocity_lab * dt + 0.5 * dt * dt * s.acceleration_lab;
     const kin::Vec3 v_pred = s.velocity_lab + s.acceleration_lab * dt;
     const kin::Vec3 res = p - x_pred;
@@ -79,7 +97,7 @@ bool PoseFilter::update(double t_s, const kin::Vec3& p, const kin::Mat3& r) {
   }
   // Orientation, on the tangent space at the prediction.
   {
-    const AbgGains& g = rotation_gains_;
+    const AbgGains g = start_of_track(rotation_gains_, count_);
     const kin::Mat3 r_pred =
         so3_exp(s.angular_velocity_lab * dt + 0.5 * dt * dt * s.angular_acceleration_lab) *
         s.lab_from_tool;

@@ -16,6 +16,14 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kSlewDps = 30.0;
 /// A slew is done when every read-back is this close to its target (P reports to 0.001°).
 constexpr double kAimToleranceDeg = 0.01;
+/// At the start, a head whose read-back angles are this close to the aim on every axis is not
+/// slewed: stabilizing begins at once from the angles read back, and the stabilizer's angle
+/// feedback takes the rest. A slew would stand the head still while the arm moves on, for the
+/// slew and the read-backs that confirm it (0.3 s, 0.16 deg on TR394's circle).
+constexpr double kOnTargetDeg = 0.5;
+/// At the start, how long the first sample waits for the first read-back of every axis before
+/// the head is aimed without them.
+constexpr double kStartReadBackWaitS = 0.5;
 /// How long S may take to be answered at shutdown or after a fault before we go on.
 constexpr double kStopTimeoutS = 0.5;
 
@@ -119,10 +127,17 @@ void Supervisor::on_line_down(Port port, double t_s, const std::string& why) {
 bool Supervisor::on_sample(double t_now_s) {
   last_valid_s_ = t_now_s;
   switch (phase_) {
-    case Phase::starting:
-      if (motors_up() && parts_.links.line(0).state() == drivers::MotorLinkState::ok)
+    case Phase::starting: {
+      if (!(motors_up() && parts_.links.line(0).state() == drivers::MotorLinkState::ok))
+        return false;
+      if (first_sample_s_ < 0) first_sample_s_ = t_now_s;
+      bool angles_known = parts_.config.motors.readback_hz > 0;
+      for (double t : readback_s_) angles_known &= t >= 0;
+      if (angles_known || parts_.config.motors.readback_hz <= 0 ||
+          t_now_s - first_sample_s_ >= kStartReadBackWaitS)
         begin_aim(t_now_s, true);
       return false;
+    }
     case Phase::no_data: enter(Phase::stabilizing, "VAL samples again"); return true;
     case Phase::unreachable:
     case Phase::stabilizing:
@@ -253,6 +268,25 @@ void Supervisor::begin_aim(double t_s, bool at_start) {
                                       kin::rad_to_deg(aim.angles.pan_left),
                                       kin::rad_to_deg(aim.angles.pan_right)};
   const auto present = present_motor_deg(t_s);
+  if (at_start) {
+    bool on_target = true;
+    for (std::size_t i = 0; i < 3; ++i)
+      on_target &= readback_s_[i] >= 0 && std::abs(kin_deg[i] + offsets_deg_[i] - present[i]) <= kOnTargetDeg;
+    if (on_target) {
+      parts_.stabilizer.set_motor_angles(
+          kin::HeadAngles{kin::deg_to_rad(present[0] - offsets_deg_[0]),
+                          kin::deg_to_rad(present[1] - offsets_deg_[1]),
+                          kin::deg_to_rad(present[2] - offsets_deg_[2])},
+          t_s);
+      parts_.stabilizer.resume();
+      ++aims_;
+      ready_ = true;
+      commanded_dps_ = {};
+      enter(Phase::stabilizing, "on target (within " + std::to_string(kOnTargetDeg).substr(0, 3) +
+                                    " deg of the aim: no slew)");
+      return;
+    }
+  }
   double longest = 0;
   for (kin::Axis a : kin::kAxes) {
     const std::size_t i = kin::axis_index(a);

@@ -145,6 +145,7 @@ class Supervisor {
   std::optional<std::array<double, 3>> calibration_change_;
   std::array<double, 3> readback_deg_{};
   std::array<double, 3> readback_s_{-1, -1, -1};
+  double first_sample_s_ = -1;  ///< the first sample while starting (the read-back wait)
   std::array<double, 3> commanded_dps_{};
 };
 
