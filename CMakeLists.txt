@@ -54,7 +54,7 @@ function(gazed_add_subfolders)
 endfunction()
 
 # Floors of ARCHITECTURE.md, bottom up. Each folder owns its CMakeLists.txt.
-foreach(dir kinematics control config drivers engine sim daemon tools)
+foreach(dir common kinematics control config drivers engine sim daemon tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -5,7 +5,7 @@ file(GLOB gazed_drivers_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sr
 add_library(gazed_drivers ${gazed_drivers_sources})
 add_library(gazed::drivers ALIAS gazed_drivers)
 target_include_directories(gazed_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(gazed_drivers PRIVATE gazed_warnings)
+target_link_libraries(gazed_drivers PUBLIC gazed::common PRIVATE gazed_warnings)
 target_compile_options(gazed_drivers PRIVATE -fno-exceptions)
 
 # drivers/serial/ (serial lines and ptys on Asio) and any other subfolder with a CMakeLists.txt.

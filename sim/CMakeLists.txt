@@ -6,5 +6,5 @@ add_library(gazed::sim ALIAS gazed_sim)
 # drivers/ (pure codecs, no I/O) speaks the typed frames and writes every number the simulated
 # devices put on the wire (wire_format.hpp): one implementation of the bytes for both sides.
 target_include_directories(gazed_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(gazed_sim PUBLIC gazed::control gazed::kinematics gazed::drivers PRIVATE gazed_warnings)
+target_link_libraries(gazed_sim PUBLIC gazed::common gazed::control gazed::kinematics gazed::drivers PRIVATE gazed_warnings)
 add_subdirectory(devices)

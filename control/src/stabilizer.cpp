@@ -8,38 +8,6 @@
 
 namespace gazed::control {
 
-const char* to_string(Method m) {
-  switch (m) {
-    case Method::predictive: return "predictive";
-    case Method::differencing: return "differencing";
-    case Method::jacobian: return "jacobian";
-  }
-  return "unknown";
-}
-
-std::optional<Method> method_from_string(std::string_view name) {
-  if (name == "predictive") return Method::predictive;
-  if (name == "differencing") return Method::differencing;
-  if (name == "jacobian") return Method::jacobian;
-  return std::nullopt;
-}
-
-const char* to_string(Status s) {
-  switch (s) {
-    case Status::ok: return "ok";
-    case Status::warming_up: return "warming up";
-    case Status::holding: return "holding";
-    case Status::target_unreachable: return "target unreachable";
-    case Status::no_target: return "no target";
-    case Status::no_data: return "no data";
-    case Status::motors_unknown: return "motor angles unknown";
-    case Status::bad_sample: return "bad sample";
-    case Status::non_finite: return "non-finite result";
-    case Status::invalid_config: return "invalid configuration";
-  }
-  return "unknown";
-}
-
 namespace {
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0; }

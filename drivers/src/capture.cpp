@@ -16,8 +16,8 @@ constexpr std::string_view kHex = "0123456789abcdef";
 bool printable(char c) { return c >= 0x20 && c <= 0x7e; }
 
 bool key_char(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
-         c == '.';
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+         c == '-' || c == '.';
 }
 
 int hex_value(char c) {
@@ -100,11 +100,26 @@ std::optional<std::string> parse_quoted(std::string_view s, std::string& out) {
       if (i + 1 >= s.size()) return std::string("'\\' at the end of the line");
       const char e = s[i + 1];
       switch (e) {
-        case 'r': out += '\r'; i += 2; continue;
-        case 'n': out += '\n'; i += 2; continue;
-        case 't': out += '\t'; i += 2; continue;
-        case '\\': out += '\\'; i += 2; continue;
-        case '"': out += '"'; i += 2; continue;
+        case 'r':
+          out += '\r';
+          i += 2;
+          continue;
+        case 'n':
+          out += '\n';
+          i += 2;
+          continue;
+        case 't':
+          out += '\t';
+          i += 2;
+          continue;
+        case '\\':
+          out += '\\';
+          i += 2;
+          continue;
+        case '"':
+          out += '"';
+          i += 2;
+          continue;
         case 'x': {
           const int hi = i + 2 < s.size() ? hex_value(s[i + 2]) : -1;
           const int lo = i + 3 < s.size() ? hex_value(s[i + 3]) : -1;
@@ -114,7 +129,8 @@ std::optional<std::string> parse_quoted(std::string_view s, std::string& out) {
           continue;
         }
         default:
-          return "unknown escape '\\" + std::string(printable(e) ? std::string(1, e) : byte_text(e)) +
+          return "unknown escape '\\" +
+                 std::string(printable(e) ? std::string(1, e) : byte_text(e)) +
                  "' (allowed: \\r \\n \\t \\\\ \\\" \\xHH)";
       }
     }
@@ -138,13 +154,15 @@ std::int64_t days_from_civil(std::int64_t y, std::int64_t m, std::int64_t d) {
 }
 
 /// "2026/12/13" "08:32:50.000851503" -> microseconds since the epoch (as if UTC).
-std::optional<std::string> parse_socat_time(std::string_view date, std::string_view time, bool quirk,
-                                            std::int64_t& us) {
-  if (date.size() != 10 || date[4] != '/' || date[7] != '/') return std::string("bad date '" + std::string(date) + "'");
+std::optional<std::string> parse_socat_time(std::string_view date, std::string_view time,
+                                            bool quirk, std::int64_t& us) {
+  if (date.size() != 10 || date[4] != '/' || date[7] != '/')
+    return std::string("bad date '" + std::string(date) + "'");
   const auto y = parse_digits(date.substr(0, 4), 4);
   const auto mo = parse_digits(date.substr(5, 2), 2);
   const auto d = parse_digits(date.substr(8, 2), 2);
-  if (!y || !mo || !d || *mo < 1 || *mo > 12 || *d < 1 || *d > 31) return "bad date '" + std::string(date) + "'";
+  if (!y || !mo || !d || *mo < 1 || *mo > 12 || *d < 1 || *d > 31)
+    return "bad date '" + std::string(date) + "'";
   if (time.size() < 10 || time[2] != ':' || time[5] != ':' || time[8] != '.') {
     return "bad time '" + std::string(time) + "'";
   }
@@ -153,7 +171,8 @@ std::optional<std::string> parse_socat_time(std::string_view date, std::string_v
   const auto s = parse_digits(time.substr(6, 2), 2);
   const std::string_view frac = time.substr(9);
   const auto f = parse_digits(frac, 9);
-  if (!h || !mi || !s || !f || *h > 23 || *mi > 59 || *s > 60) return "bad time '" + std::string(time) + "'";
+  if (!h || !mi || !s || !f || *h > 23 || *mi > 59 || *s > 60)
+    return "bad time '" + std::string(time) + "'";
   std::int64_t micros = 0;
   if (frac.size() == 6) {
     micros = *f;
@@ -168,14 +187,12 @@ std::optional<std::string> parse_socat_time(std::string_view date, std::string_v
   } else {
     return "time fraction '" + std::string(frac) + "' must have six or nine digits";
   }
-  us = ((days_from_civil(*y, *mo, *d) * 24 + *h) * 60 + *mi) * 60 * 1'000'000 + *s * 1'000'000 + micros;
+  us = ((days_from_civil(*y, *mo, *d) * 24 + *h) * 60 + *mi) * 60 * 1'000'000 + *s * 1'000'000 +
+       micros;
   return std::nullopt;
 }
 
 }  // namespace
-
-std::string_view name(CapturePort port) { return port == CapturePort::val ? "val" : "motor"; }
-std::string_view name(CaptureDirection dir) { return dir == CaptureDirection::rx ? "rx" : "tx"; }
 
 void append_capture_escaped(std::string& out, std::string_view bytes) {
   for (char c : bytes) {
@@ -207,7 +224,8 @@ std::string capture_escaped(std::string_view bytes) {
 // ---------------------------------------------------------------------------------------------
 // Writer
 
-std::optional<std::string> CaptureWriter::begin(std::span<const CaptureHeader> header, double start_s) {
+std::optional<std::string> CaptureWriter::begin(std::span<const CaptureHeader> header,
+                                                double start_s) {
   if (begun_) return std::string("capture: begin() called twice");
   if (!std::isfinite(start_s)) return std::string("capture: start time is not finite");
   std::string text(kMagic);
@@ -215,10 +233,14 @@ std::optional<std::string> CaptureWriter::begin(std::span<const CaptureHeader> h
   for (const auto& h : header) {
     if (h.key.empty()) return std::string("capture: empty header key");
     for (char c : h.key) {
-      if (!key_char(c)) return "capture: header key '" + h.key + "' has " + byte_text(c) + " (allowed: A-Z a-z 0-9 _ - .)";
+      if (!key_char(c))
+        return "capture: header key '" + h.key + "' has " + byte_text(c) +
+               " (allowed: A-Z a-z 0-9 _ - .)";
     }
     for (char c : h.value) {
-      if (!printable(c)) return "capture: header '" + h.key + "' value has " + byte_text(c) + " (printable ASCII only)";
+      if (!printable(c))
+        return "capture: header '" + h.key + "' value has " + byte_text(c) +
+               " (printable ASCII only)";
     }
     text += "# " + h.key + ": " + h.value + "\n";
   }
@@ -231,14 +253,16 @@ std::optional<std::string> CaptureWriter::begin(std::span<const CaptureHeader> h
   return std::nullopt;
 }
 
-std::optional<std::string> CaptureWriter::record(double now_s, CapturePort port, CaptureDirection dir,
-                                                 std::string_view bytes) {
+std::optional<std::string> CaptureWriter::record(double now_s, CapturePort port,
+                                                 CaptureDirection dir, std::string_view bytes) {
   if (!begun_) return std::string("capture: record() before begin()");
   const double t = now_s - start_s_;
-  if (!std::isfinite(t) || t < 0 || t >= 1e9) return "capture: time " + std::to_string(t) + " s is out of range";
+  if (!std::isfinite(t) || t < 0 || t >= 1e9)
+    return "capture: time " + std::to_string(t) + " s is out of range";
   const std::int64_t us = std::llround(t * 1e6);
   if (us < last_us_) {
-    return "capture: time " + format_micros(us) + " s is earlier than the previous record's " + format_micros(last_us_);
+    return "capture: time " + format_micros(us) + " s is earlier than the previous record's " +
+           format_micros(last_us_);
   }
   if (bytes.empty()) return std::nullopt;
   std::string line = format_micros(us);
@@ -283,15 +307,20 @@ CaptureParse parse_capture(std::string_view text) {
   std::string_view line;
   if (!lines.next(line)) return fail(p, 1, "empty input: the first line must be '# gazecap 1'");
   if (line.find('\r') != std::string_view::npos) {
-    return fail(p, 1, "carriage return in the line (CR LF line ends? gazecap lines end with LF alone)");
+    return fail(p, 1,
+                "carriage return in the line (CR LF line ends? gazecap lines end with LF alone)");
   }
-  if (line != kMagic) return fail(p, 1, "the first line must be '# gazecap 1', got '" + std::string(line.substr(0, 40)) + "'");
+  if (line != kMagic)
+    return fail(
+        p, 1,
+        "the first line must be '# gazecap 1', got '" + std::string(line.substr(0, 40)) + "'");
 
   std::int64_t last_us = 0;
   while (lines.next(line)) {
     const std::size_t n = lines.number();
     if (line.find('\r') != std::string_view::npos) {
-      return fail(p, n, "carriage return in the line (CR LF line ends? gazecap lines end with LF alone)");
+      return fail(p, n,
+                  "carriage return in the line (CR LF line ends? gazecap lines end with LF alone)");
     }
     if (line.empty()) continue;
     if (line[0] == '#') {
@@ -310,42 +339,51 @@ CaptureParse parse_capture(std::string_view text) {
     // <t> <port> <dir> "<bytes>"
     CaptureRecord r;
     const std::size_t sp1 = line.find(' ');
-    if (sp1 == std::string_view::npos) return fail(p, n, "a record is '<t> <port> <dir> \"<bytes>\"'");
+    if (sp1 == std::string_view::npos)
+      return fail(p, n, "a record is '<t> <port> <dir> \"<bytes>\"'");
     const std::string_view t = line.substr(0, sp1);
     const std::size_t point = t.find('.');
     // At most nine digits of seconds (31 years): microseconds then stay exact in a double.
-    const auto whole = point == std::string_view::npos ? std::nullopt : parse_digits(t.substr(0, point), 9);
-    const auto frac = point == std::string_view::npos ? std::nullopt : parse_digits(t.substr(point + 1), 6);
+    const auto whole =
+        point == std::string_view::npos ? std::nullopt : parse_digits(t.substr(0, point), 9);
+    const auto frac =
+        point == std::string_view::npos ? std::nullopt : parse_digits(t.substr(point + 1), 6);
     if (!whole || !frac || t.size() - point - 1 != 6) {
-      return fail(p, n, "time '" + std::string(t.substr(0, 40)) +
-                            "' must be seconds (at most nine digits) with six fraction digits (12.345678)");
+      return fail(
+          p, n,
+          "time '" + std::string(t.substr(0, 40)) +
+              "' must be seconds (at most nine digits) with six fraction digits (12.345678)");
     }
     const std::int64_t us = *whole * 1'000'000 + *frac;
     if (us < last_us) {
-      return fail(p, n, "time " + std::string(t) + " is earlier than the previous record's " + format_micros(last_us) +
-                            " (records must be in time order)");
+      return fail(p, n,
+                  "time " + std::string(t) + " is earlier than the previous record's " +
+                      format_micros(last_us) + " (records must be in time order)");
     }
     last_us = us;
     r.t_s = static_cast<double>(us) / 1e6;
 
     const std::size_t sp2 = line.find(' ', sp1 + 1);
-    const std::string_view port = line.substr(sp1 + 1, sp2 == std::string_view::npos ? std::string_view::npos : sp2 - sp1 - 1);
-    if (port == "val") {
-      r.port = CapturePort::val;
-    } else if (port == "motor") {
-      r.port = CapturePort::motor;
+    const std::string_view port = line.substr(
+        sp1 + 1, sp2 == std::string_view::npos ? std::string_view::npos : sp2 - sp1 - 1);
+    if (const auto v = common::enum_from_name<CapturePort>(port)) {
+      r.port = *v;
     } else {
-      return fail(p, n, "port '" + std::string(port.substr(0, 40)) + "' must be 'val' or 'motor' (one space between fields)");
+      return fail(p, n,
+                  "port '" + std::string(port.substr(0, 40)) +
+                      "' must be 'val' or 'motor' (one space between fields)");
     }
-    if (sp2 == std::string_view::npos) return fail(p, n, "missing direction and bytes after the port");
+    if (sp2 == std::string_view::npos)
+      return fail(p, n, "missing direction and bytes after the port");
     const std::size_t sp3 = line.find(' ', sp2 + 1);
-    const std::string_view dir = line.substr(sp2 + 1, sp3 == std::string_view::npos ? std::string_view::npos : sp3 - sp2 - 1);
-    if (dir == "rx") {
-      r.dir = CaptureDirection::rx;
-    } else if (dir == "tx") {
-      r.dir = CaptureDirection::tx;
+    const std::string_view dir = line.substr(
+        sp2 + 1, sp3 == std::string_view::npos ? std::string_view::npos : sp3 - sp2 - 1);
+    if (const auto v = common::enum_from_name<CaptureDirection>(dir)) {
+      r.dir = *v;
     } else {
-      return fail(p, n, "direction '" + std::string(dir.substr(0, 40)) + "' must be 'rx' or 'tx' (one space between fields)");
+      return fail(p, n,
+                  "direction '" + std::string(dir.substr(0, 40)) +
+                      "' must be 'rx' or 'tx' (one space between fields)");
     }
     if (sp3 == std::string_view::npos) return fail(p, n, "missing bytes after the direction");
     if (auto e = parse_quoted(line.substr(sp3 + 1), r.bytes)) return fail(p, n, *e);
@@ -370,15 +408,20 @@ CaptureParse parse_socat_transcript(std::string_view text, const SocatOptions& o
     const std::size_t n = lines.number();
     if (line.empty()) continue;
     if (line[0] != '>' && line[0] != '<') {
-      return fail(p, n, "expected a socat block header ('> 2026/12/13 08:32:50.000851503  length=37 from=0 to=36')");
+      return fail(p, n,
+                  "expected a socat block header ('> 2026/12/13 08:32:50.000851503  length=37 "
+                  "from=0 to=36')");
     }
     const auto f = split_fields<8>(line);
     if (f.count != 6 || f.field[0].size() != 1 || f.field[3].substr(0, 7) != "length=" ||
         f.field[4].substr(0, 5) != "from=" || f.field[5].substr(0, 3) != "to=") {
-      return fail(p, n, "bad socat block header (expected '<dir> <date> <time>  length=N from=N to=N'; run socat with -v -x)");
+      return fail(p, n,
+                  "bad socat block header (expected '<dir> <date> <time>  length=N from=N to=N'; "
+                  "run socat with -v -x)");
     }
     std::int64_t us = 0;
-    if (auto e = parse_socat_time(f.field[1], f.field[2], options.microseconds_in_nine_digits, us)) {
+    if (auto e =
+            parse_socat_time(f.field[1], f.field[2], options.microseconds_in_nine_digits, us)) {
       return fail(p, n, *e);
     }
     const auto length = parse_digits(f.field[3].substr(7), 9);
@@ -392,8 +435,10 @@ CaptureParse parse_socat_transcript(std::string_view text, const SocatOptions& o
     r.dir = line[0] == options.rx_marker ? CaptureDirection::rx : CaptureDirection::tx;
     auto& expected_from = next_offset[r.dir == CaptureDirection::rx ? 0 : 1];
     if (expected_from && *expected_from != *from) {
-      return fail(p, n, "from=" + std::to_string(*from) + " but the previous block of this direction ended at " +
-                            std::to_string(*expected_from - 1) + " (bytes missing from the transcript)");
+      return fail(p, n,
+                  "from=" + std::to_string(*from) +
+                      " but the previous block of this direction ended at " +
+                      std::to_string(*expected_from - 1) + " (bytes missing from the transcript)");
     }
     expected_from = *to + 1;
     if (!have_first) {
@@ -402,7 +447,8 @@ CaptureParse parse_socat_transcript(std::string_view text, const SocatOptions& o
       last_us = us;
     }
     if (us < last_us) return fail(p, n, "time goes backwards (the wall clock was set back?)");
-    if (us - first_us >= 1'000'000'000'000'000) return fail(p, n, "the transcript spans more than 1e9 s");
+    if (us - first_us >= 1'000'000'000'000'000)
+      return fail(p, n, "the transcript spans more than 1e9 s");
     last_us = us;
     r.t_s = static_cast<double>(us - first_us) / 1e6;
 
@@ -417,8 +463,8 @@ CaptureParse parse_socat_transcript(std::string_view text, const SocatOptions& o
       if (line.empty() || line[0] != ' ') return fail(p, m, "expected a hex-dump line or '--'");
       std::size_t i = 0;
       int count = 0;
-      while (i + 2 < line.size() && line[i] == ' ' && hex_value(line[i + 1]) >= 0 && hex_value(line[i + 2]) >= 0 &&
-             (i + 3 == line.size() || line[i + 3] == ' ')) {
+      while (i + 2 < line.size() && line[i] == ' ' && hex_value(line[i + 1]) >= 0 &&
+             hex_value(line[i + 2]) >= 0 && (i + 3 == line.size() || line[i + 3] == ' ')) {
         r.bytes += static_cast<char>(hex_value(line[i + 1]) * 16 + hex_value(line[i + 2]));
         i += 3;
         ++count;
@@ -430,8 +476,9 @@ CaptureParse parse_socat_transcript(std::string_view text, const SocatOptions& o
     }
     if (!closed) return fail(p, lines.number(), "block not closed by '--'");
     if (r.bytes.size() != static_cast<std::size_t>(*length)) {
-      return fail(p, lines.number(), "the block has " + std::to_string(r.bytes.size()) + " bytes, its header says length=" +
-                                         std::to_string(*length));
+      return fail(p, lines.number(),
+                  "the block has " + std::to_string(r.bytes.size()) +
+                      " bytes, its header says length=" + std::to_string(*length));
     }
     p.capture.records.push_back(std::move(r));
   }

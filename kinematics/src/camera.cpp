@@ -5,26 +5,17 @@
 
 namespace gazed::kin {
 
-const char* to_string(StereoStatus s) {
-  switch (s) {
-    case StereoStatus::ok: return "ok";
-    case StereoStatus::too_few_views: return "fewer than two views";
-    case StereoStatus::degenerate: return "rays parallel or views degenerate";
-    case StereoStatus::non_finite_input: return "non-finite input";
-  }
-  return "unknown";
-}
-
 Eigen::Matrix4d camera_matrix(const CameraIntrinsics& cam) {
   Eigen::Matrix4d c;
-  c << cam.f, 0, 0, 0,       //
+  c << cam.f, 0, 0, 0,         //
       0, cam.f * cam.s, 0, 0,  //
       0, 0, cam.f, 0,          //
       0, 0, 1, 0;
   return c;
 }
 
-Pixel project(const CameraIntrinsics& cam, const Transform& lab_from_camera, const Vec3& point_lab) {
+Pixel project(const CameraIntrinsics& cam, const Transform& lab_from_camera,
+              const Vec3& point_lab) {
   const Vec3 p = rigid_inverse(lab_from_camera) * point_lab;
   Pixel px;
   px.in_front = p.z() > 0;
@@ -47,7 +38,8 @@ struct Ray {
 };
 
 Ray lab_ray(const CameraIntrinsics& cam, const StereoView& v) {
-  return Ray{v.lab_from_camera.translation(), v.lab_from_camera.linear() * ray_in_camera(cam, v.pixel)};
+  return Ray{v.lab_from_camera.translation(),
+             v.lab_from_camera.linear() * ray_in_camera(cam, v.pixel)};
 }
 
 /// TR259 12: a_L, a_R minimising |a_L u_L - (delta + a_R u_R)|, with the origin at L_L.
@@ -83,7 +75,8 @@ bool max_gap(const CameraIntrinsics& cam, std::span<const StereoView> views, dou
 
 }  // namespace
 
-StereoResult triangulate_pseudoinverse(const CameraIntrinsics& cam, std::span<const StereoView> views) {
+StereoResult triangulate_pseudoinverse(const CameraIntrinsics& cam,
+                                       std::span<const StereoView> views) {
   StereoResult res;
   if (views.size() < 2) {
     res.status = StereoStatus::too_few_views;

@@ -4,18 +4,6 @@
 
 namespace gazed::kin {
 
-const char* to_string(AimStatus s) {
-  switch (s) {
-    case AimStatus::ok: return "ok";
-    case AimStatus::non_finite_input: return "non-finite input";
-    case AimStatus::inside_tilt_circle: return "target inside the tilt offset circle";
-    case AimStatus::behind_head: return "target behind the head";
-    case AimStatus::tilt_out_of_range: return "tilt out of range";
-    case AimStatus::pan_out_of_range: return "pan out of range";
-  }
-  return "unknown";
-}
-
 TiltPan tilt_pan_from_eye_from_camera(const Transform& eye_from_camera) {
   // TR259 8: E = Rot_x(phi) Trans(0,ALT,0) Rot_y(theta) Trans(0,0,AZ) has rotation
   // Rot_x(phi) Rot_y(theta), whose elements give phi = atan2(E21, E11), theta = atan2(E02, E00).
@@ -153,7 +141,8 @@ AimResult HeadModel::aim_from_eye_left(const Vec3& e) const {
 }
 
 AimResult HeadModel::aim(const Loc& loc, const Vec3& target_lab) const {
-  if (!loc.all_finite() || !target_lab.allFinite()) return AimResult{{}, AimStatus::non_finite_input};
+  if (!loc.all_finite() || !target_lab.allFinite())
+    return AimResult{{}, AimStatus::non_finite_input};
   // The same arithmetic as aim_and_jacobian, so that both give bit-identical angles.
   const Mat3 r = lab_from_tool_rotation(loc.o, loc.a, loc.t);
   const Vec3 u = r.transpose() * (target_lab - Vec3(loc.x, loc.y, loc.z));
@@ -202,8 +191,8 @@ AimWithJacobian HeadModel::aim_and_jacobian(const Loc& loc, const Vec3& target_l
   const Eigen::Matrix<double, 1, 6> dphi = dphi_dy * de.row(1) + dphi_dz * de.row(2);
 
   // w = z cos(phi) - y sin(phi);  dw = cos(phi) dz - sin(phi) dy - (z sin(phi) + y cos(phi)) dphi
-  const Eigen::Matrix<double, 1, 6> dw = a.cos_tilt * de.row(2) - a.sin_tilt * de.row(1) -
-                                         (z * a.sin_tilt + y * a.cos_tilt) * dphi;
+  const Eigen::Matrix<double, 1, 6> dw =
+      a.cos_tilt * de.row(2) - a.sin_tilt * de.row(1) - (z * a.sin_tilt + y * a.cos_tilt) * dphi;
   // theta = atan2(x, w);  dtheta = (w dx - x dw) / (x^2 + w^2)
   const double xl = e.x(), xr = e.x() - right_minus_left_;
   out.jacobian.row(0) = dphi;

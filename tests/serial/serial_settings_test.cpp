@@ -1,14 +1,15 @@
 // SerialSettings: the baud table, validation, and the termios flags each setting produces.
 // Expectations come from termios(3) (the B-constants and the flag meanings), not from the code.
 
-#include "gazed/serial/serial_line.hpp"
 #include "gazed/serial/serial_settings.hpp"
+#include "../common/expect_enum_names.hpp"
+#include "gazed/serial/serial_line.hpp"
 
 #include <gtest/gtest.h>
 
+#include <termios.h>
 #include <algorithm>
 #include <string>
-#include <termios.h>
 #include <vector>
 
 namespace gazed::serial {
@@ -25,12 +26,12 @@ struct Rate {
   speed_t constant;
 };
 const std::vector<Rate> kLinuxRates = {
-    {50, B50},         {75, B75},         {110, B110},       {134, B134},
-    {150, B150},       {200, B200},       {300, B300},       {600, B600},
-    {1200, B1200},     {1800, B1800},     {2400, B2400},     {4800, B4800},
-    {9600, B9600},     {19200, B19200},   {38400, B38400},   {57600, B57600},
-    {115200, B115200}, {230400, B230400}, {460800, B460800}, {500000, B500000},
-    {576000, B576000}, {921600, B921600}, {1000000, B1000000}, {1152000, B1152000},
+    {50, B50},           {75, B75},           {110, B110},         {134, B134},
+    {150, B150},         {200, B200},         {300, B300},         {600, B600},
+    {1200, B1200},       {1800, B1800},       {2400, B2400},       {4800, B4800},
+    {9600, B9600},       {19200, B19200},     {38400, B38400},     {57600, B57600},
+    {115200, B115200},   {230400, B230400},   {460800, B460800},   {500000, B500000},
+    {576000, B576000},   {921600, B921600},   {1000000, B1000000}, {1152000, B1152000},
     {1500000, B1500000}, {2000000, B2000000}, {2500000, B2500000}, {3000000, B3000000},
     {3500000, B3500000}, {4000000, B4000000},
 };
@@ -106,7 +107,10 @@ TEST(SettingsToTermios, DefaultIsRaw8N1WithoutFlowControl) {
 TEST(SettingsToTermios, ParityStopBitsSizeAndFlowControl) {
   {
     termios tio{};
-    ASSERT_TRUE(to_termios({.baud = 19200, .data_bits = 7, .parity = Parity::even, .stop_bits = 2,
+    ASSERT_TRUE(to_termios({.baud = 19200,
+                            .data_bits = 7,
+                            .parity = Parity::even,
+                            .stop_bits = 2,
                             .flow_control = FlowControl::rtscts},
                            tio));
     EXPECT_EQ(cfgetospeed(&tio), B19200);
@@ -120,7 +124,10 @@ TEST(SettingsToTermios, ParityStopBitsSizeAndFlowControl) {
   }
   {
     termios tio{};
-    ASSERT_TRUE(to_termios({.baud = 300, .data_bits = 5, .parity = Parity::odd, .stop_bits = 1,
+    ASSERT_TRUE(to_termios({.baud = 300,
+                            .data_bits = 5,
+                            .parity = Parity::odd,
+                            .stop_bits = 1,
                             .flow_control = FlowControl::xonxoff},
                            tio));
     EXPECT_EQ(cfgetispeed(&tio), B300);
@@ -149,8 +156,11 @@ TEST(SettingsToTermios, RefusedSettingsLeaveTermiosAlone) {
 TEST(CompareTermios, ReportsEachFieldTheDeviceDidNotTake) {
   termios tio{};
   ASSERT_TRUE(to_termios(SerialSettings{}, tio));  // 9600 8N1 none, raw
-  const SerialSettings asked{.baud = 115200, .data_bits = 7, .parity = Parity::odd,
-                             .stop_bits = 2, .flow_control = FlowControl::rtscts};
+  const SerialSettings asked{.baud = 115200,
+                             .data_bits = 7,
+                             .parity = Parity::odd,
+                             .stop_bits = 2,
+                             .flow_control = FlowControl::rtscts};
   const auto diffs = compare_termios(asked, tio);
   EXPECT_TRUE(mentions(diffs, "baud (output): asked 115200, device has 9600"));
   EXPECT_TRUE(mentions(diffs, "baud (input): asked 115200, device has 9600"));
@@ -165,17 +175,31 @@ TEST(CompareTermios, ReportsEachFieldTheDeviceDidNotTake) {
 }
 
 TEST(SettingsText, ParseAndDescribe) {
-  for (Parity p : {Parity::none, Parity::even, Parity::odd}) {
-    EXPECT_EQ(parse_parity(to_string(p)), p);
-  }
-  for (FlowControl f : {FlowControl::none, FlowControl::rtscts, FlowControl::xonxoff}) {
-    EXPECT_EQ(parse_flow_control(to_string(f)), f);
-  }
-  EXPECT_FALSE(parse_parity("Even").has_value());
-  EXPECT_FALSE(parse_parity("").has_value());
-  EXPECT_FALSE(parse_flow_control("hardware").has_value());
+  // The words of docs/serial.md and the configuration.
+  testing::expect_enum_names<Parity>([](Parity p) -> const char* {
+    switch (p) {
+      case Parity::none: return "none";
+      case Parity::even: return "even";
+      case Parity::odd: return "odd";
+    }
+    return nullptr;
+  });
+  testing::expect_enum_names<FlowControl>([](FlowControl f) -> const char* {
+    switch (f) {
+      case FlowControl::none: return "none";
+      case FlowControl::rtscts: return "rtscts";
+      case FlowControl::xonxoff: return "xonxoff";
+    }
+    return nullptr;
+  });
+  EXPECT_FALSE(common::enum_from_name<FlowControl>("hardware").has_value());
+  EXPECT_EQ(to_string(static_cast<Parity>(7)), "(invalid parity)");
+  EXPECT_EQ(to_string(static_cast<FlowControl>(7)), "(invalid flow control)");
   EXPECT_EQ(describe(SerialSettings{}), "9600 8N1 none");
-  EXPECT_EQ(describe({.baud = 19200, .data_bits = 7, .parity = Parity::even, .stop_bits = 2,
+  EXPECT_EQ(describe({.baud = 19200,
+                      .data_bits = 7,
+                      .parity = Parity::even,
+                      .stop_bits = 2,
                       .flow_control = FlowControl::xonxoff}),
             "19200 7E2 xonxoff");
 }

@@ -3,11 +3,12 @@
 // PROTOCOLS.md's format text and drivers/val/'s programs, with the exact binary value of each
 // double where it decides (e.g. 1.45 is 1.44999999999999995559..., 2.45 is 2.45000000000000017...:
 // Python's decimal.Decimal(1.45) prints them).
+#include "gazed/sim/wire_format.hpp"
+#include "../common/expect_enum_names.hpp"
 #include "gazed/control/wire.hpp"
 #include "gazed/drivers/motor_codec.hpp"
 #include "gazed/drivers/probocom.hpp"
 #include "gazed/drivers/robotalk.hpp"
-#include "gazed/sim/wire_format.hpp"
 
 #include <gtest/gtest.h>
 
@@ -325,6 +326,17 @@ TEST(WireFormat, CountedLengthsAreTheEncodedOnes) {
       EXPECT_EQ(reply_bytes(r), format_reply(r).size()) << format_reply(r);
     }
   }
+}
+
+// The words of `gazesim-serve --protocol` and of the captures' "protocol" header.
+TEST(WireFormat, ProtocolNames) {
+  testing::expect_enum_names<ValProtocol>([](ValProtocol p) -> const char* {
+    switch (p) {
+      case ValProtocol::robotalk: return "robotalk";
+      case ValProtocol::probocom: return "probocom";
+    }
+    return nullptr;
+  });
 }
 
 }  // namespace

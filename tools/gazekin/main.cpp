@@ -258,8 +258,7 @@ json cmd_project(const Options& o) {
   const kin::HeadAngles angles = parse_head_angles("--head", o.head_angles);
   const kin::Vec3 point = parse_vec3("--point", o.point);
   json out;
-  for (const kin::Side side : {kin::Side::left, kin::Side::right}) {
-    const char* name = side == kin::Side::left ? "left" : "right";
+  for (const auto& [side, name] : kin::kSideNames) {
     const kin::Pixel px = kin::project(head.geometry().camera, head.lab_from_camera(loc, angles, side), point);
     if (!px.in_front) throw UsageError(std::string("--point: behind the ") + name + " camera (no image)");
     out[std::string("pixel_") + name] = {px.xy.x(), px.xy.y()};

@@ -12,6 +12,8 @@ struct BaudEntry {
 };
 
 // Every B-constant of <termios.h> above B0, ascending. The high rates are Linux extensions.
+// One rate a line, as the #ifdef lines must be.
+// clang-format off
 constexpr auto kBaudTable = std::to_array<BaudEntry>({
     {50, B50},
     {75, B75},
@@ -74,6 +76,7 @@ constexpr auto kBaudTable = std::to_array<BaudEntry>({
     {4000000, B4000000},
 #endif
 });
+// clang-format on
 
 tcflag_t size_flag(int data_bits) {
   switch (data_bits) {
@@ -241,38 +244,6 @@ std::string describe(const SerialSettings& settings) {
   out += ' ';
   out += to_string(settings.flow_control);
   return out;
-}
-
-std::string_view to_string(Parity parity) {
-  switch (parity) {
-    case Parity::none: return "none";
-    case Parity::even: return "even";
-    case Parity::odd: return "odd";
-  }
-  return "(invalid parity)";
-}
-
-std::string_view to_string(FlowControl flow_control) {
-  switch (flow_control) {
-    case FlowControl::none: return "none";
-    case FlowControl::rtscts: return "rtscts";
-    case FlowControl::xonxoff: return "xonxoff";
-  }
-  return "(invalid flow control)";
-}
-
-std::optional<Parity> parse_parity(std::string_view text) {
-  if (text == "none") return Parity::none;
-  if (text == "even") return Parity::even;
-  if (text == "odd") return Parity::odd;
-  return std::nullopt;
-}
-
-std::optional<FlowControl> parse_flow_control(std::string_view text) {
-  if (text == "none") return FlowControl::none;
-  if (text == "rtscts") return FlowControl::rtscts;
-  if (text == "xonxoff") return FlowControl::xonxoff;
-  return std::nullopt;
 }
 
 }  // namespace gazed::serial

@@ -97,7 +97,9 @@ int serve_main(int argc, char** argv) {
   app.add_option("--seed", c.world.seed, "seed of every random draw");
   app.add_option("--duration", c.duration_s, "seconds to run (0: until interrupted)")->check(CLI::NonNegativeNumber);
   app.add_option("--dir", c.dir, "folder for the device links val and motor");
-  app.add_option("--protocol", protocol, "robotalk | probocom")->check(CLI::IsMember({"robotalk", "probocom"}));
+  app.add_option("--protocol", protocol,
+                 gazed::common::enum_name_list<gazed::sim::ValProtocol>(" | "))
+      ->check(gazed::common::enum_name_error<gazed::sim::ValProtocol>);
   app.add_option("--motor-lag-ms", c.world.motor.lag_s, "motor velocity lag, ms")
       ->transform([](std::string v) { return std::to_string(std::stod(v) / 1000.0); });
   app.add_option("--truth-from", c.world.truth_from_s, "count the gaze error from this time on, s (after the start-up slew)");
@@ -127,7 +129,8 @@ int serve_main(int argc, char** argv) {
                  "at the end, write every change of a commanded velocity at the controller to this file "
                  "(lines: t_s axis from_dps to_dps; axis 0 tilt, 1 left, 2 right)");
   CLI11_PARSE(app, argc, argv);
-  c.world.val.protocol = protocol == "probocom" ? gazed::sim::ValProtocol::probocom : gazed::sim::ValProtocol::robotalk;
+  c.world.val.protocol =
+      *gazed::common::enum_from_name<gazed::sim::ValProtocol>(protocol);  // checked above
   c.world.keep_command_log = !command_log_path.empty();
   if (!c.record_path.empty()) c.record_header = record_header(c, protocol);
 

@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   cli.add_option("--max-diffs", max_diffs, "differences printed")->capture_default_str();
   cli.add_option("--output", output_path, "write the replay as gazecap 1 (the capture's rx and the replay's tx)");
   cli.add_option("--socat-port", socat_port, "a transcript CAPTURE is this line: val | motor")
-      ->check(CLI::IsMember({"val", "motor"}))
+      ->check(gazed::common::enum_name_error<gazed::drivers::CapturePort>)
       ->capture_default_str();
   cli.add_option("--socat-rx", socat_rx, "the transcript's marker of bytes from the device: '>' (device first on socat's command line) or '<'")
       ->check(CLI::IsMember({">", "<"}))
@@ -91,9 +91,10 @@ int main(int argc, char** argv) {
   tol.velocity_dps = tol_dps >= 0 ? tol_dps : realtime ? 1.0 : 0.01;
   tol.time_ms = tol_ms >= 0 ? tol_ms : realtime ? 40.0 : 20.0;
 
-  gazed::replay::SocatInput first{capture_path, socat_port == "motor" ? gazed::drivers::CapturePort::motor
-                                                                      : gazed::drivers::CapturePort::val,
-                                  socat_rx[0]};
+  gazed::replay::SocatInput first{
+      capture_path,
+      *gazed::common::enum_from_name<gazed::drivers::CapturePort>(socat_port),  // checked above
+      socat_rx[0]};
   std::vector<gazed::replay::SocatInput> more;
   for (const auto& m : socat_motor) more.push_back({m, gazed::drivers::CapturePort::motor, socat_rx[0]});
   gazed::replay::Input input;

@@ -16,6 +16,7 @@
 //    for the motor's lag) and the angle error between the aim at the predicted pose and the
 //    motor's angle (dead-reckoned from the commands, corrected by read-backs) is fed back.
 
+#include "gazed/common/enum_names.hpp"
 #include "gazed/control/axis_model.hpp"
 #include "gazed/control/estimator.hpp"
 #include "gazed/control/gaze_rate.hpp"
@@ -35,8 +36,15 @@
 namespace gazed::control {
 
 enum class Method : std::uint8_t { predictive, differencing, jacobian };
-const char* to_string(Method m);
-std::optional<Method> method_from_string(std::string_view name);
+inline constexpr auto kMethodNames =
+    common::make_enum_names<Method>({{Method::predictive, "predictive"},
+                                     {Method::differencing, "differencing"},
+                                     {Method::jacobian, "jacobian"}});
+constexpr const auto& enum_names(Method) { return kMethodNames; }
+constexpr const char* to_string(Method m) { return common::enum_c_str(m, "unknown"); }
+constexpr std::optional<Method> method_from_string(std::string_view name) {
+  return common::enum_from_name<Method>(name);
+}
 
 /// Head axes in the order of every per-axis array here (PROTOCOLS.md letters T, L, R).
 enum class Axis : std::uint8_t { tilt = 0, left = 1, right = 2 };
@@ -52,6 +60,11 @@ enum class PidInput : std::uint8_t {
   /// (a reading of TR394 6.1's "desired and current actual eye velocities").
   velocity_error,
 };
+/// The configuration's words (config's stabilization.pid_input).
+inline constexpr auto kPidInputNames =
+    common::make_enum_names<PidInput>({{PidInput::desired_velocity, "desired_velocity"},
+                                       {PidInput::velocity_error, "velocity_error"}});
+constexpr const auto& enum_names(PidInput) { return kPidInputNames; }
 
 struct StabilizerConfig {
   Method method = Method::predictive;
@@ -120,7 +133,20 @@ enum class Status : std::uint8_t {
   non_finite,          ///< a computation was not finite: the head is held
   invalid_config,      ///< check_config failed: nothing is ever sent
 };
-const char* to_string(Status s);
+/// The words of the daemon's status ("stabilizer_status") and gazesim's JSON.
+inline constexpr auto kStatusNames =
+    common::make_enum_names<Status>({{Status::ok, "ok"},
+                                     {Status::warming_up, "warming up"},
+                                     {Status::holding, "holding"},
+                                     {Status::target_unreachable, "target unreachable"},
+                                     {Status::no_target, "no target"},
+                                     {Status::no_data, "no data"},
+                                     {Status::motors_unknown, "motor angles unknown"},
+                                     {Status::bad_sample, "bad sample"},
+                                     {Status::non_finite, "non-finite result"},
+                                     {Status::invalid_config, "invalid configuration"}});
+constexpr const auto& enum_names(Status) { return kStatusNames; }
+constexpr const char* to_string(Status s) { return common::enum_c_str(s, "unknown"); }
 
 /// One stamped VAL location as the host received it (drivers/: robotalk or probocom).
 struct PoseSample {

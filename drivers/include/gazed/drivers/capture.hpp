@@ -8,6 +8,8 @@
 // A writer onto a std::ostream (other code attaches it to the lines and passes the time), a
 // strict parser of the format, and a parser of `socat -v -x` transcripts into the same records.
 
+#include "gazed/common/enum_names.hpp"
+
 #include <cstdint>
 #include <optional>
 #include <ostream>
@@ -19,12 +21,21 @@
 namespace gazed::drivers {
 
 enum class CapturePort : std::uint8_t { val, motor };
+inline constexpr auto kCapturePortNames = common::make_enum_names<CapturePort>(
+    {{CapturePort::val, "val"}, {CapturePort::motor, "motor"}});
+constexpr const auto& enum_names(CapturePort) { return kCapturePortNames; }
+
 enum class CaptureDirection : std::uint8_t {
   rx,  ///< bytes the daemon received from the device
   tx,  ///< bytes the daemon sent
 };
-std::string_view name(CapturePort port);
-std::string_view name(CaptureDirection dir);
+inline constexpr auto kCaptureDirectionNames = common::make_enum_names<CaptureDirection>(
+    {{CaptureDirection::rx, "rx"}, {CaptureDirection::tx, "tx"}});
+constexpr const auto& enum_names(CaptureDirection) { return kCaptureDirectionNames; }
+
+/// The words of a record line ("val", "motor"; "rx", "tx").
+constexpr std::string_view name(CapturePort port) { return common::enum_name(port); }
+constexpr std::string_view name(CaptureDirection dir) { return common::enum_name(dir); }
 
 struct CaptureRecord {
   double t_s = 0;  ///< seconds since the capture began (a multiple of 1 µs once written)

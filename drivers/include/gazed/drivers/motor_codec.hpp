@@ -5,6 +5,7 @@
 //     host:  V<axis> <deg/s>\r   A<axis> <deg>\r   P<axis>\r   S\r   Q\r
 //     ctrl:  K\r\n   P<axis> <deg>\r\n   Q <OK|FAULT> <free>\r\n   E1\r\n   E2\r\n   E3\r\n
 
+#include "gazed/common/enum_names.hpp"
 #include "gazed/drivers/line_framer.hpp"
 #include "gazed/drivers/protocol_types.hpp"
 #include "gazed/drivers/wire_text.hpp"
@@ -56,10 +57,15 @@ enum class MotorReplyReject : std::uint8_t {
   not_a_number,   ///< an angle or free count that is not a decimal (free: not an integer)
   out_of_range,   ///< |angle| > 360 deg, or free > kMotorFreeSlotsMax
 };
-inline constexpr std::size_t kMotorReplyRejectCount = 5;
-inline constexpr std::array<std::string_view, kMotorReplyRejectCount> kMotorReplyRejectNames{
-    "too_long", "unknown_reply", "field_count", "not_a_number", "out_of_range"};
-constexpr std::string_view name(MotorReplyReject r) { return kMotorReplyRejectNames[static_cast<std::size_t>(r)]; }
+inline constexpr auto kMotorReplyRejectNames =
+    common::make_enum_names<MotorReplyReject>({{MotorReplyReject::too_long, "too_long"},
+                                               {MotorReplyReject::unknown_reply, "unknown_reply"},
+                                               {MotorReplyReject::field_count, "field_count"},
+                                               {MotorReplyReject::not_a_number, "not_a_number"},
+                                               {MotorReplyReject::out_of_range, "out_of_range"}});
+constexpr const auto& enum_names(MotorReplyReject) { return kMotorReplyRejectNames; }
+inline constexpr std::size_t kMotorReplyRejectCount = kMotorReplyRejectNames.size();
+constexpr std::string_view name(MotorReplyReject r) { return common::enum_name(r); }
 using MotorReplyRejectCounters = Counters<MotorReplyReject, kMotorReplyRejectCount>;
 
 /// Parses one reply line without its terminator (fields separated by runs of blanks).
@@ -98,10 +104,16 @@ enum class MotorCommandReject : std::uint8_t {
   not_a_number,       ///< a value that is not a decimal
   too_many_decimals,  ///< more than three fraction digits
 };
-inline constexpr std::size_t kMotorCommandRejectCount = 6;
-inline constexpr std::array<std::string_view, kMotorCommandRejectCount> kMotorCommandRejectNames{
-    "too_long", "unknown_command", "field_count", "wrong_axis", "not_a_number", "too_many_decimals"};
-constexpr std::string_view name(MotorCommandReject r) { return kMotorCommandRejectNames[static_cast<std::size_t>(r)]; }
+inline constexpr auto kMotorCommandRejectNames = common::make_enum_names<MotorCommandReject>(
+    {{MotorCommandReject::too_long, "too_long"},
+     {MotorCommandReject::unknown_command, "unknown_command"},
+     {MotorCommandReject::field_count, "field_count"},
+     {MotorCommandReject::wrong_axis, "wrong_axis"},
+     {MotorCommandReject::not_a_number, "not_a_number"},
+     {MotorCommandReject::too_many_decimals, "too_many_decimals"}});
+constexpr const auto& enum_names(MotorCommandReject) { return kMotorCommandRejectNames; }
+inline constexpr std::size_t kMotorCommandRejectCount = kMotorCommandRejectNames.size();
+constexpr std::string_view name(MotorCommandReject r) { return common::enum_name(r); }
 using MotorCommandRejectCounters = Counters<MotorCommandReject, kMotorCommandRejectCount>;
 
 /// One decoded command line. !command is a syntax error: the controller answers E1.

@@ -4,6 +4,7 @@
 // Time is an argument (seconds, monotonic); bytes go in and out as values. See
 // docs/protocols.md for the choices made where PROTOCOLS.md is silent.
 
+#include "gazed/common/enum_names.hpp"
 #include "gazed/drivers/motor_codec.hpp"
 #include "gazed/drivers/protocol_types.hpp"
 #include "gazed/drivers/wire_text.hpp"
@@ -50,8 +51,13 @@ enum class MotorLinkState : std::uint8_t {
   fault,         ///< E3 or "Q FAULT" seen: nothing is sent until the owner calls stop()
   unresponsive,  ///< a reply timed out: only Q probes are sent until one is answered
 };
-inline constexpr std::array<std::string_view, 4> kMotorLinkStateNames{"ok", "stopping", "fault", "unresponsive"};
-constexpr std::string_view name(MotorLinkState s) { return kMotorLinkStateNames[static_cast<std::size_t>(s)]; }
+inline constexpr auto kMotorLinkStateNames =
+    common::make_enum_names<MotorLinkState>({{MotorLinkState::ok, "ok"},
+                                             {MotorLinkState::stopping, "stopping"},
+                                             {MotorLinkState::fault, "fault"},
+                                             {MotorLinkState::unresponsive, "unresponsive"}});
+constexpr const auto& enum_names(MotorLinkState) { return kMotorLinkStateNames; }
+constexpr std::string_view name(MotorLinkState s) { return common::enum_name(s); }
 
 /// Counted events of the link, with names for status output.
 enum class MotorLinkEvent : std::uint8_t {
@@ -71,19 +77,35 @@ enum class MotorLinkEvent : std::uint8_t {
   refused_axis,        ///< an axis this controller does not drive
   discarded_by_stop,   ///< queued (unsent) commands dropped by stop()
   reply_timeout,
-  late_reply,          ///< a reply that cannot answer the oldest unanswered command: dropped
-  unsolicited_reply,   ///< a reply while nothing is unanswered: dropped
+  late_reply,         ///< a reply that cannot answer the oldest unanswered command: dropped
+  unsolicited_reply,  ///< a reply while nothing is unanswered: dropped
   fault_entered,
-  recovered,           ///< a Q probe was answered after a timeout
+  recovered,  ///< a Q probe was answered after a timeout
 };
-inline constexpr std::size_t kMotorLinkEventCount = 20;
-inline constexpr std::array<std::string_view, kMotorLinkEventCount> kMotorLinkEventNames{
-    "command_sent",       "ack",           "position_reply",    "state_reply",
-    "error_syntax",       "error_range",   "error_fault",       "invalid_reply",
-    "velocity_replaced",  "velocity_unchanged", "velocity_clamped", "angle_clamped",
-    "refused_non_finite", "refused_axis",  "discarded_by_stop", "reply_timeout",
-    "late_reply",         "unsolicited_reply", "fault_entered", "recovered"};
-constexpr std::string_view name(MotorLinkEvent e) { return kMotorLinkEventNames[static_cast<std::size_t>(e)]; }
+inline constexpr auto kMotorLinkEventNames = common::make_enum_names<MotorLinkEvent>(
+    {{MotorLinkEvent::command_sent, "command_sent"},
+     {MotorLinkEvent::ack, "ack"},
+     {MotorLinkEvent::position_reply, "position_reply"},
+     {MotorLinkEvent::state_reply, "state_reply"},
+     {MotorLinkEvent::error_syntax, "error_syntax"},
+     {MotorLinkEvent::error_range, "error_range"},
+     {MotorLinkEvent::error_fault, "error_fault"},
+     {MotorLinkEvent::invalid_reply, "invalid_reply"},
+     {MotorLinkEvent::velocity_replaced, "velocity_replaced"},
+     {MotorLinkEvent::velocity_unchanged, "velocity_unchanged"},
+     {MotorLinkEvent::velocity_clamped, "velocity_clamped"},
+     {MotorLinkEvent::angle_clamped, "angle_clamped"},
+     {MotorLinkEvent::refused_non_finite, "refused_non_finite"},
+     {MotorLinkEvent::refused_axis, "refused_axis"},
+     {MotorLinkEvent::discarded_by_stop, "discarded_by_stop"},
+     {MotorLinkEvent::reply_timeout, "reply_timeout"},
+     {MotorLinkEvent::late_reply, "late_reply"},
+     {MotorLinkEvent::unsolicited_reply, "unsolicited_reply"},
+     {MotorLinkEvent::fault_entered, "fault_entered"},
+     {MotorLinkEvent::recovered, "recovered"}});
+constexpr const auto& enum_names(MotorLinkEvent) { return kMotorLinkEventNames; }
+inline constexpr std::size_t kMotorLinkEventCount = kMotorLinkEventNames.size();
+constexpr std::string_view name(MotorLinkEvent e) { return common::enum_name(e); }
 using MotorLinkEventCounters = Counters<MotorLinkEvent, kMotorLinkEventCount>;
 
 /// What the owner is told about as replies arrive (besides the counters).
@@ -160,7 +182,9 @@ class MotorLink {
   MotorLinkState state() const { return state_; }
   int unanswered() const { return static_cast<int>(in_flight_size_); }
   /// Latest read-back of an axis (nullopt before the first P reply).
-  std::optional<MotorLinkReport> last_angle(Axis axis) const { return last_angle_[axis_index(axis)]; }
+  std::optional<MotorLinkReport> last_angle(Axis axis) const {
+    return last_angle_[axis_index(axis)];
+  }
   const MotorLinkConfig& config() const { return config_; }
   const MotorLinkEventCounters& events() const { return events_; }
   const MotorReplyRejectCounters& reply_rejections() const { return decoder_.rejections(); }
@@ -195,7 +219,8 @@ class MotorLink {
   void check_timeout(double now_s);
   void schedule_read_backs(double now_s);
   std::optional<MotorLinkReport> handle_reply(const MotorReply& reply, double now_s);
-  std::optional<MotorLinkReport> enter_fault(const Sent& answered, const MotorReply& reply, double now_s);
+  std::optional<MotorLinkReport> enter_fault(const Sent& answered, const MotorReply& reply,
+                                             double now_s);
   void forget_velocities();
   void resend_stop();
   const Sent& oldest() const { return in_flight_[in_flight_head_]; }
@@ -244,18 +269,25 @@ class MotorLinks {
   MotorLink& line(std::size_t i) { return links_[i]; }
   const MotorLink& line(std::size_t i) const { return links_[i]; }
   /// The line that drives an axis.
-  std::size_t line_of(Axis axis) const { return topology_ == MotorTopology::shared_line ? 0 : axis_index(axis); }
+  std::size_t line_of(Axis axis) const {
+    return topology_ == MotorTopology::shared_line ? 0 : axis_index(axis);
+  }
   MotorLink& link_for(Axis axis) { return links_[line_of(axis)]; }
 
-  MotorRequest set_velocity(Axis axis, double velocity_dps) { return link_for(axis).set_velocity(axis, velocity_dps); }
-  MotorRequest slew_to(Axis axis, double angle_deg) { return link_for(axis).slew_to(axis, angle_deg); }
+  MotorRequest set_velocity(Axis axis, double velocity_dps) {
+    return link_for(axis).set_velocity(axis, velocity_dps);
+  }
+  MotorRequest slew_to(Axis axis, double angle_deg) {
+    return link_for(axis).slew_to(axis, angle_deg);
+  }
   /// S on every line.
   void stop();
   /// MotorLink::retune on every line.
   std::optional<std::string> retune(double position_period_s, const MotorLimits& limits);
 
  private:
-  static MotorLinkConfig config_for(MotorTopology topology, const MotorLinkConfig& base, std::size_t line);
+  static MotorLinkConfig config_for(MotorTopology topology, const MotorLinkConfig& base,
+                                    std::size_t line);
   MotorTopology topology_;
   std::array<MotorLink, 3> links_;
 };

@@ -9,6 +9,7 @@
 // machine: time is an argument, seconds on a monotonic clock), and VAL's request decoder and
 // reply encoder (what the simulator serving a pty speaks).
 
+#include "gazed/common/enum_names.hpp"
 #include "gazed/drivers/line_framer.hpp"
 #include "gazed/drivers/protocol_types.hpp"
 #include "gazed/drivers/val_line.hpp"
@@ -104,19 +105,26 @@ std::optional<std::string> validate(const ProbocomPollerConfig& config);
 /// What happened on the link; counted, with names for status output.
 enum class ProbocomEvent : std::uint8_t {
   request_sent,
-  sample,          ///< a valid reply to the outstanding request, passed on
-  timeout,         ///< no reply within reply_timeout_s: counted, polled again
-  stale_reply,     ///< a reply whose first byte arrived before the outstanding request was sent
-  unsolicited,     ///< a reply while no request was outstanding
-  wrong_kind,      ///< "J ..." to an L request or "L ..." to a J request
-  refused,         ///< VAL answered "?"
-  invalid_reply,   ///< a reply line broke a line rule (the reason is in rejections())
+  sample,         ///< a valid reply to the outstanding request, passed on
+  timeout,        ///< no reply within reply_timeout_s: counted, polled again
+  stale_reply,    ///< a reply whose first byte arrived before the outstanding request was sent
+  unsolicited,    ///< a reply while no request was outstanding
+  wrong_kind,     ///< "J ..." to an L request or "L ..." to a J request
+  refused,        ///< VAL answered "?"
+  invalid_reply,  ///< a reply line broke a line rule (the reason is in rejections())
 };
-inline constexpr std::size_t kProbocomEventCount = 8;
-inline constexpr std::array<std::string_view, kProbocomEventCount> kProbocomEventNames{
-    "request_sent", "sample", "timeout", "stale_reply", "unsolicited", "wrong_kind", "refused",
-    "invalid_reply"};
-constexpr std::string_view name(ProbocomEvent e) { return kProbocomEventNames[static_cast<std::size_t>(e)]; }
+inline constexpr auto kProbocomEventNames =
+    common::make_enum_names<ProbocomEvent>({{ProbocomEvent::request_sent, "request_sent"},
+                                            {ProbocomEvent::sample, "sample"},
+                                            {ProbocomEvent::timeout, "timeout"},
+                                            {ProbocomEvent::stale_reply, "stale_reply"},
+                                            {ProbocomEvent::unsolicited, "unsolicited"},
+                                            {ProbocomEvent::wrong_kind, "wrong_kind"},
+                                            {ProbocomEvent::refused, "refused"},
+                                            {ProbocomEvent::invalid_reply, "invalid_reply"}});
+constexpr const auto& enum_names(ProbocomEvent) { return kProbocomEventNames; }
+inline constexpr std::size_t kProbocomEventCount = kProbocomEventNames.size();
+constexpr std::string_view name(ProbocomEvent e) { return common::enum_name(e); }
 using ProbocomEventCounters = Counters<ProbocomEvent, kProbocomEventCount>;
 
 /// A sample with its time. PROTOCOLS.md: VAL takes the sample between the request and the
@@ -124,9 +132,9 @@ using ProbocomEventCounters = Counters<ProbocomEvent, kProbocomEventCount>;
 /// between the request's write and the arrival of the reply's LF.
 struct ProbocomSample {
   ValSample sample;
-  double t_s = 0;          ///< the stamp: (request_s + reply_s) / 2
-  double request_s = 0;    ///< when the request was handed out by poll()
-  double reply_s = 0;      ///< arrival of the reply's LF
+  double t_s = 0;        ///< the stamp: (request_s + reply_s) / 2
+  double request_s = 0;  ///< when the request was handed out by poll()
+  double reply_s = 0;    ///< arrival of the reply's LF
 };
 
 /// The host side of probocom as a sans-IO state machine. The owner:

@@ -2,6 +2,7 @@
 // The line rules VAL's two links share (shared/PROTOCOLS.md "robotalk", and "probocom":
 // "Invalid replies follow the robotalk rules above (same length, count and range checks)").
 
+#include "gazed/common/enum_names.hpp"
 #include "gazed/drivers/protocol_types.hpp"
 #include "gazed/drivers/wire_text.hpp"
 
@@ -27,18 +28,25 @@ enum class ValLineReject : std::uint8_t {
   position_range,  ///< |X|, |Y| or |Z| > 3000 mm (compound lines)
   angle_range,     ///< an angle (O, A, T or a joint) outside [-360, 360] deg
 };
-inline constexpr std::size_t kValLineRejectCount = 6;
-inline constexpr std::array<std::string_view, kValLineRejectCount> kValLineRejectNames{
-    "too_long", "unknown_tag", "field_count", "not_a_number", "position_range", "angle_range"};
-constexpr std::string_view name(ValLineReject r) { return kValLineRejectNames[static_cast<std::size_t>(r)]; }
+inline constexpr auto kValLineRejectNames =
+    common::make_enum_names<ValLineReject>({{ValLineReject::too_long, "too_long"},
+                                            {ValLineReject::unknown_tag, "unknown_tag"},
+                                            {ValLineReject::field_count, "field_count"},
+                                            {ValLineReject::not_a_number, "not_a_number"},
+                                            {ValLineReject::position_range, "position_range"},
+                                            {ValLineReject::angle_range, "angle_range"}});
+constexpr const auto& enum_names(ValLineReject) { return kValLineRejectNames; }
+inline constexpr std::size_t kValLineRejectCount = kValLineRejectNames.size();
+constexpr std::string_view name(ValLineReject r) { return common::enum_name(r); }
 using ValLineRejectCounters = Counters<ValLineReject, kValLineRejectCount>;
 
 /// The tags of one of VAL's links.
 struct ValLineSyntax {
-  char compound_tag;          ///< 'C' (robotalk) or 'L' (probocom)
-  char precision_tag;         ///< 'P' (robotalk) or 'J' (probocom)
-  bool untagged_is_compound;  ///< robotalk: six untagged numbers are a compound (older VAL programs)
-  bool refusal;               ///< probocom: a line "?" is VAL's answer to a request it did not know
+  char compound_tag;   ///< 'C' (robotalk) or 'L' (probocom)
+  char precision_tag;  ///< 'P' (robotalk) or 'J' (probocom)
+  bool
+      untagged_is_compound;  ///< robotalk: six untagged numbers are a compound (older VAL programs)
+  bool refusal;              ///< probocom: a line "?" is VAL's answer to a request it did not know
 };
 inline constexpr ValLineSyntax kRobotalkSyntax{'C', 'P', true, false};
 inline constexpr ValLineSyntax kProbocomSyntax{'L', 'J', false, true};
@@ -46,7 +54,7 @@ inline constexpr ValLineSyntax kProbocomSyntax{'L', 'J', false, true};
 struct ValLine {
   enum class Kind : std::uint8_t { sample, refusal, rejected };
   Kind kind = Kind::rejected;
-  ValSample sample;                                 ///< Kind::sample
+  ValSample sample;                                ///< Kind::sample
   ValLineReject reason = ValLineReject::too_long;  ///< Kind::rejected
 };
 

@@ -35,7 +35,7 @@ class FixedText {
 };
 
 /// One counter per value of an enum whose values are 0 .. N-1. The names for status output
-/// live beside each enum (an array of N names and a `name()` function).
+/// live beside each enum (a dense common::EnumNames table: names[i] labels counts()[i]).
 template <class Enum, std::size_t N>
 class Counters {
  public:

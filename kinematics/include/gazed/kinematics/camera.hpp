@@ -1,6 +1,7 @@
 #pragma once
 // Pinhole camera (TR259 4 and 11) and binocular stereo (TR259 11 and 12, ERRATA 11-12).
 
+#include "gazed/common/enum_names.hpp"
 #include "gazed/kinematics/head_geometry.hpp"
 #include "gazed/kinematics/transform.hpp"
 
@@ -14,7 +15,7 @@ using Vec2 = Eigen::Vector2d;
 Eigen::Matrix4d camera_matrix(const CameraIntrinsics& cam);
 
 struct Pixel {
-  Vec2 xy{0, 0};       ///< pixel coordinates, PhysPixel applied (image centre at (255, 255))
+  Vec2 xy{0, 0};          ///< pixel coordinates, PhysPixel applied (image centre at (255, 255))
   bool in_front = false;  ///< false when the point is not in front of the camera (z <= 0)
 };
 
@@ -31,7 +32,13 @@ struct StereoView {
 };
 
 enum class StereoStatus { ok, too_few_views, degenerate, non_finite_input };
-const char* to_string(StereoStatus s);
+inline constexpr auto kStereoStatusNames = common::make_enum_names<StereoStatus>(
+    {{StereoStatus::ok, "ok"},
+     {StereoStatus::too_few_views, "fewer than two views"},
+     {StereoStatus::degenerate, "rays parallel or views degenerate"},
+     {StereoStatus::non_finite_input, "non-finite input"}});
+constexpr const auto& enum_names(StereoStatus) { return kStereoStatusNames; }
+constexpr const char* to_string(StereoStatus s) { return common::enum_c_str(s, "unknown"); }
 
 struct StereoResult {
   Vec3 point_lab{0, 0, 0};
@@ -44,7 +51,8 @@ struct StereoResult {
 
 /// TR259 11: the four (2N) linear equations in (x, y, z), solved in the least-squares sense
 /// (the pseudoinverse (X^T X)^-1 X^T Y, computed by a pivoted QR for stability). N >= 2 views.
-StereoResult triangulate_pseudoinverse(const CameraIntrinsics& cam, std::span<const StereoView> views);
+StereoResult triangulate_pseudoinverse(const CameraIntrinsics& cam,
+                                       std::span<const StereoView> views);
 
 /// TR259 12 (Duda and Hart): the midpoint of the shortest segment between the two rays.
 StereoResult triangulate_midpoint(const CameraIntrinsics& cam, const StereoView& left,

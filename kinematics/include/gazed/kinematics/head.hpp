@@ -3,6 +3,7 @@
 // and 3.4 with ERRATA 4-6) and the closed-form Jacobian of the aim (TR394 3.4 and 9, ERRATA 9).
 // frames.md beside this header is the map of every frame used here.
 
+#include "gazed/common/enum_names.hpp"
 #include "gazed/kinematics/head_geometry.hpp"
 #include "gazed/kinematics/loc.hpp"
 #include "gazed/kinematics/transform.hpp"
@@ -10,6 +11,9 @@
 namespace gazed::kin {
 
 enum class Side { left, right };
+inline constexpr auto kSideNames =
+    common::make_enum_names<Side>({{Side::left, "left"}, {Side::right, "right"}});
+constexpr const auto& enum_names(Side) { return kSideNames; }
 
 /// Head configuration (TR394 2.1 "Head"): shared tilt phi and the two pans theta_L, theta_R, rad.
 struct HeadAngles {
@@ -29,7 +33,15 @@ enum class AimStatus {
   tilt_out_of_range,   ///< aimable, but the tilt is outside the configured range
   pan_out_of_range,    ///< aimable, but a pan is outside the configured range
 };
-const char* to_string(AimStatus s);
+inline constexpr auto kAimStatusNames = common::make_enum_names<AimStatus>(
+    {{AimStatus::ok, "ok"},
+     {AimStatus::non_finite_input, "non-finite input"},
+     {AimStatus::inside_tilt_circle, "target inside the tilt offset circle"},
+     {AimStatus::behind_head, "target behind the head"},
+     {AimStatus::tilt_out_of_range, "tilt out of range"},
+     {AimStatus::pan_out_of_range, "pan out of range"}});
+constexpr const auto& enum_names(AimStatus) { return kAimStatusNames; }
+constexpr const char* to_string(AimStatus s) { return common::enum_c_str(s, "unknown"); }
 
 /// Largest |coordinate| (mm) of a target in EYE coordinates that aim accepts: squares and the
 /// Jacobian's products stay finite below it. Physical targets are many orders of magnitude closer.
@@ -76,7 +88,8 @@ class HeadModel {
   Transform lab_from_flange(const Loc& loc) const;
   /// EYE of one camera (TR394 3.4, T_10,1 inverted): where the aim formulas hold.
   Transform lab_from_eye(const Loc& loc, Side side) const;
-  /// The camera frame in EYE, A11..A14 of TR259 6: Rot_x(tilt) Trans(0,ALT,0) Rot_y(pan) Trans(0,0,AZ).
+  /// The camera frame in EYE, A11..A14 of TR259 6: Rot_x(tilt) Trans(0,ALT,0) Rot_y(pan)
+  /// Trans(0,0,AZ).
   Transform eye_from_camera(double tilt, double pan) const;
   /// The camera frame (z = optic axis, x right, y down) in LAB.
   Transform lab_from_camera(const Loc& loc, const HeadAngles& head, Side side) const;

@@ -6,6 +6,7 @@
 // drivers/' field formatters (the ones encode_robotalk and encode_probocom_reply use) and are
 // read back with drivers/' line parser.
 
+#include "gazed/common/enum_names.hpp"
 #include "gazed/drivers/protocol_types.hpp"
 
 #include <array>
@@ -31,6 +32,10 @@ std::size_t command_bytes(const drivers::MotorCommand& command);
 std::size_t reply_bytes(const drivers::MotorReply& reply);
 
 enum class ValProtocol : unsigned char { robotalk, probocom };
+/// The words of the command lines (`--protocol robotalk`) and the configuration.
+inline constexpr auto kValProtocolNames = common::make_enum_names<ValProtocol>(
+    {{ValProtocol::robotalk, "robotalk"}, {ValProtocol::probocom, "probocom"}});
+constexpr const auto& enum_names(ValProtocol) { return kValProtocolNames; }
 
 /// What VAL's programs (drivers/val/) print for a compound transformation (X, Y, Z mm; O, A,
 /// T deg): robotalk `C <X> <Y> <Z> <O> <A> <T>\r\n`, one decimal (drivers::format_fixed: the

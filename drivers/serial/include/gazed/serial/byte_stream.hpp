@@ -11,6 +11,7 @@
 // Bytes are carried in std::string_view: any byte value, NUL included; a chunk need not be a
 // whole frame (PROTOCOLS.md "Captures").
 
+#include "gazed/common/enum_names.hpp"
 #include "gazed/serial/clock.hpp"
 
 #include <chrono>
@@ -27,7 +28,12 @@ namespace gazed::serial {
 
 /// rx: bytes the daemon received from the device; tx: bytes it sent (PROTOCOLS.md "Captures").
 enum class Direction : std::uint8_t { rx, tx };
-std::string_view to_string(Direction dir);
+inline constexpr auto kDirectionNames =
+    common::make_enum_names<Direction>({{Direction::rx, "rx"}, {Direction::tx, "tx"}});
+constexpr const auto& enum_names(Direction) { return kDirectionNames; }
+inline std::string_view to_string(Direction dir) {
+  return common::enum_name(dir, "(invalid direction)");
+}
 
 /// The recorder hook: one call for every chunk read and every chunk written, in time order.
 /// A capture writer implements it (t relative to its own start, PROTOCOLS.md "Captures").
@@ -52,7 +58,17 @@ enum class CloseReason : std::uint8_t {
   write_error,  ///< write failed
   end_of_data,  ///< a replayed capture ran out
 };
-std::string_view to_string(CloseReason reason);
+/// The reason as logged and written in a capture's "# event ... down" line.
+inline constexpr auto kCloseReasonNames =
+    common::make_enum_names<CloseReason>({{CloseReason::stopped, "stopped"},
+                                          {CloseReason::end_of_file, "end of file"},
+                                          {CloseReason::read_error, "read error"},
+                                          {CloseReason::write_error, "write error"},
+                                          {CloseReason::end_of_data, "end of data"}});
+constexpr const auto& enum_names(CloseReason) { return kCloseReasonNames; }
+inline std::string_view to_string(CloseReason reason) {
+  return common::enum_name(reason, "(invalid close reason)");
+}
 
 struct StreamEvent {
   enum class Kind : std::uint8_t {
@@ -63,11 +79,18 @@ struct StreamEvent {
   Kind kind = Kind::opened;
   CloseReason reason = CloseReason::stopped;  ///< closed only
   std::error_code error;                      ///< closed (not for stopped or EOF), open_failed
-  std::string message;     ///< one line for a log, naming the port, the path and the failed call
-  unsigned attempt = 0;    ///< open_failed: consecutive failed attempts, 1 for the first
+  std::string message;   ///< one line for a log, naming the port, the path and the failed call
+  unsigned attempt = 0;  ///< open_failed: consecutive failed attempts, 1 for the first
   std::chrono::milliseconds retry_in{0};  ///< closed (not stopped) and open_failed
 };
-std::string_view to_string(StreamEvent::Kind kind);
+inline constexpr auto kStreamEventKindNames =
+    common::make_enum_names<StreamEvent::Kind>({{StreamEvent::Kind::opened, "opened"},
+                                                {StreamEvent::Kind::closed, "closed"},
+                                                {StreamEvent::Kind::open_failed, "open failed"}});
+constexpr const auto& enum_names(StreamEvent::Kind) { return kStreamEventKindNames; }
+inline std::string_view to_string(StreamEvent::Kind kind) {
+  return common::enum_name(kind, "(invalid event kind)");
+}
 
 /// What write() did with the bytes.
 enum class WriteResult : std::uint8_t {
@@ -75,7 +98,14 @@ enum class WriteResult : std::uint8_t {
   refused_closed,  ///< the device is closed (or the stream stopped): nothing was queued
   refused_full,    ///< the bytes do not fit in the write queue's bound: nothing was queued
 };
-std::string_view to_string(WriteResult result);
+inline constexpr auto kWriteResultNames =
+    common::make_enum_names<WriteResult>({{WriteResult::queued, "queued"},
+                                          {WriteResult::refused_closed, "refused: closed"},
+                                          {WriteResult::refused_full, "refused: queue full"}});
+constexpr const auto& enum_names(WriteResult) { return kWriteResultNames; }
+inline std::string_view to_string(WriteResult result) {
+  return common::enum_name(result, "(invalid write result)");
+}
 
 /// Running totals since the stream was made; the daemon exposes them on its control socket.
 struct StreamCounters {
@@ -83,7 +113,7 @@ struct StreamCounters {
   std::uint64_t bytes_read = 0;
   std::uint64_t chunks_written = 0;  ///< completed writes to the device
   std::uint64_t bytes_written = 0;
-  std::uint64_t writes_queued = 0;   ///< write() calls accepted
+  std::uint64_t writes_queued = 0;  ///< write() calls accepted
   std::uint64_t writes_refused_closed = 0;
   std::uint64_t writes_refused_full = 0;
   std::uint64_t bytes_discarded = 0;  ///< accepted bytes dropped unwritten when the device closed

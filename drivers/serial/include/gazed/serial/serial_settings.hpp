@@ -5,6 +5,8 @@
 // control by default, every setting configurable. docs/serial.md lists the settings and what
 // each one does to the termios flags.
 
+#include "gazed/common/enum_names.hpp"
+
 #include <optional>
 #include <string>
 #include <string_view>
@@ -14,15 +16,32 @@
 
 namespace gazed::serial {
 
+/// Names as in the configuration and describe() ("none", "even", ...); read them back with
+/// common::enum_from_name<Parity>.
 enum class Parity { none, even, odd };
+inline constexpr auto kParityNames = common::make_enum_names<Parity>(
+    {{Parity::none, "none"}, {Parity::even, "even"}, {Parity::odd, "odd"}});
+constexpr const auto& enum_names(Parity) { return kParityNames; }
+inline std::string_view to_string(Parity parity) {
+  return common::enum_name(parity, "(invalid parity)");
+}
+
 enum class FlowControl { none, rtscts, xonxoff };
+inline constexpr auto kFlowControlNames =
+    common::make_enum_names<FlowControl>({{FlowControl::none, "none"},
+                                          {FlowControl::rtscts, "rtscts"},
+                                          {FlowControl::xonxoff, "xonxoff"}});
+constexpr const auto& enum_names(FlowControl) { return kFlowControlNames; }
+inline std::string_view to_string(FlowControl flow_control) {
+  return common::enum_name(flow_control, "(invalid flow control)");
+}
 
 /// How a line is framed on the wire. Boundary units are in the names (baud is bits per second).
 struct SerialSettings {
   unsigned baud = 9600;  ///< one of the standard rates 50..4000000 (standard_baud_rates())
   int data_bits = 8;     ///< 5..8
   Parity parity = Parity::none;
-  int stop_bits = 1;     ///< 1 or 2
+  int stop_bits = 1;  ///< 1 or 2
   FlowControl flow_control = FlowControl::none;
 
   friend bool operator==(const SerialSettings&, const SerialSettings&) = default;
@@ -58,12 +77,5 @@ std::vector<std::string> compare_termios(const SerialSettings& settings, const t
 
 /// "9600 8N1 none": rate, data bits, parity letter, stop bits, flow control.
 std::string describe(const SerialSettings& settings);
-
-std::string_view to_string(Parity parity);
-std::string_view to_string(FlowControl flow_control);
-/// "none" | "even" | "odd"; nothing for anything else.
-std::optional<Parity> parse_parity(std::string_view text);
-/// "none" | "rtscts" | "xonxoff"; nothing for anything else.
-std::optional<FlowControl> parse_flow_control(std::string_view text);
 
 }  // namespace gazed::serial
