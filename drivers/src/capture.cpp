@@ -143,55 +143,6 @@ std::optional<std::string> parse_quoted(std::string_view s, std::string& out) {
   return std::nullopt;
 }
 
-/// Days since 1970-01-01 of a civil date (proleptic Gregorian; H. Hinnant's algorithm).
-std::int64_t days_from_civil(std::int64_t y, std::int64_t m, std::int64_t d) {
-  y -= m <= 2 ? 1 : 0;
-  const std::int64_t era = (y >= 0 ? y : y - 399) / 400;
-  const std::int64_t yoe = y - era * 400;
-  const std::int64_t doy = (153 * (m + (m > 2 ? -3 : 9)) + 2) / 5 + d - 1;
-  const std::int64_t doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  return era * 146097 + doe - 719468;
-}
-
-/// "2026/12/13" "08:32:50.000851503" -> microseconds since the epoch (as if UTC).
-std::optional<std::string> parse_socat_time(std::string_view date, std::string_view time,
-                                            bool quirk, std::int64_t& us) {
-  if (date.size() != 10 || date[4] != '/' || date[7] != '/')
-    return std::string("bad date '" + std::string(date) + "'");
-  const auto y = parse_digits(date.substr(0, 4), 4);
-  const auto mo = parse_digits(date.substr(5, 2), 2);
-  const auto d = parse_digits(date.substr(8, 2), 2);
-  if (!y || !mo || !d || *mo < 1 || *mo > 12 || *d < 1 || *d > 31)
-    return "bad date '" + std::string(date) + "'";
-  if (time.size() < 10 || time[2] != ':' || time[5] != ':' || time[8] != '.') {
-    return "bad time '" + std::string(time) + "'";
-  }
-  const auto h = parse_digits(time.substr(0, 2), 2);
-  const auto mi = parse_digits(time.substr(3, 2), 2);
-  const auto s = parse_digits(time.substr(6, 2), 2);
-  const std::string_view frac = time.substr(9);
-  const auto f = parse_digits(frac, 9);
-  if (!h || !mi || !s || !f || *h > 23 || *mi > 59 || *s > 60)
-    return "bad time '" + std::string(time) + "'";
-  std::int64_t micros = 0;
-  if (frac.size() == 6) {
-    micros = *f;
-  } else if (frac.size() == 9 && quirk) {
-    if (frac.substr(0, 3) != "000") {
-      return "time fraction '" + std::string(frac) +
-             "' is not socat 1.7.4's microseconds padded to nine digits (read it as nanoseconds)";
-    }
-    micros = *f;
-  } else if (frac.size() == 9) {
-    micros = *f / 1000;
-  } else {
-    return "time fraction '" + std::string(frac) + "' must have six or nine digits";
-  }
-  us = ((days_from_civil(*y, *mo, *d) * 24 + *h) * 60 + *mi) * 60 * 1'000'000 + *s * 1'000'000 +
-       micros;
-  return std::nullopt;
-}
-
 }  // namespace
 
 void append_capture_escaped(std::string& out, std::string_view bytes) {
@@ -395,6 +346,87 @@ CaptureParse parse_capture(std::string_view text) {
 // ---------------------------------------------------------------------------------------------
 // socat -v -x transcripts
 
+SocatTimeParse parse_socat_time(std::string_view date, std::string_view time,
+                                bool microseconds_in_nine_digits) {
+  using namespace std::chrono;
+  SocatTimeParse p;
+  const auto bad_date = [&] {
+    p.error = "bad date '" + std::string(date.substr(0, 40)) + "' (socat prints YYYY/MM/DD)";
+    return p;
+  };
+  if (date.size() != 10 || date[4] != '/' || date[7] != '/') return bad_date();
+  const auto y = parse_digits(date.substr(0, 4), 4);
+  const auto mo = parse_digits(date.substr(5, 2), 2);
+  const auto d = parse_digits(date.substr(8, 2), 2);
+  if (!y || !mo || !d) return bad_date();
+  const year_month_day ymd{year{static_cast<int>(*y)}, month{static_cast<unsigned>(*mo)},
+                           day{static_cast<unsigned>(*d)}};
+  if (!ymd.ok()) return bad_date();  // month 1..12, a day the month has (leap years included)
+
+  const auto bad_time = [&] {
+    p.error = "bad time '" + std::string(time.substr(0, 40)) + "' (socat prints hh:mm:ss.fraction)";
+    return p;
+  };
+  if (time.size() < 10 || time[2] != ':' || time[5] != ':' || time[8] != '.') return bad_time();
+  const auto h = parse_digits(time.substr(0, 2), 2);
+  const auto mi = parse_digits(time.substr(3, 2), 2);
+  const auto sec = parse_digits(time.substr(6, 2), 2);
+  const std::string_view frac = time.substr(9);
+  const auto f = parse_digits(frac, 9);
+  if (!h || !mi || !sec || !f || *h > 23 || *mi > 59 || *sec > 60) return bad_time();
+  std::int64_t micros = 0;
+  if (frac.size() == 6) {
+    micros = *f;
+  } else if (frac.size() == 9 && microseconds_in_nine_digits) {
+    if (frac.substr(0, 3) != "000") {
+      p.error =
+          "time fraction '" + std::string(frac) +
+          "' is not socat 1.7.4's microseconds padded to nine digits (read it as nanoseconds)";
+      return p;
+    }
+    micros = *f;
+  } else if (frac.size() == 9) {
+    micros = *f / 1000;
+  } else {
+    p.error = "time fraction '" + std::string(frac) + "' must have six or nine digits";
+    return p;
+  }
+  p.time = sys_days{ymd} + hours{*h} + minutes{*mi} + seconds{*sec} + microseconds{micros};
+  return p;
+}
+
+SocatBlockHeaderParse parse_socat_block_header(std::string_view line,
+                                               bool microseconds_in_nine_digits) {
+  SocatBlockHeaderParse p;
+  const auto f = split_fields<8>(line);
+  if (line.empty() || (line[0] != '>' && line[0] != '<') || f.count != 6 ||
+      f.field[0].size() != 1 || f.field[3].substr(0, 7) != "length=" ||
+      f.field[4].substr(0, 5) != "from=" || f.field[5].substr(0, 3) != "to=") {
+    p.error =
+        "bad socat block header (expected '<dir> <date> <time>  length=N from=N to=N'; run socat "
+        "with -v -x)";
+    return p;
+  }
+  p.header.marker = line[0];
+  auto t = parse_socat_time(f.field[1], f.field[2], microseconds_in_nine_digits);
+  if (!t.ok()) {
+    p.error = std::move(t.error);
+    return p;
+  }
+  p.header.time = t.time;
+  const auto length = parse_digits(f.field[3].substr(7), 9);
+  const auto from = parse_digits(f.field[4].substr(5), 15);
+  const auto to = parse_digits(f.field[5].substr(3), 15);
+  if (!length || !from || !to || *length == 0 || *to != *from + *length - 1) {
+    p.error = "inconsistent length=, from=, to= in the block header";
+    return p;
+  }
+  p.header.length = *length;
+  p.header.from = *from;
+  p.header.to = *to;
+  return p;
+}
+
 CaptureParse parse_socat_transcript(std::string_view text, const SocatOptions& options) {
   CaptureParse p;
   Lines lines(text);
@@ -412,35 +444,21 @@ CaptureParse parse_socat_transcript(std::string_view text, const SocatOptions& o
                   "expected a socat block header ('> 2026/12/13 08:32:50.000851503  length=37 "
                   "from=0 to=36')");
     }
-    const auto f = split_fields<8>(line);
-    if (f.count != 6 || f.field[0].size() != 1 || f.field[3].substr(0, 7) != "length=" ||
-        f.field[4].substr(0, 5) != "from=" || f.field[5].substr(0, 3) != "to=") {
-      return fail(p, n,
-                  "bad socat block header (expected '<dir> <date> <time>  length=N from=N to=N'; "
-                  "run socat with -v -x)");
-    }
-    std::int64_t us = 0;
-    if (auto e =
-            parse_socat_time(f.field[1], f.field[2], options.microseconds_in_nine_digits, us)) {
-      return fail(p, n, *e);
-    }
-    const auto length = parse_digits(f.field[3].substr(7), 9);
-    const auto from = parse_digits(f.field[4].substr(5), 15);
-    const auto to = parse_digits(f.field[5].substr(3), 15);
-    if (!length || !from || !to || *length == 0 || *to != *from + *length - 1) {
-      return fail(p, n, "inconsistent length=, from=, to= in the block header");
-    }
+    const auto h = parse_socat_block_header(line, options.microseconds_in_nine_digits);
+    if (!h.ok()) return fail(p, n, *h.error);
+    const std::int64_t us = h.header.time.time_since_epoch().count();
+    const std::int64_t length = h.header.length;
     CaptureRecord r;
     r.port = options.port;
-    r.dir = line[0] == options.rx_marker ? CaptureDirection::rx : CaptureDirection::tx;
+    r.dir = h.header.marker == options.rx_marker ? CaptureDirection::rx : CaptureDirection::tx;
     auto& expected_from = next_offset[r.dir == CaptureDirection::rx ? 0 : 1];
-    if (expected_from && *expected_from != *from) {
+    if (expected_from && *expected_from != h.header.from) {
       return fail(p, n,
-                  "from=" + std::to_string(*from) +
+                  "from=" + std::to_string(h.header.from) +
                       " but the previous block of this direction ended at " +
                       std::to_string(*expected_from - 1) + " (bytes missing from the transcript)");
     }
-    expected_from = *to + 1;
+    expected_from = h.header.to + 1;
     if (!have_first) {
       have_first = true;
       first_us = us;
@@ -470,15 +488,15 @@ CaptureParse parse_socat_transcript(std::string_view text, const SocatOptions& o
         ++count;
       }
       if (count == 0 || count > 16) return fail(p, m, "a hex-dump line holds 1 to 16 bytes");
-      if (r.bytes.size() > static_cast<std::size_t>(*length)) {
-        return fail(p, m, "more bytes than the block's length=" + std::to_string(*length));
+      if (r.bytes.size() > static_cast<std::size_t>(length)) {
+        return fail(p, m, "more bytes than the block's length=" + std::to_string(length));
       }
     }
     if (!closed) return fail(p, lines.number(), "block not closed by '--'");
-    if (r.bytes.size() != static_cast<std::size_t>(*length)) {
+    if (r.bytes.size() != static_cast<std::size_t>(length)) {
       return fail(p, lines.number(),
                   "the block has " + std::to_string(r.bytes.size()) +
-                      " bytes, its header says length=" + std::to_string(*length));
+                      " bytes, its header says length=" + std::to_string(length));
     }
     p.capture.records.push_back(std::move(r));
   }

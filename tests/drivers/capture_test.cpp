@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -40,7 +41,8 @@ TEST(CaptureWriter, WritesHeaderAndRecordsWithSixFractionDigits) {
   const std::vector<CaptureHeader> header{{"robot", "puma-560"}, {"serial", "9600 8N1"}};
   ASSERT_FALSE(w.begin(header, 100.0).has_value());
   EXPECT_FALSE(w.record(100.0, CapturePort::val, CaptureDirection::tx, "L\r").has_value());
-  EXPECT_FALSE(w.record(100.0702504, CapturePort::val, CaptureDirection::rx, "L 1300 -98").has_value());
+  EXPECT_FALSE(
+      w.record(100.0702504, CapturePort::val, CaptureDirection::rx, "L 1300 -98").has_value());
   EXPECT_FALSE(w.comment("reply split over two reads").has_value());
   EXPECT_FALSE(w.record(101.5, CapturePort::motor, CaptureDirection::rx, "K\r\n").has_value());
   EXPECT_EQ(out.str(),
@@ -56,14 +58,16 @@ TEST(CaptureWriter, WritesHeaderAndRecordsWithSixFractionDigits) {
 TEST(CaptureWriter, RefusesWhatWouldMakeABadCapture) {
   std::ostringstream out;
   CaptureWriter w(out);
-  EXPECT_TRUE(w.record(0, CapturePort::val, CaptureDirection::rx, "x").has_value());  // before begin
+  EXPECT_TRUE(
+      w.record(0, CapturePort::val, CaptureDirection::rx, "x").has_value());  // before begin
   const std::vector<CaptureHeader> bad_key{{"a key", "v"}};
   EXPECT_TRUE(w.begin(bad_key, 0).has_value());
   const std::vector<CaptureHeader> bad_value{{"k", "line\nbreak"}};
   EXPECT_TRUE(w.begin(bad_value, 0).has_value());
   EXPECT_EQ(out.str(), "");  // nothing written by a refused call
   ASSERT_FALSE(w.begin({}, 10.0).has_value());
-  EXPECT_TRUE(w.record(9.0, CapturePort::val, CaptureDirection::rx, "x").has_value());   // before the start
+  EXPECT_TRUE(
+      w.record(9.0, CapturePort::val, CaptureDirection::rx, "x").has_value());  // before the start
   EXPECT_TRUE(w.record(NAN, CapturePort::val, CaptureDirection::rx, "x").has_value());
   EXPECT_FALSE(w.record(11.0, CapturePort::val, CaptureDirection::rx, "x").has_value());
   const auto e = w.record(10.5, CapturePort::val, CaptureDirection::rx, "x");  // out of order
@@ -89,9 +93,11 @@ TEST(CaptureParser, ReadsHeaderCommentsAndRecords) {
       "# late: not a header any more\n";
   const auto p = parse_capture(text);
   ASSERT_TRUE(p.ok()) << p.error->line << ": " << p.error->message;
-  EXPECT_EQ(p.capture.header, (std::vector<CaptureHeader>{{"robot", "puma-560"}, {"date", "2026-12-13"}}));
+  EXPECT_EQ(p.capture.header,
+            (std::vector<CaptureHeader>{{"robot", "puma-560"}, {"date", "2026-12-13"}}));
   ASSERT_EQ(p.capture.records.size(), 3U);
-  EXPECT_EQ(p.capture.records[0], (CaptureRecord{0.0, CapturePort::val, CaptureDirection::tx, "L\r"}));
+  EXPECT_EQ(p.capture.records[0],
+            (CaptureRecord{0.0, CapturePort::val, CaptureDirection::tx, "L\r"}));
   EXPECT_EQ(p.capture.records[1].t_s, 0.07025);
   EXPECT_EQ(p.capture.records[1].bytes, "L 1300\t\"\\\x00\xff\xab"s);
   EXPECT_EQ(p.capture.records[2].port, CapturePort::motor);
@@ -135,7 +141,8 @@ TEST(CaptureParser, EveryErrorNamesItsLineAndWhatWasWrong) {
     const auto p = parse_capture(c.text);
     ASSERT_FALSE(p.ok()) << c.text;
     EXPECT_EQ(p.error->line, c.line) << c.text;
-    EXPECT_NE(p.error->message.find(c.words), std::string::npos) << c.text << " -> " << p.error->message;
+    EXPECT_NE(p.error->message.find(c.words), std::string::npos)
+        << c.text << " -> " << p.error->message;
   }
 }
 
@@ -230,8 +237,10 @@ TEST(CaptureSocat, ReadsARealTranscript) {
 
 TEST(CaptureSocat, ReadsAMidnightCrossingAndRealNanoseconds) {
   const std::string text =
-      "> 2026/12/31 23:59:59.000999999  length=1 from=0 to=0\n 41                                               A\n--\n"
-      "> 2027/01/01 00:00:00.000000001  length=1 from=1 to=1\n 42                                               B\n--\n";
+      "> 2026/12/31 23:59:59.000999999  length=1 from=0 to=0\n 41                                  "
+      "             A\n--\n"
+      "> 2027/01/01 00:00:00.000000001  length=1 from=1 to=1\n 42                                  "
+      "             B\n--\n";
   const auto p = parse_socat_transcript(text);
   ASSERT_TRUE(p.ok()) << p.error->message;
   EXPECT_NEAR(p.capture.records[1].t_s, 1.0 - 0.999999 + 0.000001, 1e-9);
@@ -240,6 +249,107 @@ TEST(CaptureSocat, ReadsAMidnightCrossingAndRealNanoseconds) {
   const auto q = parse_socat_transcript(text, ns);
   ASSERT_TRUE(q.ok());
   EXPECT_NEAR(q.capture.records[1].t_s, 1.0 - 0.000999, 1e-9);  // .000999999 ns -> 999 us
+}
+
+// Seconds since 1970 computed apart from the code, with GNU date (each value's command beside
+// it), then the microseconds added by hand.
+TEST(SocatTime, CalendarAcrossMonthsYearsAndLeapDays) {
+  struct Case {
+    const char* date;
+    const char* time;
+    std::int64_t epoch_s;  ///< date -u -d '<date> <hh:mm:ss>' +%s
+    std::int64_t micros;
+  };
+  const std::vector<Case> cases = {
+      {"1970/01/01", "00:00:00.000000", 0, 0},  // date -u -d '1970-01-01 00:00:00' +%s
+      {"2024/02/28", "23:59:59.999999", 1709164799,
+       999999},                                            // date -u -d '2024-02-28 23:59:59' +%s
+      {"2024/02/29", "00:00:00.000000", 1709164800, 0},    // date -u -d '2024-02-29 00:00:00' +%s
+      {"2024/02/29", "23:59:59.000000", 1709251199, 0},    // date -u -d '2024-02-29 23:59:59' +%s
+      {"2024/03/01", "00:00:00.000001", 1709251200, 1},    // date -u -d '2024-03-01 00:00:00' +%s
+      {"2026/04/30", "23:59:59.000000", 1777593599, 0},    // date -u -d '2026-04-30 23:59:59' +%s
+      {"2026/05/01", "00:00:00.000000", 1777593600, 0},    // date -u -d '2026-05-01 00:00:00' +%s
+      {"2025/12/31", "23:59:59.000500", 1767225599, 500},  // date -u -d '2025-12-31 23:59:59' +%s
+      {"2026/01/01", "00:00:00.000000", 1767225600, 0},    // date -u -d '2026-01-01 00:00:00' +%s
+      {"2000/02/29", "12:00:00.000000", 951825600, 0},     // date -u -d '2000-02-29 12:00:00' +%s
+      {"2100/02/28", "23:59:59.000000", 4107542399, 0},    // date -u -d '2100-02-28 23:59:59' +%s
+      {"2100/03/01", "00:00:00.000000", 4107542400, 0},    // date -u -d '2100-03-01 00:00:00' +%s
+      {"2026/12/13", "08:57:21.000802234", 1797152241,
+       802234},  // date -u -d '2026-12-13 08:57:21' +%s
+  };
+  for (const auto& c : cases) {
+    const auto p = parse_socat_time(c.date, c.time);
+    ASSERT_TRUE(p.ok()) << c.date << " " << c.time << ": " << *p.error;
+    EXPECT_EQ(p.time.time_since_epoch().count(), c.epoch_s * 1'000'000 + c.micros)
+        << c.date << " " << c.time;
+  }
+  // The last second of a leap day and the first of the next day are one second apart.
+  const auto a = parse_socat_time("2024/02/29", "23:59:59.000000");
+  const auto b = parse_socat_time("2024/03/01", "00:00:00.000000");
+  EXPECT_EQ((b.time - a.time).count(), 1'000'000);
+}
+
+TEST(SocatTime, SixOrNineFractionDigitsInBothReadings) {
+  // socat 1.7.4: microseconds padded to nine digits.
+  EXPECT_EQ(parse_socat_time("1970/01/01", "00:00:01.000257820").time.time_since_epoch().count(),
+            1'257'820);
+  // Six digits are microseconds whatever the option.
+  EXPECT_EQ(
+      parse_socat_time("1970/01/01", "00:00:01.257820", false).time.time_since_epoch().count(),
+      1'257'820);
+  EXPECT_EQ(parse_socat_time("1970/01/01", "00:00:01.257820", true).time.time_since_epoch().count(),
+            1'257'820);
+  // Real nanoseconds: truncated to the microsecond.
+  EXPECT_EQ(
+      parse_socat_time("1970/01/01", "00:00:01.257820999", false).time.time_since_epoch().count(),
+      1'257'820);
+  // A leap second is accepted (it reads as the next minute's first second).
+  EXPECT_EQ(parse_socat_time("1970/01/01", "00:00:60.000000").time.time_since_epoch().count(),
+            60'000'000);
+}
+
+TEST(SocatTime, RefusesDaysThatDoNotExistAndBadTimes) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"2023/02/29", "bad date"},  // 2023 is no leap year
+      {"2100/02/29", "bad date"},  // nor is 2100 (divisible by 100, not by 400)
+      {"2026/04/31", "bad date"}, {"2026/00/10", "bad date"}, {"2026/13/01", "bad date"},
+      {"2026/12/00", "bad date"}, {"2026-12-13", "bad date"}, {"26/12/13", "bad date"},
+  };
+  for (const auto& [date, words] : bad) {
+    const auto p = parse_socat_time(date, "08:57:21.000802234");
+    ASSERT_FALSE(p.ok()) << date;
+    EXPECT_NE(p.error->find(words), std::string::npos) << date << ": " << *p.error;
+    EXPECT_NE(p.error->find(date), std::string::npos) << *p.error;  // names the text
+  }
+  for (const char* time :
+       {"24:00:00.000000", "08:60:00.000000", "08:57:61.000000", "08:57:21", "8:57:21.000000"}) {
+    const auto p = parse_socat_time("2026/12/13", time);
+    ASSERT_FALSE(p.ok()) << time;
+    EXPECT_NE(p.error->find("bad time"), std::string::npos) << time << ": " << *p.error;
+  }
+  EXPECT_NE(parse_socat_time("2026/12/13", "08:57:21.0008022").error->find("six or nine"),
+            std::string::npos);
+  EXPECT_NE(parse_socat_time("2026/12/13", "08:57:21.123456789").error->find("nanoseconds"),
+            std::string::npos);
+}
+
+TEST(SocatTime, BlockHeader) {
+  const auto p =
+      parse_socat_block_header("< 2026/12/13 08:57:21.000802234  length=37 from=40 to=76");
+  ASSERT_TRUE(p.ok()) << *p.error;
+  EXPECT_EQ(p.header.marker, '<');
+  EXPECT_EQ(p.header.time.time_since_epoch().count(),
+            1797152241LL * 1'000'000 + 802234);  // as above
+  EXPECT_EQ(p.header.length, 37);
+  EXPECT_EQ(p.header.from, 40);
+  EXPECT_EQ(p.header.to, 76);
+  EXPECT_NE(parse_socat_block_header("> 2026/12/13 08:57:21.000802234  length=37 from=0 to=37")
+                .error->find("inconsistent"),
+            std::string::npos);
+  EXPECT_NE(parse_socat_block_header("x 2026/12/13 08:57:21.000802234  length=1 from=0 to=0")
+                .error->find("block header"),
+            std::string::npos);
+  EXPECT_FALSE(parse_socat_block_header("").ok());
 }
 
 TEST(CaptureSocat, RejectsBrokenTranscriptsWithTheLine) {
@@ -255,20 +365,24 @@ TEST(CaptureSocat, RejectsBrokenTranscriptsWithTheLine) {
       {head + " 41 42 43                                         ABC\n--\n", 2, "more bytes"},
       {head + "41 42\n--\n", 2, "hex-dump"},
       {head + " 41 42                                            AB\n--\n"
-              "> 2026/12/13 08:57:21.000902234  length=1 from=5 to=5\n 41                                               A\n--\n",
+              "> 2026/12/13 08:57:21.000902234  length=1 from=5 to=5\n 41                          "
+              "                     A\n--\n",
        4, "bytes missing"},
       {head + " 41 42                                            AB\n--\n"
-              "< 2026/12/13 08:57:20.000902234  length=1 from=0 to=0\n 41                                               A\n--\n",
+              "< 2026/12/13 08:57:20.000902234  length=1 from=0 to=0\n 41                          "
+              "                     A\n--\n",
        4, "backwards"},
       {head + " 41 42                                            AB\n--\n"
-              "< 9026/12/13 08:57:20.000902234  length=1 from=0 to=0\n 41                                               A\n--\n",
+              "< 9026/12/13 08:57:20.000902234  length=1 from=0 to=0\n 41                          "
+              "                     A\n--\n",
        4, "spans"},
   };
   for (const auto& c : cases) {
     const auto p = parse_socat_transcript(c.text);
     ASSERT_FALSE(p.ok()) << c.text;
     EXPECT_EQ(p.error->line, c.line) << c.text << " -> " << p.error->message;
-    EXPECT_NE(p.error->message.find(c.words), std::string::npos) << c.text << " -> " << p.error->message;
+    EXPECT_NE(p.error->message.find(c.words), std::string::npos)
+        << c.text << " -> " << p.error->message;
   }
 }
 

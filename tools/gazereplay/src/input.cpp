@@ -4,7 +4,7 @@
 #include "gazed/replay/replay.hpp"
 
 #include <algorithm>
-#include <cstdio>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -25,29 +25,6 @@ bool read_file(const std::string& path, std::string& text) {
 std::string_view first_line(std::string_view text) {
   const auto nl = text.find('\n');
   return text.substr(0, nl);
-}
-
-/// "> 2026/12/13 08:32:50.000851503 length=..." -> seconds since 1970 (civil calendar), the
-/// fraction read as socat 1.7.4 prints it (microseconds padded to nine digits) when `micro`.
-std::optional<double> socat_block_time(std::string_view line, bool micro) {
-  int y, mo, d, h, mi, s;
-  char frac[16] = {};
-  const std::string l(line);
-  if (std::sscanf(l.c_str(), "%*c %d/%d/%d %d:%d:%d.%15[0-9]", &y, &mo, &d, &h, &mi, &s, frac) != 7) return {};
-  // days_from_civil (H. Hinnant)
-  y -= mo <= 2;
-  const int era = (y >= 0 ? y : y - 399) / 400;
-  const unsigned yoe = static_cast<unsigned>(y - era * 400);
-  const unsigned doy = static_cast<unsigned>((153 * (mo + (mo > 2 ? -3 : 9)) + 2) / 5 + d - 1);
-  const unsigned doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-  const long days = era * 146097L + static_cast<long>(doe) - 719468L;
-  const std::string f(frac);
-  double fraction = 0;
-  if (f.size() == 9 && micro)
-    fraction = std::stod(f.substr(3)) / 1e6;
-  else
-    fraction = std::stod("0." + f);
-  return static_cast<double>(days) * 86400.0 + h * 3600.0 + mi * 60.0 + s + fraction;
 }
 
 bool is_socat(std::string_view text) {
@@ -141,7 +118,7 @@ std::optional<LoadError> load_input(const SocatInput& first, const std::vector<S
     // relative to its own first block).
     std::vector<SocatInput> all{first};
     all.insert(all.end(), more.begin(), more.end());
-    std::vector<std::pair<double, drivers::CaptureParse>> parsed;
+    std::vector<std::pair<drivers::SocatTime, drivers::CaptureParse>> parsed;
     for (const auto& s : all) {
       std::string t;
       if (&s != &all.front()) {
@@ -156,16 +133,18 @@ std::optional<LoadError> load_input(const SocatInput& first, const std::vector<S
       o.rx_marker = s.rx_marker;
       drivers::CaptureParse p = drivers::parse_socat_transcript(t, o);
       if (!p.ok()) return LoadError{s.path + ":" + std::to_string(p.error->line) + ": " + p.error->message};
-      const auto t0 = socat_block_time(first_line(t), o.microseconds_in_nine_digits);
-      if (!t0) return LoadError{s.path + ":1: cannot read the block's time"};
-      parsed.emplace_back(*t0, std::move(p));
+      // The parser took the first block's time as 0: that block's absolute time aligns them.
+      const auto first_block =
+          drivers::parse_socat_block_header(first_line(t), o.microseconds_in_nine_digits);
+      if (!first_block.ok()) return LoadError{s.path + ":1: " + *first_block.error};
+      parsed.emplace_back(first_block.header.time, std::move(p));
     }
-    double base = parsed.front().first;
+    drivers::SocatTime base = parsed.front().first;
     for (const auto& p : parsed) base = std::min(base, p.first);
     out.capture.header.push_back({"source", "socat -v -x"});
     for (auto& [t0, p] : parsed)
       for (auto r : p.capture.records) {
-        r.t_s += t0 - base;
+        r.t_s += std::chrono::duration<double>(t0 - base).count();
         out.capture.records.push_back(std::move(r));
       }
     std::stable_sort(out.capture.records.begin(), out.capture.records.end(),

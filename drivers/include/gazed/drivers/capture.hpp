@@ -10,6 +10,7 @@
 
 #include "gazed/common/enum_names.hpp"
 
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <ostream>
@@ -110,6 +111,45 @@ std::optional<std::string> write_capture(std::ostream& out, const Capture& captu
 /// no empty chunk, and records in time order (equal times allowed). A CR anywhere is an
 /// error (the file was given CR LF line ends). The error names the line and what was wrong.
 CaptureParse parse_capture(std::string_view text);
+
+/// A socat timestamp: its calendar date and time of day taken as UTC (socat prints the local
+/// time; only differences are used, so the zone does not matter), to the microsecond.
+using SocatTime = std::chrono::sys_time<std::chrono::microseconds>;
+
+struct SocatTimeParse {
+  SocatTime time{};
+  std::optional<std::string> error;  ///< what was wrong, naming the text
+  bool ok() const { return !error.has_value(); }
+};
+
+/// socat's timestamp, "2026/12/13" and "08:32:50.000851503": a Gregorian date (the day must
+/// exist: 2026/02/29 is an error), hh:mm:ss (a leap second :60 allowed) and a fraction of six
+/// digits (microseconds) or nine. Nine digits are socat 1.7.4's microseconds padded with three
+/// leading zeros when `microseconds_in_nine_digits` (".000257820" is 0.257820 s; other nine
+/// digits are an error), else nanoseconds (truncated to the microsecond).
+SocatTimeParse parse_socat_time(std::string_view date, std::string_view time,
+                                bool microseconds_in_nine_digits = true);
+
+/// The header line of a block of `socat -v -x`: "> 2026/12/13 08:32:50.000851503  length=37
+/// from=0 to=36" ('>' or '<', the time, the block's byte count and its offsets in its direction).
+struct SocatBlockHeader {
+  char marker = '>';
+  SocatTime time{};
+  std::int64_t length = 0;
+  std::int64_t from = 0;
+  std::int64_t to = 0;  ///< from + length - 1
+};
+
+struct SocatBlockHeaderParse {
+  SocatBlockHeader header;
+  std::optional<std::string> error;
+  bool ok() const { return !error.has_value(); }
+};
+
+/// Parses one block header line (the time as parse_socat_time reads it); an error names what
+/// was wrong. parse_socat_transcript reads every block's header with it.
+SocatBlockHeaderParse parse_socat_block_header(std::string_view line,
+                                               bool microseconds_in_nine_digits = true);
 
 /// How to read a `socat -v -x` transcript of one line.
 struct SocatOptions {
