@@ -20,5 +20,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   check(q.ok(), "a written capture does not parse");
   check(q.capture.header == p.capture.header, "header changed in a round trip");
   check(q.capture.records == p.capture.records, "records changed in a round trip");
+  check(q.capture.events == p.capture.events, "events changed in a round trip");
   return 0;
 }

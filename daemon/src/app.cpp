@@ -111,12 +111,12 @@ class Recorder final : public serial::ChunkRecorder {
       std::fprintf(stderr, "gazed: capture stopped: %s\n", err->c_str());
     }
   }
-  /// "# event <t> <what>": a line opened or lost, a shutdown (gazereplay replays them; docs/replay.md).
-  void event(double t_s, const std::string& what) {
+  /// "# event <t> ...": a line opened or lost, a shutdown, a tick (drivers::CaptureEvent;
+  /// gazereplay replays them, docs/replay.md). e.t_s: the engine's clock, made capture time here.
+  void event(drivers::CaptureEvent e) {
     if (!writer_ || failed_) return;
-    char t[32];
-    std::snprintf(t, sizeof t, "%.6f", std::max(0.0, t_s - start_s_));
-    writer_->comment(std::string("event ") + t + " " + what);
+    e.t_s = std::max(0.0, e.t_s - start_s_);
+    writer_->event(e);
   }
 
  private:
@@ -289,7 +289,7 @@ void App::watch_signals() {
 void App::shutdown() {
   notifier_.stopping("stopping: S to the motors");
   const double t = now_s();
-  static_cast<Recorder&>(*recorder_).event(t, "shutdown");
+  static_cast<Recorder&>(*recorder_).event({.t_s = t, .kind = drivers::CaptureEventKind::shutdown});
   engine_->request_shutdown(t);
   // Bounded: whatever the motors answer, the process ends within a second.
   exit_timer_.expires_after(std::chrono::seconds(1));
@@ -306,14 +306,22 @@ void App::on_stream_event(Port p, const serial::StreamEvent& e) {
   switch (e.kind) {
     case serial::StreamEvent::Kind::opened:
       log(Level::info, e.message.empty() ? lines_[p]->name() + " line open" : e.message);
-      static_cast<Recorder&>(*recorder_).event(t, "up " + std::to_string(p) + " " + lines_[p]->name());
+      static_cast<Recorder&>(*recorder_)
+          .event({.t_s = t,
+                  .kind = drivers::CaptureEventKind::up,
+                  .port = p,
+                  .line = lines_[p]->name()});
       engine_->on_line_up(p, t);
       break;
     case serial::StreamEvent::Kind::closed:
       if (e.reason != serial::CloseReason::stopped) {
         log(Level::error, e.message);
-        static_cast<Recorder&>(*recorder_).event(
-            t, "down " + std::to_string(p) + " " + lines_[p]->name() + " " + std::string(serial::to_string(e.reason)));
+        static_cast<Recorder&>(*recorder_)
+            .event({.t_s = t,
+                    .kind = drivers::CaptureEventKind::down,
+                    .port = p,
+                    .line = lines_[p]->name(),
+                    .detail = std::string(serial::to_string(e.reason))});
         engine_->on_line_down(p, t, std::string(serial::to_string(e.reason)));
       }
       break;
@@ -389,7 +397,7 @@ void App::on_timer(const boost::system::error_code& ec) {
   if (ec || finishing_) return;  // cancelled: a newer wait is pending, or none is needed
   armed_s_ = kNotArmed;
   const double t = now_s();
-  static_cast<Recorder&>(*recorder_).event(t, "tick");
+  static_cast<Recorder&>(*recorder_).event({.t_s = t, .kind = drivers::CaptureEventKind::tick});
   engine_->on_tick(t);
   flush();
 }

@@ -62,6 +62,55 @@ std::optional<std::int64_t> parse_digits(std::string_view s, std::size_t max_dig
   return v;
 }
 
+/// The largest capture time, exclusive: nine digits of seconds (31 years) keep microseconds
+/// exact in a double.
+constexpr double kMaxCaptureTimeS = 1e9;
+constexpr std::string_view kTimeForm =
+    "must be seconds (at most nine digits) with six fraction digits (12.345678)";
+
+/// A capture time as written, microseconds: "<1 to 9 digits>.<6 digits>".
+std::optional<std::int64_t> parse_capture_time(std::string_view t) {
+  const std::size_t point = t.find('.');
+  if (point == std::string_view::npos || t.size() - point - 1 != 6) return std::nullopt;
+  const auto whole = parse_digits(t.substr(0, point), 9);
+  const auto frac = parse_digits(t.substr(point + 1), 6);
+  if (!whole || !frac) return std::nullopt;
+  return *whole * 1'000'000 + *frac;
+}
+
+/// A time to write, microseconds; nullopt when not finite, negative or too large.
+std::optional<std::int64_t> capture_micros(double t_s) {
+  if (!std::isfinite(t_s) || t_s < 0 || t_s >= kMaxCaptureTimeS) return std::nullopt;
+  return std::llround(t_s * 1e6);
+}
+
+/// The fields of a line separated by single spaces, left to right; rest() takes what is left.
+class SingleSpaceFields {
+ public:
+  explicit SingleSpaceFields(std::string_view text) : text_(text) {}
+  bool more() const { return pos_ != std::string_view::npos; }
+  std::string_view next() {
+    if (!more()) return {};
+    const std::size_t space = text_.find(' ', pos_);
+    const std::string_view field =
+        text_.substr(pos_, space == std::string_view::npos ? space : space - pos_);
+    pos_ = space == std::string_view::npos ? space : space + 1;
+    return field;
+  }
+  std::string_view rest() {
+    if (!more()) return {};
+    const std::string_view r = text_.substr(pos_);
+    pos_ = std::string_view::npos;
+    return r;
+  }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0;
+};
+
+constexpr std::string_view kEventPrefix = "event ";
+
 /// Iterates the lines of a text (split at LF; a last line without LF counts).
 class Lines {
  public:
@@ -208,9 +257,9 @@ std::optional<std::string> CaptureWriter::record(double now_s, CapturePort port,
                                                  CaptureDirection dir, std::string_view bytes) {
   if (!begun_) return std::string("capture: record() before begin()");
   const double t = now_s - start_s_;
-  if (!std::isfinite(t) || t < 0 || t >= 1e9)
-    return "capture: time " + std::to_string(t) + " s is out of range";
-  const std::int64_t us = std::llround(t * 1e6);
+  const auto micros = capture_micros(t);
+  if (!micros) return "capture: time " + std::to_string(t) + " s is out of range";
+  const std::int64_t us = *micros;
   if (us < last_us_) {
     return "capture: time " + format_micros(us) + " s is earlier than the previous record's " +
            format_micros(last_us_);
@@ -235,18 +284,141 @@ std::optional<std::string> CaptureWriter::comment(std::string_view text) {
   for (char c : text) {
     if (!printable(c)) return "capture: comment has " + byte_text(c) + " (printable ASCII only)";
   }
+  if (text.substr(0, kEventPrefix.size()) == kEventPrefix) {
+    return std::string("capture: a comment starting 'event ' would read as an event line");
+  }
   out_ << "# " << text << '\n';
   if (!out_) return std::string("capture: write failed");
   return std::nullopt;
 }
 
+std::optional<std::string> CaptureWriter::event(const CaptureEvent& event) {
+  if (!begun_) return std::string("capture: event() before begin()");
+  std::string line = "# ";
+  if (auto e = append_capture_event(line, event)) return "capture: " + *e;
+  line += '\n';
+  out_ << line;
+  if (!out_) return std::string("capture: write failed");
+  return std::nullopt;
+}
+
 std::optional<std::string> write_capture(std::ostream& out, const Capture& capture) {
+  for (std::size_t i = 0; i < capture.events.size(); ++i) {
+    const std::size_t place = capture.events[i].records_before;
+    if (place > capture.records.size() || (i > 0 && place < capture.events[i - 1].records_before)) {
+      return "capture: event " + std::to_string(i) + " is out of file order (records_before " +
+             std::to_string(place) + ")";
+    }
+  }
   CaptureWriter w(out);
   if (auto e = w.begin(capture.header, 0.0)) return e;
-  for (const auto& r : capture.records) {
+  std::size_t next_event = 0;
+  const auto events_up_to = [&](std::size_t records) -> std::optional<std::string> {
+    for (;
+         next_event < capture.events.size() && capture.events[next_event].records_before <= records;
+         ++next_event) {
+      if (auto e = w.event(capture.events[next_event].event)) return e;
+    }
+    return std::nullopt;
+  };
+  for (std::size_t i = 0; i < capture.records.size(); ++i) {
+    if (auto e = events_up_to(i)) return e;
+    const auto& r = capture.records[i];
     if (auto e = w.record(r.t_s, r.port, r.dir, r.bytes)) return e;
   }
+  return events_up_to(capture.records.size());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Event lines
+
+std::optional<std::string> append_capture_event(std::string& out, const CaptureEvent& event) {
+  const auto us = capture_micros(event.t_s);
+  if (!us) return "event time " + std::to_string(event.t_s) + " s is out of range";
+  const std::string_view kind = common::enum_name(event.kind);
+  const bool line_event =
+      event.kind == CaptureEventKind::up || event.kind == CaptureEventKind::down;
+  if (!common::enum_from_name<CaptureEventKind>(kind)) return std::string("event of no known kind");
+  if (line_event) {
+    if (event.port > kCaptureEventMaxPort) {
+      return "event port " + std::to_string(event.port) + " is above " +
+             std::to_string(kCaptureEventMaxPort);
+    }
+    if (event.line.empty()) return "a " + std::string(kind) + " event needs the line's name";
+    for (char c : event.line) {
+      if (!printable(c) || c == ' ')
+        return "event line name has " + byte_text(c) + " (printable, no blanks)";
+    }
+    for (char c : event.detail) {
+      if (!printable(c)) return "event detail has " + byte_text(c) + " (printable ASCII only)";
+    }
+  } else if (event.port != 0 || !event.line.empty() || !event.detail.empty()) {
+    return "a " + std::string(kind) + " event has no port, line or detail";
+  }
+  std::string text(kEventPrefix);
+  text += format_micros(*us);
+  text += ' ';
+  text += kind;
+  if (line_event) {
+    text += ' ';
+    text += std::to_string(event.port);
+    text += ' ';
+    text += event.line;
+    if (!event.detail.empty()) {
+      text += ' ';
+      text += event.detail;
+    }
+  }
+  out += text;
   return std::nullopt;
+}
+
+CaptureEventParse parse_capture_event(std::string_view text) {
+  CaptureEventParse p;
+  const auto fail_with = [&](std::string message) {
+    p.error = std::move(message);
+    return p;
+  };
+  SingleSpaceFields f(text);
+  if (f.next() != "event" || !f.more())
+    return fail_with("an event line is '# event <t> <kind> ...'");
+  const std::string_view t = f.next();
+  const auto us = parse_capture_time(t);
+  if (!us)
+    return fail_with("event time '" + std::string(t.substr(0, 40)) + "' " + std::string(kTimeForm));
+  p.event.t_s = static_cast<double>(*us) / 1e6;
+  const std::string_view kind = f.next();
+  const auto k = common::enum_from_name<CaptureEventKind>(kind);
+  if (!k) {
+    return fail_with("unknown event '" + std::string(kind.substr(0, 40)) + "' (" +
+                     common::enum_name_list<CaptureEventKind>() + ")");
+  }
+  p.event.kind = *k;
+  if (*k != CaptureEventKind::up && *k != CaptureEventKind::down) {
+    if (f.more()) return fail_with("nothing may follow a " + std::string(kind) + " event");
+    return p;
+  }
+  const std::string_view port = f.next();
+  const auto port_number = parse_digits(port, 1);
+  const std::string_view line = f.next();
+  if (!port_number || *port_number > static_cast<std::int64_t>(kCaptureEventMaxPort) ||
+      line.empty()) {
+    return fail_with("an " + std::string(kind) + " event needs a port 0.." +
+                     std::to_string(kCaptureEventMaxPort) + " and a line name");
+  }
+  const std::string_view detail = f.rest();
+  for (char c : line) {
+    if (!printable(c))
+      return fail_with("event line name has " + byte_text(c) + " (printable ASCII only)");
+  }
+  for (char c : detail) {
+    if (!printable(c))
+      return fail_with("event detail has " + byte_text(c) + " (printable ASCII only)");
+  }
+  p.event.port = static_cast<std::size_t>(*port_number);
+  p.event.line = std::string(line);
+  p.event.detail = std::string(detail);
+  return p;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -275,6 +447,12 @@ CaptureParse parse_capture(std::string_view text) {
     }
     if (line.empty()) continue;
     if (line[0] == '#') {
+      if (line.substr(2, kEventPrefix.size()) == kEventPrefix && line[1] == ' ') {
+        auto e = parse_capture_event(line.substr(2));
+        if (!e.ok()) return fail(p, n, *e.error);
+        p.capture.events.push_back({p.capture.records.size(), std::move(e.event)});
+        continue;
+      }
       if (!p.capture.records.empty() || line.size() < 3 || line[1] != ' ') continue;  // a comment
       const std::size_t colon = line.find(": ", 2);
       if (colon == std::string_view::npos || colon == 2) continue;
@@ -289,34 +467,21 @@ CaptureParse parse_capture(std::string_view text) {
 
     // <t> <port> <dir> "<bytes>"
     CaptureRecord r;
-    const std::size_t sp1 = line.find(' ');
-    if (sp1 == std::string_view::npos)
-      return fail(p, n, "a record is '<t> <port> <dir> \"<bytes>\"'");
-    const std::string_view t = line.substr(0, sp1);
-    const std::size_t point = t.find('.');
-    // At most nine digits of seconds (31 years): microseconds then stay exact in a double.
-    const auto whole =
-        point == std::string_view::npos ? std::nullopt : parse_digits(t.substr(0, point), 9);
-    const auto frac =
-        point == std::string_view::npos ? std::nullopt : parse_digits(t.substr(point + 1), 6);
-    if (!whole || !frac || t.size() - point - 1 != 6) {
-      return fail(
-          p, n,
-          "time '" + std::string(t.substr(0, 40)) +
-              "' must be seconds (at most nine digits) with six fraction digits (12.345678)");
-    }
-    const std::int64_t us = *whole * 1'000'000 + *frac;
-    if (us < last_us) {
+    SingleSpaceFields f(line);
+    const std::string_view t = f.next();
+    if (!f.more()) return fail(p, n, "a record is '<t> <port> <dir> \"<bytes>\"'");
+    const auto us = parse_capture_time(t);
+    if (!us)
+      return fail(p, n, "time '" + std::string(t.substr(0, 40)) + "' " + std::string(kTimeForm));
+    if (*us < last_us) {
       return fail(p, n,
                   "time " + std::string(t) + " is earlier than the previous record's " +
                       format_micros(last_us) + " (records must be in time order)");
     }
-    last_us = us;
-    r.t_s = static_cast<double>(us) / 1e6;
+    last_us = *us;
+    r.t_s = static_cast<double>(*us) / 1e6;
 
-    const std::size_t sp2 = line.find(' ', sp1 + 1);
-    const std::string_view port = line.substr(
-        sp1 + 1, sp2 == std::string_view::npos ? std::string_view::npos : sp2 - sp1 - 1);
+    const std::string_view port = f.next();
     if (const auto v = common::enum_from_name<CapturePort>(port)) {
       r.port = *v;
     } else {
@@ -324,11 +489,8 @@ CaptureParse parse_capture(std::string_view text) {
                   "port '" + std::string(port.substr(0, 40)) +
                       "' must be 'val' or 'motor' (one space between fields)");
     }
-    if (sp2 == std::string_view::npos)
-      return fail(p, n, "missing direction and bytes after the port");
-    const std::size_t sp3 = line.find(' ', sp2 + 1);
-    const std::string_view dir = line.substr(
-        sp2 + 1, sp3 == std::string_view::npos ? std::string_view::npos : sp3 - sp2 - 1);
+    if (!f.more()) return fail(p, n, "missing direction and bytes after the port");
+    const std::string_view dir = f.next();
     if (const auto v = common::enum_from_name<CaptureDirection>(dir)) {
       r.dir = *v;
     } else {
@@ -336,8 +498,8 @@ CaptureParse parse_capture(std::string_view text) {
                   "direction '" + std::string(dir.substr(0, 40)) +
                       "' must be 'rx' or 'tx' (one space between fields)");
     }
-    if (sp3 == std::string_view::npos) return fail(p, n, "missing bytes after the direction");
-    if (auto e = parse_quoted(line.substr(sp3 + 1), r.bytes)) return fail(p, n, *e);
+    if (!f.more()) return fail(p, n, "missing bytes after the direction");
+    if (auto e = parse_quoted(f.rest(), r.bytes)) return fail(p, n, *e);
     p.capture.records.push_back(std::move(r));
   }
   return p;

@@ -27,4 +27,4 @@ add_test(NAME Replay.Realtime.robotalk-predictive
 set_tests_properties(Replay.Realtime.robotalk-predictive PROPERTIES LABELS e2e TIMEOUT 60
                      RUN_SERIAL TRUE)
 
-gazed_add_gtest(replay_tests SOURCES compare_test.cpp LIBS gazed::replay)
+gazed_add_gtest(replay_tests SOURCES compare_test.cpp input_test.cpp LIBS gazed::replay)

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -144,6 +146,208 @@ TEST(CaptureParser, EveryErrorNamesItsLineAndWhatWasWrong) {
     EXPECT_NE(p.error->message.find(c.words), std::string::npos)
         << c.text << " -> " << p.error->message;
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Event lines (docs/replay.md "Captures": what gazed writes for a line up or down, a shutdown,
+// a tick)
+
+TEST(CaptureEvents, WrittenAsDocsReplaySays) {
+  std::ostringstream out;
+  CaptureWriter w(out);
+  ASSERT_FALSE(w.begin({}, 50.0).has_value());
+  EXPECT_FALSE(w.event({.t_s = 0.001345, .kind = CaptureEventKind::up, .port = 0, .line = "val"}));
+  EXPECT_FALSE(w.record(50.002, CapturePort::val, CaptureDirection::rx, "C").has_value());
+  EXPECT_FALSE(w.event({.t_s = 0.201502, .kind = CaptureEventKind::tick}));
+  EXPECT_FALSE(w.event({.t_s = 4.50012,
+                        .kind = CaptureEventKind::down,
+                        .port = 0,
+                        .line = "val",
+                        .detail = "end of file"}));
+  EXPECT_FALSE(w.event({.t_s = 4.6, .kind = CaptureEventKind::up, .port = 3, .line = "motor.R"}));
+  EXPECT_FALSE(w.event({.t_s = 8.00202, .kind = CaptureEventKind::shutdown}));
+  EXPECT_EQ(out.str(),
+            "# gazecap 1\n"
+            "# event 0.001345 up 0 val\n"
+            "0.002000 val rx \"C\"\n"
+            "# event 0.201502 tick\n"
+            "# event 4.500120 down 0 val end of file\n"
+            "# event 4.600000 up 3 motor.R\n"
+            "# event 8.002020 shutdown\n");
+}
+
+TEST(CaptureEvents, RefusesWhatWouldNotReadBack) {
+  std::ostringstream out;
+  CaptureWriter w(out);
+  EXPECT_TRUE(w.event({.t_s = 1, .kind = CaptureEventKind::tick}).has_value());  // before begin
+  ASSERT_FALSE(w.begin({}, 0).has_value());
+  const std::vector<std::pair<CaptureEvent, const char*>> bad = {
+      {{.t_s = -0.5, .kind = CaptureEventKind::tick}, "out of range"},
+      {{.t_s = NAN, .kind = CaptureEventKind::tick}, "out of range"},
+      {{.t_s = 1e9, .kind = CaptureEventKind::shutdown}, "out of range"},
+      {{.t_s = 1, .kind = CaptureEventKind::up, .port = 4, .line = "val"}, "port 4"},
+      {{.t_s = 1, .kind = CaptureEventKind::up, .port = 0}, "line's name"},
+      {{.t_s = 1, .kind = CaptureEventKind::down, .port = 0, .line = "v al"}, "no blanks"},
+      {{.t_s = 1, .kind = CaptureEventKind::down, .port = 0, .line = "val", .detail = "a\nb"},
+       "0x0a"},
+      {{.t_s = 1, .kind = CaptureEventKind::tick, .port = 1}, "no port, line or detail"},
+      {{.t_s = 1, .kind = CaptureEventKind::shutdown, .detail = "why"}, "no port, line or detail"},
+      {{.t_s = 1, .kind = static_cast<CaptureEventKind>(9)}, "no known kind"},
+  };
+  for (const auto& [event, words] : bad) {
+    const auto e = w.event(event);
+    ASSERT_TRUE(e.has_value()) << words;
+    EXPECT_NE(e->find(words), std::string::npos) << *e;
+  }
+  EXPECT_TRUE(w.comment("event 1.000000 tick").has_value());  // would read as an event
+  EXPECT_FALSE(w.comment("eventually").has_value());
+  EXPECT_EQ(out.str(), "# gazecap 1\n# eventually\n");
+}
+
+TEST(CaptureEvents, ReadWithTheirPlaceAmongTheRecords) {
+  const std::string text =
+      "# gazecap 1\n"
+      "# tool: gazed\n"
+      "# event 0.001052 up 0 val\n"
+      "# event 0.001144 up 1 motor\n"
+      "# tool: a header line after an event still counts\n"
+      "0.002000 val rx \"C\"\n"
+      "# event 0.002500 tick\n"
+      "# an ordinary comment\n"
+      "0.003000 motor tx \"S\\r\"\n"
+      "# event 4.337149 down 0 val end of file\n"
+      "# event 4.337149 down 0 val  two blanks kept\n"
+      "# event 8.001329 shutdown\n";
+  const auto p = parse_capture(text);
+  ASSERT_TRUE(p.ok()) << p.error->line << ": " << p.error->message;
+  EXPECT_EQ(p.capture.header.size(), 2U);
+  const std::vector<PlacedCaptureEvent> expected = {
+      {0, {0.001052, CaptureEventKind::up, 0, "val", ""}},
+      {0, {0.001144, CaptureEventKind::up, 1, "motor", ""}},
+      {1, {0.0025, CaptureEventKind::tick, 0, "", ""}},
+      {2, {4.337149, CaptureEventKind::down, 0, "val", "end of file"}},
+      {2, {4.337149, CaptureEventKind::down, 0, "val", " two blanks kept"}},
+      {2, {8.001329, CaptureEventKind::shutdown, 0, "", ""}},
+  };
+  EXPECT_EQ(p.capture.events, expected);
+
+  // And written back: the same event lines at the same places.
+  std::ostringstream out;
+  ASSERT_FALSE(write_capture(out, p.capture).has_value());
+  const auto q = parse_capture(out.str());
+  ASSERT_TRUE(q.ok()) << q.error->message;
+  EXPECT_EQ(q.capture.events, expected);
+  EXPECT_NE(out.str().find("0.002000 val rx \"C\"\n# event 0.002500 tick\n0.003000 motor tx"),
+            std::string::npos)
+      << out.str();
+}
+
+TEST(CaptureEvents, EveryBadEventLineIsAnErrorNamingIt) {
+  const std::string ok = "# gazecap 1\n0.000000 val rx \"a\"\n";
+  const std::vector<BadCase> cases = {
+      {ok + "# event \n", 3, "event time ''"},
+      {ok + "# event tick\n", 3, "event time 'tick'"},
+      {ok + "# event 1.0 tick\n", 3, "six fraction digits"},
+      {ok + "# event 1.000000 boom\n", 3, "unknown event 'boom' (up, down, shutdown, tick)"},
+      {ok + "# event 1.000000 Tick\n", 3, "unknown event"},
+      {ok + "# event 1.000000 tick now\n", 3, "nothing may follow a tick"},
+      {ok + "# event 1.000000 shutdown \n", 3, "nothing may follow a shutdown"},
+      {ok + "# event 1.000000 up\n", 3, "port 0..3 and a line name"},
+      {ok + "# event 1.000000 up 0\n", 3, "port 0..3 and a line name"},
+      {ok + "# event 1.000000 up 4 val\n", 3, "port 0..3"},
+      {ok + "# event 1.000000 up x val\n", 3, "port 0..3"},
+      {ok + "# event 1.000000 down 0  val\n", 3, "line name"},
+      {ok + "# event 1.000000 down 0 val \x01\n", 3, "0x01"},
+  };
+  for (const auto& c : cases) {
+    const auto p = parse_capture(c.text);
+    ASSERT_FALSE(p.ok()) << c.text;
+    EXPECT_EQ(p.error->line, c.line) << c.text;
+    EXPECT_NE(p.error->message.find(c.words), std::string::npos)
+        << c.text << " -> " << p.error->message;
+  }
+}
+
+TEST(CaptureEvents, ParsedAloneTheTextMustBeAnEvent) {
+  EXPECT_EQ(parse_capture_event("event 2.000000 tick").event,
+            (CaptureEvent{2.0, CaptureEventKind::tick, 0, "", ""}));
+  const auto p = parse_capture_event("a comment");
+  ASSERT_FALSE(p.ok());
+  EXPECT_NE(p.error->find("'# event <t> <kind> ...'"), std::string::npos) << *p.error;
+  EXPECT_FALSE(parse_capture_event("event").ok());
+}
+
+TEST(CaptureEvents, RandomEventsAndRecordsRoundTrip) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> kind(0, 3), port(0, 3), letter('a', 'z'), coin(0, 1);
+  std::uniform_real_distribution<double> gap(0.0, 0.05);
+  Capture c;
+  double t = 0;
+  for (int i = 0; i < 300; ++i) {
+    t += gap(rng);
+    const double stamp = std::round(t * 1e6) / 1e6;
+    if (coin(rng) != 0) {
+      c.records.push_back({stamp, CapturePort::val, CaptureDirection::rx, "x"});
+      continue;
+    }
+    CaptureEvent e{.t_s = stamp, .kind = static_cast<CaptureEventKind>(kind(rng))};
+    if (e.kind == CaptureEventKind::up || e.kind == CaptureEventKind::down) {
+      e.port = static_cast<std::size_t>(port(rng));
+      e.line = std::string(1, static_cast<char>(letter(rng))) + "." + std::to_string(i);
+      if (coin(rng) != 0) e.detail = "why " + std::to_string(i);
+    }
+    c.events.push_back({c.records.size(), e});
+  }
+  std::ostringstream out;
+  ASSERT_FALSE(write_capture(out, c).has_value());
+  const auto p = parse_capture(out.str());
+  ASSERT_TRUE(p.ok()) << p.error->line << ": " << p.error->message;
+  EXPECT_EQ(p.capture.records, c.records);
+  EXPECT_EQ(p.capture.events, c.events);
+
+  // Events out of file order cannot be written in place.
+  Capture shuffled = c;
+  ASSERT_GE(shuffled.events.size(), 2U);
+  std::swap(shuffled.events.front().records_before, shuffled.events.back().records_before);
+  std::ostringstream ignored;
+  EXPECT_TRUE(write_capture(ignored, shuffled).has_value());
+}
+
+// The captures of tests/captures, as gazed wrote them: every record and event line reads and
+// writes back to the very same text, in the same order.
+TEST(CaptureEvents, TheRecordedCapturesReadAndWriteBackUnchanged) {
+  std::size_t files = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(GAZED_SOURCE_DIR "/tests/captures")) {
+    if (entry.path().extension() != ".gazecap") continue;
+    ++files;
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    const auto p = parse_capture(text.str());
+    ASSERT_TRUE(p.ok()) << entry.path() << ":" << p.error->line << ": " << p.error->message;
+    std::ostringstream out;
+    ASSERT_FALSE(write_capture(out, p.capture).has_value());
+    // Records and event lines of both, in order (other comments are not kept).
+    const auto kept_lines = [](const std::string& t) {
+      std::vector<std::string> lines;
+      std::istringstream s(t);
+      std::string line;
+      std::getline(s, line);  // "# gazecap 1"
+      while (std::getline(s, line)) {
+        if (line.rfind("# event ", 0) == 0 || (!line.empty() && line[0] != '#'))
+          lines.push_back(line);
+      }
+      return lines;
+    };
+    const auto original = kept_lines(text.str());
+    std::size_t event_lines = 0;
+    for (const auto& l : original) event_lines += l.rfind("# event ", 0) == 0 ? 1 : 0;
+    EXPECT_GT(event_lines, 0U) << entry.path();
+    EXPECT_EQ(p.capture.events.size(), event_lines) << entry.path();
+    EXPECT_EQ(kept_lines(out.str()), original) << entry.path();
+  }
+  EXPECT_GE(files, 9U);
 }
 
 TEST(CaptureRoundTrip, ArbitraryBytesComeBackExactly) {

@@ -1,4 +1,4 @@
-// Loading what gazereplay plays: gazecap 1 (with gazed's "# event" comments) or socat -v -x
+// Loading what gazereplay plays: gazecap 1 (with gazed's "# event" lines) or socat -v -x
 // transcripts (docs/replay.md "Inputs").
 
 #include "gazed/replay/replay.hpp"
@@ -32,48 +32,6 @@ bool is_socat(std::string_view text) {
   return l.size() > 2 && (l[0] == '>' || l[0] == '<') && l[1] == ' ' && l.find("length=") != std::string_view::npos;
 }
 
-/// The "# event ..." comments of a gazecap text, each with the number of records before it.
-std::optional<LoadError> scan_events(const std::string& path, std::string_view text, Input& out) {
-  std::size_t line_no = 0, records = 0, pos = 0;
-  while (pos <= text.size()) {
-    const auto nl = text.find('\n', pos);
-    const std::string_view line = text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos);
-    pos = nl == std::string_view::npos ? text.size() + 1 : nl + 1;
-    ++line_no;
-    if (line.empty()) continue;
-    if (line[0] != '#') {
-      ++records;
-      continue;
-    }
-    if (line.substr(0, 8) != "# event ") continue;
-    std::istringstream in{std::string(line.substr(8))};
-    LineEvent e;
-    std::string kind;
-    in >> e.t_s >> kind;
-    const auto bad = [&](const std::string& why) {
-      return LoadError{path + ":" + std::to_string(line_no) + ": " + why + ": " + std::string(line)};
-    };
-    if (!in || !(e.t_s >= 0)) return bad("an event comment needs a time");
-    if (kind == "shutdown") {
-      e.kind = LineEvent::Kind::shutdown;
-    } else if (kind == "tick") {
-      e.kind = LineEvent::Kind::tick;
-      out.has_ticks = true;
-    } else if (kind == "up" || kind == "down") {
-      e.kind = kind == "up" ? LineEvent::Kind::up : LineEvent::Kind::down;
-      std::string name;
-      if (!(in >> e.port >> name) || e.port > 3) return bad("an up/down event needs a port 0..3 and a name");
-      std::getline(in, e.why);
-      if (!e.why.empty() && e.why[0] == ' ') e.why.erase(0, 1);
-    } else {
-      return bad("unknown event '" + kind + "' (up, down, shutdown, tick)");
-    }
-    out.events.push_back(e);
-    out.events_before.push_back(records);
-  }
-  return {};
-}
-
 }  // namespace
 
 std::string Input::header_value(const std::string& key) const {
@@ -84,9 +42,12 @@ std::string Input::header_value(const std::string& key) const {
 
 std::vector<Step> Input::steps() const {
   std::vector<Step> out;
+  const auto& events = capture.events;
   std::size_t e = 0;
   for (std::size_t r = 0; r <= capture.records.size(); ++r) {
-    for (; e < events.size() && events_before[e] <= r; ++e) out.push_back(Step{events[e].t_s, nullptr, &events[e]});
+    for (; e < events.size() && events[e].records_before <= r; ++e) {
+      out.push_back(Step{events[e].event.t_s, nullptr, &events[e].event});
+    }
     if (r == capture.records.size()) break;
     const auto& rec = capture.records[r];
     if (rec.dir == drivers::CaptureDirection::rx) out.push_back(Step{rec.t_s, &rec, nullptr});
@@ -107,7 +68,8 @@ std::optional<LoadError> load_input(const SocatInput& first, const std::vector<S
     const drivers::CaptureParse p = drivers::parse_capture(text);
     if (!p.ok()) return LoadError{first.path + ":" + std::to_string(p.error->line) + ": " + p.error->message};
     out.capture = p.capture;
-    if (auto err = scan_events(first.path, text, out)) return err;
+    for (const auto& e : out.capture.events)
+      out.has_ticks = out.has_ticks || e.event.kind == drivers::CaptureEventKind::tick;
     const std::string cfg = out.header_value("config");
     if (!cfg.empty()) {
       const std::filesystem::path c(cfg);
@@ -152,18 +114,20 @@ std::optional<LoadError> load_input(const SocatInput& first, const std::vector<S
   }
   for (const auto& r : out.capture.records) out.end_s = std::max(out.end_s, r.t_s);
 
-  if (out.events.empty()) {
+  auto& events = out.capture.events;
+  using drivers::CaptureEventKind;
+  if (events.empty()) {
     // No "# event" comments (a transcript, or a capture by another recorder): VAL is up from
     // the start; the motor line from its first tx (gazed writes S the moment it opens it).
     out.events_inferred = true;
-    out.events.push_back(LineEvent{LineEvent::Kind::up, 0.0, 0, {}});
-    out.events_before.push_back(0);
+    events.push_back({0, {.t_s = 0.0, .kind = CaptureEventKind::up, .port = 0, .line = "val"}});
     for (std::size_t i = 0; i < out.capture.records.size(); ++i) {
       const auto& r = out.capture.records[i];
       if (r.port == drivers::CapturePort::motor) {
         const bool tx = r.dir == drivers::CaptureDirection::tx;
-        out.events.push_back(LineEvent{LineEvent::Kind::up, tx ? r.t_s : 0.0, 1, {}});
-        out.events_before.push_back(tx ? i : 0);
+        events.push_back(
+            {tx ? i : 0,
+             {.t_s = tx ? r.t_s : 0.0, .kind = CaptureEventKind::up, .port = 1, .line = "motor"}});
         break;
       }
     }
@@ -171,11 +135,11 @@ std::optional<LoadError> load_input(const SocatInput& first, const std::vector<S
   if (shutdown_at_s >= 0) {
     std::size_t before = 0;
     while (before < out.capture.records.size() && out.capture.records[before].t_s <= shutdown_at_s) ++before;
-    // Keep events_before non-decreasing: insert in order.
+    // Keep the events in file order: insert in place.
     std::size_t at = 0;
-    while (at < out.events.size() && out.events_before[at] <= before) ++at;
-    out.events.insert(out.events.begin() + static_cast<std::ptrdiff_t>(at), LineEvent{LineEvent::Kind::shutdown, shutdown_at_s, 0, {}});
-    out.events_before.insert(out.events_before.begin() + static_cast<std::ptrdiff_t>(at), before);
+    while (at < events.size() && events[at].records_before <= before) ++at;
+    events.insert(events.begin() + static_cast<std::ptrdiff_t>(at),
+                  {before, {.t_s = shutdown_at_s, .kind = CaptureEventKind::shutdown}});
   }
   return {};
 }

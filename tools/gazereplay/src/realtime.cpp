@@ -185,25 +185,26 @@ std::vector<TimedChunk> replay_realtime(const Input& input, const RealtimeOption
     double when = s.t_s;
     // A device plugged back in shortly before gazed's reopening succeeded (the retry that
     // found it is gazed's own: its backoff runs from the loss, as in the live run).
-    if (s.event && s.event->kind == LineEvent::Kind::up && s.event->port == 0) when = std::max(0.0, when - 0.02);
+    if (s.event && s.event->kind == drivers::CaptureEventKind::up && s.event->port == 0)
+      when = std::max(0.0, when - 0.02);
     pump(wall(when));
     if (exited) fail("gazed exited at " + std::to_string(since(origin, Clock::now())) + " s of the capture");
     if (s.record) {
       write_all(s.record->port == drivers::CapturePort::val ? val.master_fd() : motor.master_fd(), s.record->bytes);
     } else {
-      const LineEvent& e = *s.event;
-      if (e.kind == LineEvent::Kind::tick) {
+      const drivers::CaptureEvent& e = *s.event;
+      if (e.kind == drivers::CaptureEventKind::tick) {
         // gazed's own timer ticks it.
-      } else if (e.kind == LineEvent::Kind::shutdown) {
+      } else if (e.kind == drivers::CaptureEventKind::shutdown) {
         ::kill(pid, SIGTERM);
         stopped = true;
-      } else if (e.port == 0 && e.kind == LineEvent::Kind::down) {
+      } else if (e.port == 0 && e.kind == drivers::CaptureEventKind::down) {
         val.unplug();
-      } else if (e.port == 0 && e.kind == LineEvent::Kind::up && !val.plugged()) {
+      } else if (e.port == 0 && e.kind == drivers::CaptureEventKind::up && !val.plugged()) {
         val.plug();
-      } else if (e.port == 1 && e.kind == LineEvent::Kind::down) {
+      } else if (e.port == 1 && e.kind == drivers::CaptureEventKind::down) {
         motor.unplug();
-      } else if (e.port == 1 && e.kind == LineEvent::Kind::up && !motor.plugged()) {
+      } else if (e.port == 1 && e.kind == drivers::CaptureEventKind::up && !motor.plugged()) {
         motor.plug();
       }
     }

@@ -99,12 +99,12 @@ std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config&
       else
         engine.on_motor_bytes(1, now, s.record->bytes);
     } else {
-      const LineEvent& e = *s.event;
+      const drivers::CaptureEvent& e = *s.event;
       switch (e.kind) {
-        case LineEvent::Kind::up: engine.on_line_up(e.port, now); break;
-        case LineEvent::Kind::down: engine.on_line_down(e.port, now, e.why); break;
-        case LineEvent::Kind::shutdown: engine.request_shutdown(now); break;
-        case LineEvent::Kind::tick: engine.on_tick(now); break;
+        case drivers::CaptureEventKind::up: engine.on_line_up(e.port, now); break;
+        case drivers::CaptureEventKind::down: engine.on_line_down(e.port, now, e.detail); break;
+        case drivers::CaptureEventKind::shutdown: engine.request_shutdown(now); break;
+        case drivers::CaptureEventKind::tick: engine.on_tick(now); break;
       }
     }
     flush(now);

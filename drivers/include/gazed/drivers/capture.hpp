@@ -52,9 +52,72 @@ struct CaptureHeader {
   bool operator==(const CaptureHeader&) const = default;
 };
 
+/// What an event line tells (docs/replay.md "Captures"): gazed writes one when a line opens
+/// or is lost, when it is told to stop, and each time its deadline timer fires, so that a
+/// replay feeds the engine the same calls at the same times.
+enum class CaptureEventKind : std::uint8_t {
+  up,        ///< a line opened: port, line
+  down,      ///< a line was lost: port, line, detail (why, e.g. "end of file")
+  shutdown,  ///< SIGTERM or SIGINT (or --duration): the daemon stops the motors
+  tick,      ///< the daemon's deadline timer fired
+};
+inline constexpr auto kCaptureEventKindNames =
+    common::make_enum_names<CaptureEventKind>({{CaptureEventKind::up, "up"},
+                                               {CaptureEventKind::down, "down"},
+                                               {CaptureEventKind::shutdown, "shutdown"},
+                                               {CaptureEventKind::tick, "tick"}});
+constexpr const auto& enum_names(CaptureEventKind) { return kCaptureEventKindNames; }
+
+/// Highest port number of an event: 0 VAL, 1 the shared motor line (or the tilt's), 2 and 3
+/// the pans' lines of a head with one controller per axis.
+inline constexpr std::size_t kCaptureEventMaxPort = 3;
+
+/// One event line, a comment of gazecap 1:
+///
+///     # event <t> up <port> <line>             # event 0.001345 up 0 val
+///     # event <t> down <port> <line>[ <why>]   # event 4.500120 down 0 val end of file
+///     # event <t> shutdown                     # event 8.002020 shutdown
+///     # event <t> tick                         # event 0.201502 tick
+///
+/// t as a record's (seconds since the capture began, six fraction digits); one space between
+/// fields; <line> printable without blanks; <why> the rest of the line (printable, blanks
+/// allowed, up or down only).
+struct CaptureEvent {
+  double t_s = 0;  ///< seconds since the capture began (a multiple of 1 µs once written)
+  CaptureEventKind kind = CaptureEventKind::tick;
+  std::size_t port = 0;  ///< up, down: 0 .. kCaptureEventMaxPort
+  std::string line{};    ///< up, down: the line's name ("val", "motor", "motor.T")
+  std::string detail{};  ///< up, down: free text after the name ("end of file"); may be empty
+  bool operator==(const CaptureEvent&) const = default;
+};
+
+/// An event and its place in the file: after `records_before` records.
+struct PlacedCaptureEvent {
+  std::size_t records_before = 0;
+  CaptureEvent event;
+  bool operator==(const PlacedCaptureEvent&) const = default;
+};
+
+/// The text of an event's comment, without "# " and the LF ("event 4.500120 down 0 val end of
+/// file"), appended to `out`; or what is wrong with the event (nothing appended): t
+/// non-finite, negative or >= 1e9 s, a port above kCaptureEventMaxPort, an up/down without a
+/// line name, a name with a blank or a byte that is not printable, a detail that is not
+/// printable, or a line or detail on a shutdown or tick.
+std::optional<std::string> append_capture_event(std::string& out, const CaptureEvent& event);
+
+struct CaptureEventParse {
+  CaptureEvent event;
+  std::optional<std::string> error;  ///< what was wrong
+  bool ok() const { return !error.has_value(); }
+};
+
+/// Reads the text of an event comment, "event <t> <kind> ..." (the line without its "# ").
+CaptureEventParse parse_capture_event(std::string_view text);
+
 struct Capture {
   std::vector<CaptureHeader> header;  ///< the "# key: value" lines before the first record
   std::vector<CaptureRecord> records;
+  std::vector<PlacedCaptureEvent> events;  ///< the "# event" lines, in file order
 };
 
 struct CaptureError {
@@ -90,8 +153,14 @@ class CaptureWriter {
   std::optional<std::string> record(double now_s, CapturePort port, CaptureDirection dir,
                                     std::string_view bytes);
 
-  /// A comment line "# text" (printable ASCII only), anywhere after begin().
+  /// A comment line "# text" (printable ASCII only), anywhere after begin(). Text that starts
+  /// "event " is refused: it would read as an event line (write those with event()).
   std::optional<std::string> comment(std::string_view text);
+
+  /// An event line "# event <t> ..." (append_capture_event), anywhere after begin(). Its t_s is
+  /// capture time already, as CaptureRecord's (the caller subtracts the start); events need
+  /// not be in time order with the records.
+  std::optional<std::string> event(const CaptureEvent& event);
 
  private:
   std::ostream& out_;
@@ -100,16 +169,18 @@ class CaptureWriter {
   std::int64_t last_us_ = 0;
 };
 
-/// Writes a whole capture (header and records, t_s as given) in gazecap 1.
+/// Writes a whole capture (header, records and events, t_s as given) in gazecap 1; each event
+/// before the record its records_before counts to (events in file order).
 std::optional<std::string> write_capture(std::ostream& out, const Capture& capture);
 
 /// Parses gazecap 1, strictly: the first line is "# gazecap 1"; other lines starting with '#'
 /// are comments anywhere ("# key: value" before the first record, with a key as above and a
-/// printable value, are the header); empty lines
-/// are skipped; a record is `<t> <port> <dir> "<bytes>"` with t = 1 to 9 digits '.' six digits,
-/// single spaces between fields, nothing after the closing quote, only the escapes above,
-/// no empty chunk, and records in time order (equal times allowed). A CR anywhere is an
-/// error (the file was given CR LF line ends). The error names the line and what was wrong.
+/// printable value, are the header; "# event ..." lines are events, parse_capture_event, and
+/// one that does not parse is an error); empty lines are skipped; a record is `<t> <port> <dir>
+/// "<bytes>"` with t = 1 to 9 digits '.' six digits, single spaces between fields, nothing after
+/// the closing quote, only the escapes above, no empty chunk, and records in time order (equal
+/// times allowed). A CR anywhere is an error (the file was given CR LF line ends). The error names
+/// the line and what was wrong.
 CaptureParse parse_capture(std::string_view text);
 
 /// A socat timestamp: its calendar date and time of day taken as UTC (socat prints the local

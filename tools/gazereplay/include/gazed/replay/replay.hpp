@@ -21,31 +21,22 @@
 
 namespace gazed::replay {
 
-/// A line opened or lost, the daemon told to stop, or its timer fired, at t_s (capture time).
-/// gazed writes these as "# event <t> up <port> <name>", "# event <t> down <port> <name> <why>",
-/// "# event <t> shutdown" and "# event <t> tick" comments; port 0 is VAL, 1 the (shared) motor line.
-struct LineEvent {
-  enum class Kind { up, down, shutdown, tick };
-  Kind kind = Kind::up;
-  double t_s = 0;
-  std::size_t port = 0;
-  std::string why;
-};
-
-/// One thing to feed the daemon, in order: a record received from a device, or an event.
+/// One thing to feed the daemon, in order: a record received from a device, or an event (a
+/// line opened or lost, the daemon told to stop, or its timer fired: drivers::CaptureEvent, the
+/// "# event" lines gazed writes; port 0 is VAL, 1 the shared motor line).
 struct Step {
   double t_s = 0;
   const drivers::CaptureRecord* record = nullptr;  ///< rx record, or null for an event
-  const LineEvent* event = nullptr;
+  const drivers::CaptureEvent* event = nullptr;
 };
 
 struct Input {
   std::string source;                 ///< the file(s) read, for messages
-  drivers::Capture capture;           ///< header and every record (rx and tx)
-  std::vector<LineEvent> events;      ///< from "# event" comments, or inferred
-  bool events_inferred = false;       ///< no "# event" comment: events guessed (docs/replay.md)
-  bool has_ticks = false;             ///< "# event <t> tick" comments: the live shell's timer ticks
-  std::vector<std::size_t> events_before;  ///< events[i] comes before record events_before[i]
+  /// Header, every record (rx and tx) and the events: the capture's "# event" lines, or
+  /// inferred, plus a shutdown event when load_input() was asked for one.
+  drivers::Capture capture;
+  bool events_inferred = false;       ///< no "# event" line: events guessed (docs/replay.md)
+  bool has_ticks = false;             ///< "# event <t> tick" lines: the live shell's timer ticks
   double end_s = 0;                   ///< the last record's time
   std::string header_config;          ///< the "# config:" header, resolved against the capture's folder
   std::string header_value(const std::string& key) const;
@@ -67,7 +58,7 @@ struct LoadError {
 /// Reads a gazecap 1 capture, or a `socat -v -x` transcript (detected by its first line:
 /// "> YYYY/MM/DD ..." or "< ..."), plus optional further transcripts of the other line, merged
 /// on the transcripts' absolute times. `shutdown_at_s` (>= 0) adds a shutdown event, for inputs
-/// without "# event" comments.
+/// without "# event" lines.
 std::optional<LoadError> load_input(const SocatInput& first, const std::vector<SocatInput>& more,
                                     double shutdown_at_s, Input& out);
 
