@@ -71,6 +71,16 @@ std::optional<MotorLine> encode_motor_command(const MotorCommand& command) {
   return encode_motor_command_thousandths(command.kind, command.axis, thousandths);
 }
 
+std::size_t motor_command_bytes(const MotorCommand& command) {
+  const auto line = encode_motor_command(command);
+  return line ? line->size() : 0;
+}
+
+std::size_t motor_reply_bytes(const MotorReply& reply) {
+  const auto line = encode_motor_reply(reply);
+  return line ? line->size() : 0;
+}
+
 std::optional<MotorLine> encode_motor_reply(const MotorReply& reply) {
   MotorLine out;
   switch (reply.kind) {

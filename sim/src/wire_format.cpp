@@ -1,6 +1,5 @@
 #include "gazed/sim/wire_format.hpp"
 
-#include "gazed/control/wire.hpp"
 #include "gazed/drivers/motor_codec.hpp"
 #include "gazed/drivers/val_line.hpp"
 #include "gazed/drivers/wire_text.hpp"
@@ -18,33 +17,6 @@ std::string format_command(const MotorCommand& c) {
 std::string format_reply(const MotorReply& r) {
   const auto line = drivers::encode_motor_reply(r);
   return line ? std::string(line->view()) : std::string();
-}
-
-std::size_t command_bytes(const MotorCommand& c) {
-  switch (c.kind) {
-    case MotorCommand::Kind::velocity:
-    case MotorCommand::Kind::slew:
-      // "V<axis> <value>\r": the same shape as control's velocity command count.
-      return static_cast<std::size_t>(control::velocity_command_bytes(control::round_velocity_dps(c.value)));
-    case MotorCommand::Kind::position: return 3;
-    case MotorCommand::Kind::stop:
-    case MotorCommand::Kind::query: return 2;
-  }
-  return format_command(c).size();
-}
-
-std::size_t reply_bytes(const MotorReply& r) {
-  switch (r.kind) {
-    case MotorReply::Kind::ack: return 3;
-    case MotorReply::Kind::position:
-      // "P<axis> <value>\r\n" is one byte longer than "V<axis> <value>\r".
-      return static_cast<std::size_t>(control::velocity_command_bytes(control::round_velocity_dps(r.value))) + 1;
-    case MotorReply::Kind::error_syntax:
-    case MotorReply::Kind::error_range:
-    case MotorReply::Kind::error_fault: return 4;
-    case MotorReply::Kind::state: break;
-  }
-  return format_reply(r).size();
 }
 
 std::string format_val_location(ValProtocol protocol, const std::array<double, 6>& v, int width) {

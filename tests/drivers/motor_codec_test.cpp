@@ -73,6 +73,34 @@ TEST(MotorReplyEncoding, WritesEveryReply) {
   EXPECT_EQ(reply({K::state, Axis::tilt, 0, false, -1}), "<refused>");
 }
 
+// Frame lengths, counted by hand from PROTOCOLS.md's forms (the terminators included).
+TEST(MotorFrameLength, CountsTheBytesOnTheWire) {
+  using C = MotorCommand::Kind;
+  using R = MotorReply::Kind;
+  EXPECT_EQ(motor_command_bytes({C::velocity, Axis::left, -5.73}), 10U);       // VL -5.730\r
+  EXPECT_EQ(motor_command_bytes({C::velocity, Axis::tilt, 0.0}), 9U);          // VT 0.000\r
+  EXPECT_EQ(motor_command_bytes({C::velocity, Axis::tilt, -0.0004}), 9U);      // VT 0.000\r (no -0)
+  EXPECT_EQ(motor_command_bytes({C::velocity, Axis::tilt, -0.0005}), 10U);     // VT -0.001\r
+  EXPECT_EQ(motor_command_bytes({C::velocity, Axis::right, 9.9996}), 10U);     // VR 10.000\r
+  EXPECT_EQ(motor_command_bytes({C::velocity, Axis::right, 90.0}), 10U);       // VR 90.000\r
+  EXPECT_EQ(motor_command_bytes({C::slew, Axis::tilt, -12.5}), 11U);           // AT -12.500\r
+  EXPECT_EQ(motor_command_bytes({C::velocity, Axis::left, -99999.999}), 14U);  // VL -99999.999\r
+  EXPECT_EQ(motor_command_bytes({C::position, Axis::right}), 3U);              // PR\r
+  EXPECT_EQ(motor_command_bytes({C::stop}), 2U);                               // S\r
+  EXPECT_EQ(motor_command_bytes({C::query}), 2U);                              // Q\r
+  EXPECT_EQ(motor_command_bytes({C::velocity, Axis::left, std::nan("")}), 0U);  // refused
+  EXPECT_EQ(motor_command_bytes({C::slew, Axis::left, 1e6}), 0U);               // refused
+  EXPECT_EQ(motor_reply_bytes({R::ack}), 3U);                                   // K\r\n
+  EXPECT_EQ(motor_reply_bytes({R::position, Axis::left, -12.3456}), 12U);       // PL -12.346\r\n
+  EXPECT_EQ(motor_reply_bytes({R::position, Axis::tilt, 0.0}), 10U);            // PT 0.000\r\n
+  EXPECT_EQ(motor_reply_bytes({R::state, Axis::tilt, 0, false, 8}), 8U);        // Q OK 8\r\n
+  EXPECT_EQ(motor_reply_bytes({R::state, Axis::tilt, 0, true, 255}), 13U);      // Q FAULT 255\r\n
+  EXPECT_EQ(motor_reply_bytes({R::error_syntax}), 4U);                          // E1\r\n
+  EXPECT_EQ(motor_reply_bytes({R::error_fault}), 4U);                           // E3\r\n
+  EXPECT_EQ(motor_reply_bytes({R::position, Axis::left, std::nan("")}), 0U);    // refused
+  EXPECT_EQ(motor_reply_bytes({R::state, Axis::tilt, 0, false, 256}), 0U);      // refused
+}
+
 TEST(MotorReplyDecoding, ReadsEveryReplyAndRejectsTheRest) {
   MotorReplyDecoder d;
   std::vector<MotorReply> got;

@@ -312,22 +312,6 @@ TEST(WireFormat, TheControllersByteCountAgreesWithTheEncodedCommand) {
   EXPECT_FALSE(std::signbit(control::round_velocity_dps(-0.0004)));
 }
 
-TEST(WireFormat, CountedLengthsAreTheEncodedOnes) {
-  for (double v : {0.0, 1.5, -5.73, 12.346, -40.0, 59.999, 90.0, -0.001, 9.9995, -9.9995, 0.0625, -0.0005}) {
-    for (auto kind : {MotorCommand::Kind::velocity, MotorCommand::Kind::slew, MotorCommand::Kind::position,
-                      MotorCommand::Kind::stop, MotorCommand::Kind::query}) {
-      const MotorCommand c{kind, Axis::right, v};
-      EXPECT_EQ(command_bytes(c), format_command(c).size()) << format_command(c);
-    }
-    for (auto kind : {MotorReply::Kind::ack, MotorReply::Kind::position, MotorReply::Kind::state,
-                      MotorReply::Kind::error_syntax, MotorReply::Kind::error_range, MotorReply::Kind::error_fault}) {
-      MotorReply r{kind, Axis::tilt, v};
-      r.free_slots = 8;
-      EXPECT_EQ(reply_bytes(r), format_reply(r).size()) << format_reply(r);
-    }
-  }
-}
-
 // The words of `gazesim-serve --protocol` and of the captures' "protocol" header.
 TEST(WireFormat, ProtocolNames) {
   testing::expect_enum_names<ValProtocol>([](ValProtocol p) -> const char* {

@@ -47,6 +47,13 @@ std::optional<MotorLine> encode_motor_command_thousandths(MotorCommand::Kind kin
 /// 0 .. kMotorFreeSlotsMax.
 std::optional<MotorLine> encode_motor_reply(const MotorReply& reply);
 
+/// Bytes of the line on the wire, terminator included ("VL -5.730\r" is 10, "K\r\n" 3): the
+/// encoders' own output measured (allocation-free), so the codec is the one source of a motor
+/// frame's length (wire times, flow control). 0 for what the encoder refuses: it never reaches
+/// the wire.
+std::size_t motor_command_bytes(const MotorCommand& command);
+std::size_t motor_reply_bytes(const MotorReply& reply);
+
 // ---------------------------------------------------------------------------------------------
 // Host side: replies
 

@@ -7,6 +7,7 @@
 // read back with drivers/' line parser.
 
 #include "gazed/common/enum_names.hpp"
+#include "gazed/drivers/motor_codec.hpp"
 #include "gazed/drivers/protocol_types.hpp"
 
 #include <array>
@@ -27,9 +28,14 @@ std::string format_command(const drivers::MotorCommand& command);
 /// on the wire, as from a controller that died).
 std::string format_reply(const drivers::MotorReply& reply);
 
-/// The lengths of the two above, counted without formatting (the run's hot path).
-std::size_t command_bytes(const drivers::MotorCommand& command);
-std::size_t reply_bytes(const drivers::MotorReply& reply);
+/// The lengths of the two above: drivers' codec's (drivers::motor_command_bytes,
+/// motor_reply_bytes; allocation-free, for the run's hot path).
+inline std::size_t command_bytes(const drivers::MotorCommand& command) {
+  return drivers::motor_command_bytes(command);
+}
+inline std::size_t reply_bytes(const drivers::MotorReply& reply) {
+  return drivers::motor_reply_bytes(reply);
+}
 
 enum class ValProtocol : unsigned char { robotalk, probocom };
 /// The words of the command lines (`--protocol robotalk`) and the configuration.
