@@ -215,12 +215,6 @@ void append_capture_escaped(std::string& out, std::string_view bytes) {
   }
 }
 
-std::string capture_escaped(std::string_view bytes) {
-  std::string out;
-  append_capture_escaped(out, bytes);
-  return out;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Writer
 

@@ -380,7 +380,6 @@ std::optional<MotorLinkReport> MotorLink::handle_reply(const MotorReply& reply, 
     case K::position:
       events_.add(MotorLinkEvent::position_reply);
       report.kind = MotorLinkReport::Kind::angle;
-      last_angle_[axis_index(reply.axis)] = report;
       return report;
     case K::state:
       events_.add(MotorLinkEvent::state_reply);

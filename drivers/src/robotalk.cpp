@@ -6,10 +6,7 @@ std::optional<ValSample> RobotalkDecoder::push(char byte) {
   switch (framer_.push(byte)) {
     case FrameEvent::none:
       return std::nullopt;
-    case FrameEvent::too_long:
-      rejections_.add(ValLineReject::too_long);
-      last_rejection_ = ValLineReject::too_long;
-      return std::nullopt;
+    case FrameEvent::too_long: rejections_.add(ValLineReject::too_long); return std::nullopt;
     case FrameEvent::line:
       break;
   }
@@ -17,7 +14,6 @@ std::optional<ValSample> RobotalkDecoder::push(char byte) {
   if (line.kind != ValLine::Kind::sample) {
     // robotalk has no refusal line: parse_val_line only returns samples or rejections here.
     rejections_.add(line.reason);
-    last_rejection_ = line.reason;
     return std::nullopt;
   }
   ++frames_;

@@ -18,6 +18,12 @@ namespace {
 
 using namespace std::string_literals;
 
+std::string capture_escaped(std::string_view bytes) {
+  std::string out;
+  append_capture_escaped(out, bytes);
+  return out;
+}
+
 TEST(CaptureEscaping, FollowsPROTOCOLSExactly) {
   EXPECT_EQ(capture_escaped("C 1.0\r\n"), "C 1.0\\r\\n");
   EXPECT_EQ(capture_escaped("\t\\\""), "\\t\\\\\\\"");

@@ -305,8 +305,7 @@ TEST(MotorLink, ReadsTheAnglesBackAtTheConfiguredRate) {
   EXPECT_EQ(reports[1].kind, MotorLinkReport::Kind::angle);
   EXPECT_EQ(reports[1].reply.axis, Axis::left);
   EXPECT_EQ(reports[1].reply.value, -2.25);
-  ASSERT_TRUE(link.last_angle(Axis::left).has_value());
-  EXPECT_EQ(link.last_angle(Axis::left)->received_s, 0.03);
+  EXPECT_EQ(reports[1].received_s, 0.03);
   EXPECT_NEAR(link.next_deadline_s(), 0.1, 1e-12);
   EXPECT_TRUE(drain(link, 0.09).empty());
   link.set_velocity(Axis::right, 4);
@@ -621,9 +620,15 @@ TEST(MotorLinkAgainstController, ASlewAimsTheAxisAndReadBackFollowsIt) {
   for (double t = 0; t < 2.0; t += kDt) bench.step(t, kDt);
   EXPECT_EQ(bench.controller.angle[0], 40.0);  // 40 deg at 30 deg/s: there after 1.33 s
   EXPECT_EQ(bench.controller.angle[2], -15.0);
-  ASSERT_TRUE(bench.link.last_angle(Axis::tilt).has_value());
-  EXPECT_EQ(bench.link.last_angle(Axis::tilt)->reply.value, 40.0);
-  EXPECT_EQ(bench.link.last_angle(Axis::right)->reply.value, -15.0);
+  // The latest read-back of each slewed axis reports the angle it reached.
+  const auto last_angle = [&](Axis axis) -> std::optional<double> {
+    for (auto r = bench.reports.rbegin(); r != bench.reports.rend(); ++r) {
+      if (r->kind == MotorLinkReport::Kind::angle && r->reply.axis == axis) return r->reply.value;
+    }
+    return std::nullopt;
+  };
+  EXPECT_EQ(last_angle(Axis::tilt), 40.0);
+  EXPECT_EQ(last_angle(Axis::right), -15.0);
   EXPECT_GT(bench.link.events()[MotorLinkEvent::position_reply], 3U * 30U);
 }
 

@@ -123,7 +123,6 @@ TEST(RobotalkDecoder, EveryRejectionRuleIsCountedUnderItsReason) {
     expect_values(frames[0], {1, 2, 3, 4, 5, 6});
     EXPECT_EQ(d.rejections()[c.reason], 1U) << '"' << c.line << "\" expected " << name(c.reason);
     EXPECT_EQ(d.rejections().total(), 1U) << c.line;
-    EXPECT_EQ(d.last_rejection(), c.reason) << c.line;
   }
   // The boundaries themselves are accepted.
   auto d = synced();

@@ -307,7 +307,6 @@ TEST_F(PtyLine, VanishedDeviceIsReopenedThroughTheSymlinkTwentyTimes) {
   EXPECT_EQ(c.opens, static_cast<std::uint64_t>(kCycles) + 1);
   EXPECT_EQ(c.writes_refused_closed, static_cast<std::uint64_t>(kCycles));
   EXPECT_EQ(c.writes_queued, static_cast<std::uint64_t>(kCycles));
-  EXPECT_EQ(device.plugs(), static_cast<unsigned>(kCycles) + 1);
 }
 
 // While the device is away, every attempt fails (the link dangles: ENOENT) and the delay

@@ -37,7 +37,6 @@ const std::vector<Rate> kLinuxRates = {
 };
 
 TEST(BaudTable, EveryStandardRateMapsToItsConstantAndBack) {
-  ASSERT_EQ(standard_baud_rates().size(), kLinuxRates.size());
   for (const auto& r : kLinuxRates) {
     SCOPED_TRACE(r.baud);
     const auto c = baud_constant(r.baud);
@@ -46,7 +45,6 @@ TEST(BaudTable, EveryStandardRateMapsToItsConstantAndBack) {
     EXPECT_EQ(baud_from_constant(r.constant), r.baud);
     EXPECT_TRUE(validate(SerialSettings{.baud = r.baud}).empty());
   }
-  EXPECT_TRUE(std::is_sorted(standard_baud_rates().begin(), standard_baud_rates().end()));
 }
 
 TEST(BaudTable, NonStandardRatesAndHangUpAreRefused) {

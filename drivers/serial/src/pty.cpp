@@ -61,8 +61,6 @@ void Pty::close_master() {
   if (master_ >= 0) ::close(std::exchange(master_, -1));
 }
 
-int Pty::release_master() { return std::exchange(master_, -1); }
-
 std::error_code replace_symlink(const std::string& target, const std::string& link) {
   const std::string tmp = link + ".new." + std::to_string(::getpid());
   ::unlink(tmp.c_str());
@@ -88,7 +86,6 @@ void PtyDevice::plug() {
     throw std::system_error(ec, "symlink " + link_ + " -> " + pty.slave_path());
   }
   pty_ = std::move(pty);
-  ++plugs_;
 }
 
 void PtyDevice::unplug() {

@@ -122,16 +122,6 @@ std::string rate_text(std::optional<unsigned> baud) {
 
 }  // namespace
 
-const std::vector<unsigned>& standard_baud_rates() {
-  static const std::vector<unsigned> rates = [] {
-    std::vector<unsigned> out;
-    out.reserve(kBaudTable.size());
-    for (const auto& e : kBaudTable) out.push_back(e.baud);
-    return out;
-  }();
-  return rates;
-}
-
 std::optional<speed_t> baud_constant(unsigned baud) {
   const auto* it = std::find_if(kBaudTable.begin(), kBaudTable.end(),
                                 [baud](const BaudEntry& e) { return e.baud == baud; });

@@ -135,7 +135,6 @@ struct CaptureParse {
 /// The C-escaping of PROTOCOLS.md: \r \n \t \\ \" and \xHH (two lower-case hex digits) for
 /// any other byte outside 0x20 .. 0x7e; every other byte as itself.
 void append_capture_escaped(std::string& out, std::string_view bytes);
-std::string capture_escaped(std::string_view bytes);
 
 /// Writes a capture to a stream. Nothing is written by a call that returns an error.
 class CaptureWriter {

@@ -181,10 +181,6 @@ class MotorLink {
 
   MotorLinkState state() const { return state_; }
   int unanswered() const { return static_cast<int>(in_flight_size_); }
-  /// Latest read-back of an axis (nullopt before the first P reply).
-  std::optional<MotorLinkReport> last_angle(Axis axis) const {
-    return last_angle_[axis_index(axis)];
-  }
   const MotorLinkConfig& config() const { return config_; }
   const MotorLinkEventCounters& events() const { return events_; }
   const MotorReplyRejectCounters& reply_rejections() const { return decoder_.rejections(); }
@@ -249,7 +245,6 @@ class MotorLink {
   std::array<Velocity, 3> velocity_{};
   std::array<double, 3> next_read_back_s_{};
   bool started_ = false;
-  std::array<std::optional<MotorLinkReport>, 3> last_angle_{};
 };
 
 /// The two topologies of PROTOCOLS.md.

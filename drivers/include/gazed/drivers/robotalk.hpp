@@ -45,13 +45,11 @@ class RobotalkDecoder {
   /// Bytes discarded outside valid or rejected lines: before the first LF, and the rest of
   /// overlong lines.
   std::uint64_t skipped_bytes() const { return framer_.skipped_bytes(); }
-  std::optional<ValLineReject> last_rejection() const { return last_rejection_; }
 
  private:
   LineFramer<kValLineMaxBytes> framer_{LineEnd::lf, true};
   ValLineRejectCounters rejections_;
   std::uint64_t frames_ = 0;
-  std::optional<ValLineReject> last_rejection_;
 };
 
 /// A robotalk line: tag, six fields, CR LF. At most 2 + 6 * (1 + 14) + 2 bytes.

@@ -34,8 +34,6 @@ class Pty {
   const std::string& slave_path() const { return slave_path_; }
   /// Closes the master: the slave is hung up (end of file or EIO), its node removed.
   void close_master();
-  /// Hands the master over (e.g. to an Asio descriptor); the Pty no longer closes it.
-  int release_master();
 
  private:
   Pty(int master, std::string slave_path) : master_(master), slave_path_(std::move(slave_path)) {}
@@ -72,13 +70,10 @@ class PtyDevice {
   int master_fd() const { return pty_ ? pty_->master_fd() : -1; }
   /// The slave the link points at now (empty when never plugged).
   std::string slave_path() const { return pty_ ? pty_->slave_path() : std::string(); }
-  /// How many times plug() has made a new pty.
-  unsigned plugs() const { return plugs_; }
 
  private:
   std::string link_;
   std::optional<Pty> pty_;
-  unsigned plugs_ = 0;
 };
 
 }  // namespace gazed::serial

@@ -38,7 +38,8 @@ inline std::string_view to_string(FlowControl flow_control) {
 
 /// How a line is framed on the wire. Boundary units are in the names (baud is bits per second).
 struct SerialSettings {
-  unsigned baud = 9600;  ///< one of the standard rates 50..4000000 (standard_baud_rates())
+  unsigned baud =
+      9600;  ///< one of the standard rates 50..4000000 (those with a termios B-constant)
   int data_bits = 8;     ///< 5..8
   Parity parity = Parity::none;
   int stop_bits = 1;  ///< 1 or 2
@@ -46,9 +47,6 @@ struct SerialSettings {
 
   friend bool operator==(const SerialSettings&, const SerialSettings&) = default;
 };
-
-/// The rates that have a termios B-constant on this system, ascending (50 .. 4000000 on Linux).
-const std::vector<unsigned>& standard_baud_rates();
 
 /// The termios B-constant of a rate in bits per second, or nothing if the rate is not standard
 /// (B0, which means "hang up", is not a rate and is refused too).

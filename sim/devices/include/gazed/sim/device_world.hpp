@@ -180,7 +180,6 @@ class DeviceWorld {
   /// Finishes the statistics (p95, drift) from what was accumulated.
   WorldStats summary() const;
   const MotorController& controller() const { return controller_; }
-  const Scenario& scenario() const { return *scenario_; }
   /// The true pose of TOOL as a VAL location, and the current target.
   kin::Loc true_loc(double t_s) const;
   kin::Vec3 target(double t_s) const { return scenario_->target(t_s).position_lab; }
@@ -198,7 +197,6 @@ class DeviceWorld {
   void truth_at(double t_s);
   bool motor_silent(double t_s) const;
   double val_next_close_s() const;
-  double val_flood_next_s() const;
   void emit_flood_frame(double t_s);
   void flood_now(double t_s, int n);
   /// Compares the controller's commanded velocities with the last seen ones after an event.
