@@ -2,6 +2,7 @@
 
 #include "gazed/drivers/wire_text.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -12,6 +13,14 @@ namespace {
 
 constexpr std::string_view kMagic = "# gazecap 1";
 constexpr std::string_view kHex = "0123456789abcdef";
+
+/// The two-character escapes of PROTOCOLS.md "Captures": the byte, and the letter after '\\'.
+struct Escape {
+  char byte;
+  char letter;
+};
+constexpr std::array<Escape, 5> kEscapes{
+    {{'\r', 'r'}, {'\n', 'n'}, {'\t', 't'}, {'\\', '\\'}, {'"', '"'}}};
 
 bool printable(char c) { return c >= 0x20 && c <= 0x7e; }
 
@@ -111,6 +120,17 @@ class SingleSpaceFields {
 
 constexpr std::string_view kEventPrefix = "event ";
 
+/// A record's field naming a value of Enum (its table's words), or what is wrong with it.
+template <class Enum>
+std::optional<std::string> read_enum_field(std::string_view field, const char* what, Enum& out) {
+  if (const auto v = common::enum_from_name<Enum>(field)) {
+    out = *v;
+    return std::nullopt;
+  }
+  return std::string(what) + " '" + std::string(field.substr(0, 40)) + "' must be '" +
+         common::enum_name_list<Enum>("' or '") + "' (one space between fields)";
+}
+
 /// Iterates the lines of a text (split at LF; a last line without LF counts).
 class Lines {
  public:
@@ -148,40 +168,23 @@ std::optional<std::string> parse_quoted(std::string_view s, std::string& out) {
     if (c == '\\') {
       if (i + 1 >= s.size()) return std::string("'\\' at the end of the line");
       const char e = s[i + 1];
-      switch (e) {
-        case 'r':
-          out += '\r';
-          i += 2;
-          continue;
-        case 'n':
-          out += '\n';
-          i += 2;
-          continue;
-        case 't':
-          out += '\t';
-          i += 2;
-          continue;
-        case '\\':
-          out += '\\';
-          i += 2;
-          continue;
-        case '"':
-          out += '"';
-          i += 2;
-          continue;
-        case 'x': {
-          const int hi = i + 2 < s.size() ? hex_value(s[i + 2]) : -1;
-          const int lo = i + 3 < s.size() ? hex_value(s[i + 3]) : -1;
-          if (hi < 0 || lo < 0) return std::string("\\x must be followed by two hex digits");
-          out += static_cast<char>(hi * 16 + lo);
-          i += 4;
-          continue;
-        }
-        default:
-          return "unknown escape '\\" +
-                 std::string(printable(e) ? std::string(1, e) : byte_text(e)) +
-                 "' (allowed: \\r \\n \\t \\\\ \\\" \\xHH)";
+      if (e == 'x') {
+        const int hi = i + 2 < s.size() ? hex_value(s[i + 2]) : -1;
+        const int lo = i + 3 < s.size() ? hex_value(s[i + 3]) : -1;
+        if (hi < 0 || lo < 0) return std::string("\\x must be followed by two hex digits");
+        out += static_cast<char>(hi * 16 + lo);
+        i += 4;
+        continue;
       }
+      const auto escape = std::find_if(kEscapes.begin(), kEscapes.end(),
+                                       [e](const Escape& x) { return x.letter == e; });
+      if (escape == kEscapes.end()) {
+        return "unknown escape '\\" + std::string(printable(e) ? std::string(1, e) : byte_text(e)) +
+               "' (allowed: \\r \\n \\t \\\\ \\\" \\xHH)";
+      }
+      out += escape->byte;
+      i += 2;
+      continue;
     }
     if (!printable(c)) return "byte " + byte_text(c) + " must be written \\xHH";
     out += c;
@@ -196,21 +199,18 @@ std::optional<std::string> parse_quoted(std::string_view s, std::string& out) {
 
 void append_capture_escaped(std::string& out, std::string_view bytes) {
   for (char c : bytes) {
-    switch (c) {
-      case '\r': out += "\\r"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\\': out += "\\\\"; break;
-      case '"': out += "\\\""; break;
-      default:
-        if (printable(c)) {
-          out += c;
-        } else {
-          const auto u = static_cast<unsigned char>(c);
-          out += "\\x";
-          out += kHex[u >> 4U];
-          out += kHex[u & 0xfU];
-        }
+    const auto escape = std::find_if(kEscapes.begin(), kEscapes.end(),
+                                     [c](const Escape& x) { return x.byte == c; });
+    if (escape != kEscapes.end()) {
+      out += '\\';
+      out += escape->letter;
+    } else if (printable(c)) {
+      out += c;
+    } else {
+      const auto u = static_cast<unsigned char>(c);
+      out += "\\x";
+      out += kHex[u >> 4U];
+      out += kHex[u & 0xfU];
     }
   }
 }
@@ -475,23 +475,9 @@ CaptureParse parse_capture(std::string_view text) {
     last_us = *us;
     r.t_s = static_cast<double>(*us) / 1e6;
 
-    const std::string_view port = f.next();
-    if (const auto v = common::enum_from_name<CapturePort>(port)) {
-      r.port = *v;
-    } else {
-      return fail(p, n,
-                  "port '" + std::string(port.substr(0, 40)) +
-                      "' must be 'val' or 'motor' (one space between fields)");
-    }
+    if (auto e = read_enum_field(f.next(), "port", r.port)) return fail(p, n, *e);
     if (!f.more()) return fail(p, n, "missing direction and bytes after the port");
-    const std::string_view dir = f.next();
-    if (const auto v = common::enum_from_name<CaptureDirection>(dir)) {
-      r.dir = *v;
-    } else {
-      return fail(p, n,
-                  "direction '" + std::string(dir.substr(0, 40)) +
-                      "' must be 'rx' or 'tx' (one space between fields)");
-    }
+    if (auto e = read_enum_field(f.next(), "direction", r.dir)) return fail(p, n, *e);
     if (!f.more()) return fail(p, n, "missing bytes after the direction");
     if (auto e = parse_quoted(f.rest(), r.bytes)) return fail(p, n, *e);
     p.capture.records.push_back(std::move(r));

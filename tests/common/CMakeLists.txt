@@ -1,5 +1,8 @@
 # The floor-0 facilities of common/.
 gazed_add_gtest(common_tests SOURCES enum_names_test.cpp LIBS gazed::common)
+# The tables of every module that has adopted them, in one place (the file says why).
+gazed_add_gtest(enum_names_tests SOURCES every_enum_name_test.cpp
+  LIBS gazed::serial gazed::drivers gazed::kinematics gazed::control gazed::sim)
 
 # A wrong table does not compile (gazed/common/enum_names.hpp): the check file compiled as it is
 # must succeed, and with each defect must fail naming the check.

@@ -7,15 +7,16 @@ namespace check {
 
 enum class E { a, b };
 #if defined(REPEATED_NAME)
-inline constexpr auto kENames = gazed::common::make_enum_names<E>({{E::a, "a"}, {E::b, "a"}});
+constexpr auto enum_names(E) { return gazed::common::make_enum_names<E>({"a", "a"}); }
 #elif defined(REPEATED_VALUE)
-inline constexpr auto kENames = gazed::common::make_enum_names<E>({{E::a, "a"}, {E::a, "b"}});
+constexpr auto enum_names(E) {
+  return gazed::common::make_enum_names<E>({{E::a, "a"}, {E::a, "b"}});
+}
 #elif defined(EMPTY_NAME)
-inline constexpr auto kENames = gazed::common::make_enum_names<E>({{E::a, "a"}, {E::b, ""}});
+constexpr auto enum_names(E) { return gazed::common::make_enum_names<E>({"a", ""}); }
 #else
-inline constexpr auto kENames = gazed::common::make_enum_names<E>({{E::a, "a"}, {E::b, "b"}});
+constexpr auto enum_names(E) { return gazed::common::make_enum_names<E>({"a", "b"}); }
 #endif
-constexpr const auto& enum_names(E) { return kENames; }
 static_assert(gazed::common::enum_count<E>() == 2);
 
 }  // namespace check

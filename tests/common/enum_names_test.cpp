@@ -12,44 +12,39 @@
 namespace gazed::example {
 
 enum class Colour : std::uint8_t { red, green, blue };
-inline constexpr auto kColourNames = common::make_enum_names<Colour>(
-    {{Colour::red, "red"}, {Colour::green, "green"}, {Colour::blue, "light blue"}});
-constexpr const auto& enum_names(Colour) { return kColourNames; }
+constexpr auto enum_names(Colour) {
+  return common::make_enum_names<Colour>({"red", "green", "light blue"});
+}
 
-// Not dense: values that are not 0, 1, 2 (and one negative), written out of order.
+// Not dense: values that are not 0, 1, 2 (and one negative), written out of order as pairs.
 enum class Level : int { low = -1, high = 10, mid = 5 };
-inline constexpr auto kLevelNames = common::make_enum_names<Level>(
-    {{Level::low, "low"}, {Level::high, "high"}, {Level::mid, "mid"}});
-constexpr const auto& enum_names(Level) { return kLevelNames; }
+constexpr auto enum_names(Level) {
+  return common::make_enum_names<Level>(
+      {{Level::low, "low"}, {Level::high, "high"}, {Level::mid, "mid"}});
+}
 
-// A member enum: its table sits in the enclosing namespace, found all the same.
+// A member enum: its hook sits in the enclosing namespace, found all the same.
 struct Event {
   enum class Kind : std::uint8_t { opened, closed };
 };
-inline constexpr auto kEventKindNames = common::make_enum_names<Event::Kind>(
-    {{Event::Kind::opened, "opened"}, {Event::Kind::closed, "closed"}});
-constexpr const auto& enum_names(Event::Kind) { return kEventKindNames; }
+constexpr auto enum_names(Event::Kind) {
+  return common::make_enum_names<Event::Kind>({"opened", "closed"});
+}
 
-// Tables the helper must refuse: one enumerator missing, one misspelt.
+// Tables the helper must refuse, of two enums with the same enumerators: one enumerator
+// missing, one misspelt.
 enum class Partial : std::uint8_t { one, two, three };
-inline constexpr auto kPartialNames =
-    common::make_enum_names<Partial>({{Partial::one, "one"}, {Partial::two, "two"}});
-constexpr const auto& enum_names(Partial) { return kPartialNames; }
-enum class Misspelt : std::uint8_t { one, two };
-inline constexpr auto kMisspeltNames =
-    common::make_enum_names<Misspelt>({{Misspelt::one, "one"}, {Misspelt::two, "Two"}});
-constexpr const auto& enum_names(Misspelt) { return kMisspeltNames; }
+constexpr auto enum_names(Partial) { return common::make_enum_names<Partial>({"one", "two"}); }
+enum class Misspelt : std::uint8_t { one, two, three };
+constexpr auto enum_names(Misspelt) {
+  return common::make_enum_names<Misspelt>({"one", "Two", "three"});
+}
 
 }  // namespace gazed::example
 
 namespace {
 
-using gazed::common::enum_c_str;
-using gazed::common::enum_count;
-using gazed::common::enum_from_name;
-using gazed::common::enum_name;
-using gazed::common::enum_name_list;
-using gazed::common::enum_names_dense;
+using namespace gazed::common;  // the facility under test
 using gazed::example::Colour;
 using gazed::example::Event;
 using gazed::example::Level;
@@ -61,9 +56,9 @@ static_assert(enum_from_name<Colour>("light blue") == Colour::blue);
 static_assert(!enum_from_name<Colour>("blue").has_value());
 static_assert(enum_names_dense<Colour>());
 static_assert(!enum_names_dense<Level>());
-static_assert(gazed::common::NamedEnum<Colour>);
+static_assert(NamedEnum<Colour>);
 enum class Unnamed { a, b };
-static_assert(!gazed::common::NamedEnum<Unnamed>);
+static_assert(!NamedEnum<Unnamed>);
 
 TEST(EnumNames, NamesAndReadsBackEveryValue) {
   EXPECT_EQ(enum_name(Colour::red), "red");
@@ -99,19 +94,18 @@ TEST(EnumNames, CStringsArePrintable) {
 TEST(EnumNames, ListAndIndex) {
   EXPECT_EQ(enum_name_list<Colour>(), "red, green, light blue");
   EXPECT_EQ(enum_name_list<Level>(" | "), "low | high | mid");  // table order
-  EXPECT_EQ(gazed::common::enum_name_error<Colour>("green"), "");
-  EXPECT_EQ(gazed::common::enum_name_error<Colour>("blue"),
-            "must be one of: red, green, light blue");
-  EXPECT_EQ(gazed::example::kColourNames[1], "green");
+  EXPECT_EQ(enum_name_error<Colour>("green"), "");
+  EXPECT_EQ(enum_name_error<Colour>("blue"), "must be one of: red, green, light blue");
+  EXPECT_EQ(enum_table<Colour>()[1], "green");
   std::string joined;
-  for (const auto& e : gazed::example::kLevelNames)
+  for (const auto& e : enum_table<Level>())
     joined += std::to_string(static_cast<int>(e.value)) + e.name;
   EXPECT_EQ(joined, "-1low10high5mid");
 }
 
 // The test helper itself, on an enum whose table is complete.
 TEST(EnumNames, ExpectEnumNamesAcceptsACompleteTable) {
-  gazed::testing::expect_enum_names<Colour>([](Colour c) -> const char* {
+  gazed::common::testing::expect_enum_names<Colour>([](Colour c) -> const char* {
     switch (c) {
       case Colour::red: return "red";
       case Colour::green: return "green";
@@ -121,27 +115,25 @@ TEST(EnumNames, ExpectEnumNamesAcceptsACompleteTable) {
   });
 }
 
+// The test's naming of Partial's and Misspelt's enumerators.
+template <class OneTwoThree>
+const char* one_two_three(OneTwoThree e) {
+  switch (e) {
+    case OneTwoThree::one: return "one";
+    case OneTwoThree::two: return "two";
+    case OneTwoThree::three: return "three";
+  }
+  return nullptr;
+}
+
 void expect_partial() {
   using gazed::example::Partial;
-  gazed::testing::expect_enum_names<Partial>([](Partial p) -> const char* {
-    switch (p) {
-      case Partial::one: return "one";
-      case Partial::two: return "two";
-      case Partial::three: return "three";
-    }
-    return nullptr;
-  });
+  gazed::common::testing::expect_enum_names<Partial>(one_two_three<Partial>);
 }
 
 void expect_misspelt() {
   using gazed::example::Misspelt;
-  gazed::testing::expect_enum_names<Misspelt>([](Misspelt m) -> const char* {
-    switch (m) {
-      case Misspelt::one: return "one";
-      case Misspelt::two: return "two";
-    }
-    return nullptr;
-  });
+  gazed::common::testing::expect_enum_names<Misspelt>(one_two_three<Misspelt>);
 }
 
 TEST(EnumNames, ExpectEnumNamesCatchesAMissingOrMisspeltName) {

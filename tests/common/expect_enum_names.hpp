@@ -18,11 +18,11 @@
 #include <string>
 #include <string_view>
 
-namespace gazed::testing {
+namespace gazed::common::testing {
 
 template <common::NamedEnum Enum, class Expected>
 void expect_enum_names(Expected expected) {
-  const std::size_t n = common::enum_count<Enum>();
+  const std::size_t n = enum_count<Enum>();
   EXPECT_TRUE(common::enum_names_dense<Enum>()) << "the table does not list 0 .. N-1 in order";
   for (std::size_t i = 0; i < n; ++i) {
     const auto value = static_cast<Enum>(i);
@@ -50,4 +50,4 @@ void expect_enum_names(Expected expected) {
   EXPECT_FALSE(common::enum_from_name<Enum>(""));
 }
 
-}  // namespace gazed::testing
+}  // namespace gazed::common::testing

@@ -117,6 +117,18 @@ struct BadCase {
   const char* words;  // part of the message
 };
 
+/// Each case fails to parse, with the error on its line and the words in its message.
+template <class Parse>
+void expect_errors(const std::vector<BadCase>& cases, Parse parse) {
+  for (const auto& c : cases) {
+    const auto p = parse(c.text);
+    ASSERT_FALSE(p.ok()) << c.text;
+    EXPECT_EQ(p.error->line, c.line) << c.text << " -> " << p.error->message;
+    EXPECT_NE(p.error->message.find(c.words), std::string::npos)
+        << c.text << " -> " << p.error->message;
+  }
+}
+
 TEST(CaptureParser, EveryErrorNamesItsLineAndWhatWasWrong) {
   const std::string ok = "# gazecap 1\n0.000000 val rx \"a\"\n";
   const std::vector<BadCase> cases = {
@@ -145,13 +157,7 @@ TEST(CaptureParser, EveryErrorNamesItsLineAndWhatWasWrong) {
       {ok + "2.000000 val rx \"a\"\n1.999999 motor tx \"b\"\n", 4, "time order"},
       {ok + "1.000000 val rx \"a\"\r\n", 3, "carriage return"},
   };
-  for (const auto& c : cases) {
-    const auto p = parse_capture(c.text);
-    ASSERT_FALSE(p.ok()) << c.text;
-    EXPECT_EQ(p.error->line, c.line) << c.text;
-    EXPECT_NE(p.error->message.find(c.words), std::string::npos)
-        << c.text << " -> " << p.error->message;
-  }
+  expect_errors(cases, [](std::string_view text) { return parse_capture(text); });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -265,13 +271,7 @@ TEST(CaptureEvents, EveryBadEventLineIsAnErrorNamingIt) {
       {ok + "# event 1.000000 down 0  val\n", 3, "line name"},
       {ok + "# event 1.000000 down 0 val \x01\n", 3, "0x01"},
   };
-  for (const auto& c : cases) {
-    const auto p = parse_capture(c.text);
-    ASSERT_FALSE(p.ok()) << c.text;
-    EXPECT_EQ(p.error->line, c.line) << c.text;
-    EXPECT_NE(p.error->message.find(c.words), std::string::npos)
-        << c.text << " -> " << p.error->message;
-  }
+  expect_errors(cases, [](std::string_view text) { return parse_capture(text); });
 }
 
 TEST(CaptureEvents, ParsedAloneTheTextMustBeAnEvent) {
@@ -587,13 +587,7 @@ TEST(CaptureSocat, RejectsBrokenTranscriptsWithTheLine) {
               "                     A\n--\n",
        4, "spans"},
   };
-  for (const auto& c : cases) {
-    const auto p = parse_socat_transcript(c.text);
-    ASSERT_FALSE(p.ok()) << c.text;
-    EXPECT_EQ(p.error->line, c.line) << c.text << " -> " << p.error->message;
-    EXPECT_NE(p.error->message.find(c.words), std::string::npos)
-        << c.text << " -> " << p.error->message;
-  }
+  expect_errors(cases, [](std::string_view text) { return parse_socat_transcript(text); });
 }
 
 }  // namespace

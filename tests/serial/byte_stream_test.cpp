@@ -2,7 +2,6 @@
 // device to open: construction errors, open failures with backoff, writes refused while closed.
 
 #include "gazed/serial/byte_stream.hpp"
-#include "../common/expect_enum_names.hpp"
 #include "gazed/serial/clock.hpp"
 #include "gazed/serial/serial_line.hpp"
 
@@ -108,48 +107,6 @@ TEST(Clocks, SteadyClockFollowsStdSteadyClock) {
   const auto after = std::chrono::steady_clock::now();
   EXPECT_LE(before.time_since_epoch(), t.time_since_epoch());
   EXPECT_LE(t.time_since_epoch(), after.time_since_epoch());
-}
-
-// The words of docs/serial.md and of the daemon's log and capture event lines.
-TEST(TextOfEnums, AreTheDocumentedWords) {
-  testing::expect_enum_names<Direction>([](Direction d) -> const char* {
-    switch (d) {
-      case Direction::rx: return "rx";
-      case Direction::tx: return "tx";
-    }
-    return nullptr;
-  });
-  testing::expect_enum_names<CloseReason>([](CloseReason r) -> const char* {
-    switch (r) {
-      case CloseReason::stopped: return "stopped";
-      case CloseReason::end_of_file: return "end of file";
-      case CloseReason::read_error: return "read error";
-      case CloseReason::write_error: return "write error";
-      case CloseReason::end_of_data: return "end of data";
-    }
-    return nullptr;
-  });
-  testing::expect_enum_names<StreamEvent::Kind>([](StreamEvent::Kind k) -> const char* {
-    switch (k) {
-      case StreamEvent::Kind::opened: return "opened";
-      case StreamEvent::Kind::closed: return "closed";
-      case StreamEvent::Kind::open_failed: return "open failed";
-    }
-    return nullptr;
-  });
-  testing::expect_enum_names<WriteResult>([](WriteResult r) -> const char* {
-    switch (r) {
-      case WriteResult::queued: return "queued";
-      case WriteResult::refused_closed: return "refused: closed";
-      case WriteResult::refused_full: return "refused: queue full";
-    }
-    return nullptr;
-  });
-  EXPECT_EQ(to_string(CloseReason::read_error), "read error");
-  EXPECT_EQ(to_string(static_cast<Direction>(9)), "(invalid direction)");
-  EXPECT_EQ(to_string(static_cast<CloseReason>(9)), "(invalid close reason)");
-  EXPECT_EQ(to_string(static_cast<StreamEvent::Kind>(9)), "(invalid event kind)");
-  EXPECT_EQ(to_string(static_cast<WriteResult>(9)), "(invalid write result)");
 }
 
 TEST(SerialLineWithoutDevice, BadOptionsThrowNamingTheProblem) {

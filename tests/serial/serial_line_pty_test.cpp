@@ -29,11 +29,7 @@ namespace gazed::serial {
 namespace {
 
 using namespace std::chrono_literals;
-using testing::LoopThread;
-using testing::read_exactly;
-using testing::StreamProbe;
-using testing::TempDir;
-using testing::write_all;
+using namespace testing;  // the pty harness (gazed::serial::testing)
 using Kind = StreamEvent::Kind;
 
 class PtyLine : public ::testing::Test {

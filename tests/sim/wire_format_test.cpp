@@ -4,7 +4,6 @@
 // double where it decides (e.g. 1.45 is 1.44999999999999995559..., 2.45 is 2.45000000000000017...:
 // Python's decimal.Decimal(1.45) prints them).
 #include "gazed/sim/wire_format.hpp"
-#include "../common/expect_enum_names.hpp"
 #include "gazed/control/wire.hpp"
 #include "gazed/drivers/motor_codec.hpp"
 #include "gazed/drivers/probocom.hpp"
@@ -310,17 +309,6 @@ TEST(WireFormat, TheControllersByteCountAgreesWithTheEncodedCommand) {
   }
   EXPECT_EQ(control::round_velocity_dps(-0.0004), 0.0);
   EXPECT_FALSE(std::signbit(control::round_velocity_dps(-0.0004)));
-}
-
-// The words of `gazesim-serve --protocol` and of the captures' "protocol" header.
-TEST(WireFormat, ProtocolNames) {
-  testing::expect_enum_names<ValProtocol>([](ValProtocol p) -> const char* {
-    switch (p) {
-      case ValProtocol::robotalk: return "robotalk";
-      case ValProtocol::probocom: return "probocom";
-    }
-    return nullptr;
-  });
 }
 
 }  // namespace

@@ -258,7 +258,7 @@ json cmd_project(const Options& o) {
   const kin::HeadAngles angles = parse_head_angles("--head", o.head_angles);
   const kin::Vec3 point = parse_vec3("--point", o.point);
   json out;
-  for (const auto& [side, name] : kin::kSideNames) {
+  for (const auto& [side, name] : gazed::common::enum_table<kin::Side>()) {
     const kin::Pixel px = kin::project(head.geometry().camera, head.lab_from_camera(loc, angles, side), point);
     if (!px.in_front) throw UsageError(std::string("--point: behind the ") + name + " camera (no image)");
     out[std::string("pixel_") + name] = {px.xy.x(), px.xy.y()};
@@ -327,19 +327,23 @@ int main(int argc, char** argv) {
   mat2loc->add_option("--tolerance", o.tolerance, "rigidity tolerance (default 1e-6)");
   mat2loc->callback([&] { run = cmd_mat2loc; });
 
-  CLI::App* aim = app.add_subcommand("aim", "head angles (deg) putting a LAB target on both optic axes");
-  add_loc(aim, o);
-  aim->add_option("--target", o.target, "LAB target x,y,z (mm)")->required();
-  add_geometry(aim, o, "--head,--head-file");
-  aim->add_flag("--allow-out-of-range", o.allow_out_of_range, "print angles outside the motor ranges");
-  aim->callback([&] { o.head_file_option = "--head"; run = cmd_aim; });
-
-  CLI::App* jac = app.add_subcommand("jacobian", "d(tilt, pan_left, pan_right)/d(x,y,z,o,a,t), rad/mm and rad/rad");
-  add_loc(jac, o);
-  jac->add_option("--target", o.target, "LAB target x,y,z (mm)")->required();
-  add_geometry(jac, o, "--head,--head-file");
-  jac->add_flag("--allow-out-of-range", o.allow_out_of_range, "print the Jacobian outside the motor ranges");
-  jac->callback([&] { o.head_file_option = "--head"; run = cmd_jacobian; });
+  // aim and jacobian take the same options: a location, a target, a geometry.
+  const auto add_aim_command = [&](const char* name, const char* description,
+                                   const char* beyond_ranges, json (*command)(const Options&)) {
+    CLI::App* sub = app.add_subcommand(name, description);
+    add_loc(sub, o);
+    sub->add_option("--target", o.target, "LAB target x,y,z (mm)")->required();
+    add_geometry(sub, o, "--head,--head-file");
+    sub->add_flag("--allow-out-of-range", o.allow_out_of_range, beyond_ranges);
+    sub->callback([&, command] {
+      o.head_file_option = "--head";
+      run = command;
+    });
+  };
+  add_aim_command("aim", "head angles (deg) putting a LAB target on both optic axes",
+                  "print angles outside the motor ranges", cmd_aim);
+  add_aim_command("jacobian", "d(tilt, pan_left, pan_right)/d(x,y,z,o,a,t), rad/mm and rad/rad",
+                  "print the Jacobian outside the motor ranges", cmd_jacobian);
 
   CLI::App* camera = app.add_subcommand("camera", "both camera frames in LAB (4x4)");
   add_loc(camera, o);

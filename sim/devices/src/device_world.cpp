@@ -343,22 +343,22 @@ void DeviceWorld::advance(double t_s) {
   t_ = std::max(t_, t_s);
 }
 
-std::vector<Delivery> DeviceWorld::take_val() {
+namespace {
+
+/// The chunks of `queue` that have fully arrived by now_s, taken out in order.
+std::vector<Delivery> take_arrived(std::vector<Delivery>& queue, double now_s) {
   std::vector<Delivery> out;
-  // Only what has fully arrived by now.
-  auto split = std::stable_partition(val_out_.begin(), val_out_.end(), [&](const Delivery& d) { return d.t_s <= t_; });
-  out.assign(std::make_move_iterator(val_out_.begin()), std::make_move_iterator(split));
-  val_out_.erase(val_out_.begin(), split);
+  auto split = std::stable_partition(queue.begin(), queue.end(),
+                                     [&](const Delivery& d) { return d.t_s <= now_s; });
+  out.assign(std::make_move_iterator(queue.begin()), std::make_move_iterator(split));
+  queue.erase(queue.begin(), split);
   return out;
 }
 
-std::vector<Delivery> DeviceWorld::take_motor() {
-  std::vector<Delivery> out;
-  auto split = std::stable_partition(motor_out_.begin(), motor_out_.end(), [&](const Delivery& d) { return d.t_s <= t_; });
-  out.assign(std::make_move_iterator(motor_out_.begin()), std::make_move_iterator(split));
-  motor_out_.erase(motor_out_.begin(), split);
-  return out;
-}
+}  // namespace
+
+std::vector<Delivery> DeviceWorld::take_val() { return take_arrived(val_out_, t_); }
+std::vector<Delivery> DeviceWorld::take_motor() { return take_arrived(motor_out_, t_); }
 
 WorldStats DeviceWorld::summary() const {
   WorldStats s = stats_;

@@ -1,30 +1,36 @@
 #pragma once
-// The names of an enum's values, written once: a constexpr table of {value, "name"} pairs
-// beside the enum, found by argument-dependent lookup, and templates that read it both ways
-// (issue 9 item 5: one table helper instead of a switch per enum). Header-only, standard
-// library only: every floor may use it (CMake target gazed::common).
+// The names of an enum's values, written once: a constexpr table beside the enum, found by
+// argument-dependent lookup, and templates that read it both ways (issue 9 item 5: one table
+// helper instead of a switch per enum). Header-only, standard library only: every floor may
+// use it (CMake target gazed::common).
 //
-// Adopting it for an enum, in the enum's namespace, right after it:
+// Adopting it for an enum, in the enum's namespace, right after it (the names in the order of
+// the enumerators, whose values are 0, 1, 2, ...):
 //
 //   enum class Parity : std::uint8_t { none, even, odd };
-//   inline constexpr auto kParityNames = common::make_enum_names<Parity>(
-//       {{Parity::none, "none"}, {Parity::even, "even"}, {Parity::odd, "odd"}});
-//   constexpr const auto& enum_names(Parity) { return kParityNames; }  // found by ADL
+//   constexpr auto enum_names(Parity) { return common::make_enum_names<Parity>({"none", "even", "odd"}); }
+//
+// For an enum whose values are not 0, 1, 2, ..., give {value, name} pairs instead:
+//
+//   constexpr auto enum_names(Level) {
+//     return common::make_enum_names<Level>({{Level::low, "low"}, {Level::high, "high"}});
+//   }
 //
 // and then, from anywhere:
 //
-//   common::enum_name(Parity::even)         "even" (std::string_view)
-//   common::enum_c_str(Parity::even)        "even" (const char*, NUL-terminated, for printf)
-//   common::enum_from_name<Parity>("odd")   Parity::odd; nullopt for a name not in the table
-//   common::enum_name_list<Parity>()        "none, even, odd" (for error messages)
+//   common::enum_name(Parity::even)          "even" (std::string_view)
+//   common::enum_c_str(Parity::even)         "even" (const char*, NUL-terminated, for printf)
+//   common::enum_from_name<Parity>("odd")    Parity::odd; nullopt for a name not in the table
+//   common::enum_name_list<Parity>()         "none, even, odd" (for error messages)
 //   common::enum_name_error<Parity>("mark")  "must be one of: none, even, odd" ("" for a name)
-//   common::enum_count<Parity>()            3
-//   kParityNames[i]                         the i-th name (the value i's in a dense table)
+//   common::enum_count<Parity>()             3
+//   common::enum_table<Parity>()             the table: for (auto [value, name] : ...), [i]
 //
-// A value outside the table (an integer cast to the enum) gets the fallback given to
-// enum_name / enum_c_str. An existing `to_string(Parity)` stays as a one-line wrapper, so its
-// callers do not change. A table with an empty or repeated name, or a repeated value, does not
-// compile (make_enum_names checks it while the constexpr table is built): every value in the
+// The table is built once, at compile time (enum_table_v): read it through enum_table(), not by
+// calling the hook. A value outside the table (an integer cast to the enum) gets the fallback
+// given to enum_name / enum_c_str. An existing `to_string(Parity)` stays as a one-line wrapper,
+// so its callers do not change. A table with an empty or repeated name, or a repeated value,
+// does not compile (make_enum_names checks it while the table is built): every value in the
 // table has one name and reads back from it. Whether the table lists every enumerator is the
 // tests' job (tests/common/expect_enum_names.hpp, with a switch the compiler checks).
 
@@ -67,35 +73,49 @@ constexpr bool same_text(const char* a, const char* b) {
 // with its name in the message. At run time (a table that is not constexpr) it does nothing.
 inline void enum_table_has_an_empty_or_repeated_name_or_value() {}
 
+template <class Enum, std::size_t N>
+constexpr EnumNames<Enum, N> checked(const EnumNames<Enum, N>& table) {
+  for (std::size_t i = 0; i < N; ++i) {
+    const EnumName<Enum>& e = table.entries[i];
+    bool ok = e.name != nullptr && e.name[0] != '\0';
+    for (std::size_t j = 0; ok && j < i; ++j) {
+      ok = table.entries[j].value != e.value && !same_text(table.entries[j].name, e.name);
+    }
+    if (!ok) enum_table_has_an_empty_or_repeated_name_or_value();
+  }
+  return table;
+}
+
 }  // namespace detail
 
-/// Builds a table from a braced list, counting it: make_enum_names<E>({{E::a, "a"}, ...}).
-/// Checks that every name is non-empty and unique and every value unique.
+/// A table from the names of the values 0, 1, 2, ... in order: make_enum_names<E>({"a", "b"}).
+template <class Enum, std::size_t N>
+constexpr EnumNames<Enum, N> make_enum_names(const char* const (&names)[N]) {
+  EnumNames<Enum, N> table;
+  for (std::size_t i = 0; i < N; ++i) table.entries[i] = {static_cast<Enum>(i), names[i]};
+  return detail::checked(table);
+}
+
+/// A table from {value, name} pairs: make_enum_names<E>({{E::a, "a"}, {E::c, "c"}}).
 template <class Enum, std::size_t N>
 constexpr EnumNames<Enum, N> make_enum_names(const EnumName<Enum> (&list)[N]) {
   EnumNames<Enum, N> table;
-  for (std::size_t i = 0; i < N; ++i) {
-    bool ok = list[i].name != nullptr && list[i].name[0] != '\0';
-    for (std::size_t j = 0; ok && j < i; ++j) {
-      ok = list[j].value != list[i].value && !detail::same_text(list[j].name, list[i].name);
-    }
-    if (!ok) detail::enum_table_has_an_empty_or_repeated_name_or_value();
-    table.entries[i] = list[i];
-  }
-  return table;
+  for (std::size_t i = 0; i < N; ++i) table.entries[i] = list[i];
+  return detail::checked(table);
 }
 
 /// An enum with a table: `enum_names(Enum{})`, found by argument-dependent lookup in the
 /// enum's namespace, returns it.
 template <class Enum>
-concept NamedEnum = std::is_enum_v<Enum> && requires {
-  enum_names(Enum{});
-};
+concept NamedEnum = std::is_enum_v<Enum> && requires { enum_names(Enum{}); };
 
-/// The table of a named enum.
+/// The table of a named enum, built once, at compile time.
+template <NamedEnum Enum>
+inline constexpr auto enum_table_v = enum_names(Enum{});
+
 template <NamedEnum Enum>
 constexpr const auto& enum_table() {
-  return enum_names(Enum{});
+  return enum_table_v<Enum>;
 }
 
 template <NamedEnum Enum>

@@ -36,11 +36,9 @@
 namespace gazed::control {
 
 enum class Method : std::uint8_t { predictive, differencing, jacobian };
-inline constexpr auto kMethodNames =
-    common::make_enum_names<Method>({{Method::predictive, "predictive"},
-                                     {Method::differencing, "differencing"},
-                                     {Method::jacobian, "jacobian"}});
-constexpr const auto& enum_names(Method) { return kMethodNames; }
+constexpr auto enum_names(Method) {
+  return common::make_enum_names<Method>({"predictive", "differencing", "jacobian"});
+}
 constexpr const char* to_string(Method m) { return common::enum_c_str(m, "unknown"); }
 constexpr std::optional<Method> method_from_string(std::string_view name) {
   return common::enum_from_name<Method>(name);
@@ -61,10 +59,9 @@ enum class PidInput : std::uint8_t {
   velocity_error,
 };
 /// The configuration's words (config's stabilization.pid_input).
-inline constexpr auto kPidInputNames =
-    common::make_enum_names<PidInput>({{PidInput::desired_velocity, "desired_velocity"},
-                                       {PidInput::velocity_error, "velocity_error"}});
-constexpr const auto& enum_names(PidInput) { return kPidInputNames; }
+constexpr auto enum_names(PidInput) {
+  return common::make_enum_names<PidInput>({"desired_velocity", "velocity_error"});
+}
 
 struct StabilizerConfig {
   Method method = Method::predictive;
@@ -134,18 +131,11 @@ enum class Status : std::uint8_t {
   invalid_config,      ///< check_config failed: nothing is ever sent
 };
 /// The words of the daemon's status ("stabilizer_status") and gazesim's JSON.
-inline constexpr auto kStatusNames =
-    common::make_enum_names<Status>({{Status::ok, "ok"},
-                                     {Status::warming_up, "warming up"},
-                                     {Status::holding, "holding"},
-                                     {Status::target_unreachable, "target unreachable"},
-                                     {Status::no_target, "no target"},
-                                     {Status::no_data, "no data"},
-                                     {Status::motors_unknown, "motor angles unknown"},
-                                     {Status::bad_sample, "bad sample"},
-                                     {Status::non_finite, "non-finite result"},
-                                     {Status::invalid_config, "invalid configuration"}});
-constexpr const auto& enum_names(Status) { return kStatusNames; }
+constexpr auto enum_names(Status) {
+  return common::make_enum_names<Status>(
+      {"ok", "warming up", "holding", "target unreachable", "no target", "no data",
+       "motor angles unknown", "bad sample", "non-finite result", "invalid configuration"});
+}
 constexpr const char* to_string(Status s) { return common::enum_c_str(s, "unknown"); }
 
 /// One stamped VAL location as the host received it (drivers/: robotalk or probocom).
@@ -242,7 +232,9 @@ class Stabilizer {
     double reaction_s = 0;             // for the range approach
   };
   Timing timing(double t_now, double backlog) const;
-  const AxisLimits& limits(std::size_t axis) const { return axis == 0 ? config_.tilt_limits : config_.pan_limits; }
+  const AxisLimits& limits(std::size_t axis) const {
+    return axis == 0 ? config_.tilt_limits : config_.pan_limits;
+  }
   bool in_range(const AxisArray& aim) const;
   /// The method's desired velocities; false with result_.status set when there are none.
   bool predictive(const Timing& tm, AxisArray& desired);
@@ -274,19 +266,19 @@ class Stabilizer {
   std::uint64_t target_generation_ = 0;  // counts set_target calls (history aims cache on it)
   bool holding_ = false;
 
-  std::array<double, 3> last_command_{};   // rad/s, as last sent
-  std::array<double, 3> last_sent_t_{};    // host time of the last send, per axis
+  std::array<double, 3> last_command_{};  // rad/s, as last sent
+  std::array<double, 3> last_sent_t_{};   // host time of the last send, per axis
   std::array<bool, 3> ever_sent_{};
-  std::array<double, 3> bump_offset_{};    // bumpless transfer
+  std::array<double, 3> bump_offset_{};  // bumpless transfer
   double bump_t_s_ = 0;
-  std::uint64_t samples_ = 0;              // accepted samples since start
-  std::uint64_t method_samples_ = 0;       // samples since the method last changed
+  std::uint64_t samples_ = 0;         // accepted samples since start
+  std::uint64_t method_samples_ = 0;  // samples since the method last changed
   double last_stamp_s_ = 0;
   bool prime_pids_ = false;
   bool retuned_ = false;  // reconfigure() since the last active step: bumpless transfer
   std::array<AxisMotion, 3> motion_{};  // each axis where its command takes effect (this step)
-  AxisArray pid_output_{};   // the PIDs' last outputs
-  double pid_t_s_ = 0;       // the sample time of their last iteration
+  AxisArray pid_output_{};              // the PIDs' last outputs
+  double pid_t_s_ = 0;                  // the sample time of their last iteration
   bool pid_has_time_ = false;
   StepResult result_;
 };

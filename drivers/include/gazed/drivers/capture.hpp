@@ -9,6 +9,7 @@
 // strict parser of the format, and a parser of `socat -v -x` transcripts into the same records.
 
 #include "gazed/common/enum_names.hpp"
+#include "gazed/drivers/wire_text.hpp"  // name()
 
 #include <chrono>
 #include <cstdint>
@@ -22,21 +23,17 @@
 namespace gazed::drivers {
 
 enum class CapturePort : std::uint8_t { val, motor };
-inline constexpr auto kCapturePortNames = common::make_enum_names<CapturePort>(
-    {{CapturePort::val, "val"}, {CapturePort::motor, "motor"}});
-constexpr const auto& enum_names(CapturePort) { return kCapturePortNames; }
+constexpr auto enum_names(CapturePort) {
+  return common::make_enum_names<CapturePort>({"val", "motor"});
+}
 
 enum class CaptureDirection : std::uint8_t {
   rx,  ///< bytes the daemon received from the device
   tx,  ///< bytes the daemon sent
 };
-inline constexpr auto kCaptureDirectionNames = common::make_enum_names<CaptureDirection>(
-    {{CaptureDirection::rx, "rx"}, {CaptureDirection::tx, "tx"}});
-constexpr const auto& enum_names(CaptureDirection) { return kCaptureDirectionNames; }
-
-/// The words of a record line ("val", "motor"; "rx", "tx").
-constexpr std::string_view name(CapturePort port) { return common::enum_name(port); }
-constexpr std::string_view name(CaptureDirection dir) { return common::enum_name(dir); }
+constexpr auto enum_names(CaptureDirection) {
+  return common::make_enum_names<CaptureDirection>({"rx", "tx"});
+}
 
 struct CaptureRecord {
   double t_s = 0;  ///< seconds since the capture began (a multiple of 1 µs once written)
@@ -61,12 +58,9 @@ enum class CaptureEventKind : std::uint8_t {
   shutdown,  ///< SIGTERM or SIGINT (or --duration): the daemon stops the motors
   tick,      ///< the daemon's deadline timer fired
 };
-inline constexpr auto kCaptureEventKindNames =
-    common::make_enum_names<CaptureEventKind>({{CaptureEventKind::up, "up"},
-                                               {CaptureEventKind::down, "down"},
-                                               {CaptureEventKind::shutdown, "shutdown"},
-                                               {CaptureEventKind::tick, "tick"}});
-constexpr const auto& enum_names(CaptureEventKind) { return kCaptureEventKindNames; }
+constexpr auto enum_names(CaptureEventKind) {
+  return common::make_enum_names<CaptureEventKind>({"up", "down", "shutdown", "tick"});
+}
 
 /// Highest port number of an event: 0 VAL, 1 the shared motor line (or the tilt's), 2 and 3
 /// the pans' lines of a head with one controller per axis.

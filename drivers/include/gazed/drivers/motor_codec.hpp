@@ -64,16 +64,13 @@ enum class MotorReplyReject : std::uint8_t {
   not_a_number,   ///< an angle or free count that is not a decimal (free: not an integer)
   out_of_range,   ///< |angle| > 360 deg, or free > kMotorFreeSlotsMax
 };
-inline constexpr auto kMotorReplyRejectNames =
-    common::make_enum_names<MotorReplyReject>({{MotorReplyReject::too_long, "too_long"},
-                                               {MotorReplyReject::unknown_reply, "unknown_reply"},
-                                               {MotorReplyReject::field_count, "field_count"},
-                                               {MotorReplyReject::not_a_number, "not_a_number"},
-                                               {MotorReplyReject::out_of_range, "out_of_range"}});
-constexpr const auto& enum_names(MotorReplyReject) { return kMotorReplyRejectNames; }
+constexpr auto enum_names(MotorReplyReject) {
+  return common::make_enum_names<MotorReplyReject>(
+      {"too_long", "unknown_reply", "field_count", "not_a_number", "out_of_range"});
+}
+inline constexpr const auto& kMotorReplyRejectNames = common::enum_table<MotorReplyReject>();
 inline constexpr std::size_t kMotorReplyRejectCount = kMotorReplyRejectNames.size();
-constexpr std::string_view name(MotorReplyReject r) { return common::enum_name(r); }
-using MotorReplyRejectCounters = Counters<MotorReplyReject, kMotorReplyRejectCount>;
+using MotorReplyRejectCounters = Counters<MotorReplyReject>;
 
 /// Parses one reply line without its terminator (fields separated by runs of blanks).
 /// Position angles may carry any number of decimals.
@@ -111,17 +108,14 @@ enum class MotorCommandReject : std::uint8_t {
   not_a_number,       ///< a value that is not a decimal
   too_many_decimals,  ///< more than three fraction digits
 };
-inline constexpr auto kMotorCommandRejectNames = common::make_enum_names<MotorCommandReject>(
-    {{MotorCommandReject::too_long, "too_long"},
-     {MotorCommandReject::unknown_command, "unknown_command"},
-     {MotorCommandReject::field_count, "field_count"},
-     {MotorCommandReject::wrong_axis, "wrong_axis"},
-     {MotorCommandReject::not_a_number, "not_a_number"},
-     {MotorCommandReject::too_many_decimals, "too_many_decimals"}});
-constexpr const auto& enum_names(MotorCommandReject) { return kMotorCommandRejectNames; }
+constexpr auto enum_names(MotorCommandReject) {
+  return common::make_enum_names<MotorCommandReject>({"too_long", "unknown_command", "field_count",
+                                                      "wrong_axis", "not_a_number",
+                                                      "too_many_decimals"});
+}
+inline constexpr const auto& kMotorCommandRejectNames = common::enum_table<MotorCommandReject>();
 inline constexpr std::size_t kMotorCommandRejectCount = kMotorCommandRejectNames.size();
-constexpr std::string_view name(MotorCommandReject r) { return common::enum_name(r); }
-using MotorCommandRejectCounters = Counters<MotorCommandReject, kMotorCommandRejectCount>;
+using MotorCommandRejectCounters = Counters<MotorCommandReject>;
 
 /// One decoded command line. !command is a syntax error: the controller answers E1.
 /// Limits are not checked here (a value beyond them is the controller's E2).

@@ -51,13 +51,9 @@ enum class MotorLinkState : std::uint8_t {
   fault,         ///< E3 or "Q FAULT" seen: nothing is sent until the owner calls stop()
   unresponsive,  ///< a reply timed out: only Q probes are sent until one is answered
 };
-inline constexpr auto kMotorLinkStateNames =
-    common::make_enum_names<MotorLinkState>({{MotorLinkState::ok, "ok"},
-                                             {MotorLinkState::stopping, "stopping"},
-                                             {MotorLinkState::fault, "fault"},
-                                             {MotorLinkState::unresponsive, "unresponsive"}});
-constexpr const auto& enum_names(MotorLinkState) { return kMotorLinkStateNames; }
-constexpr std::string_view name(MotorLinkState s) { return common::enum_name(s); }
+constexpr auto enum_names(MotorLinkState) {
+  return common::make_enum_names<MotorLinkState>({"ok", "stopping", "fault", "unresponsive"});
+}
 
 /// Counted events of the link, with names for status output.
 enum class MotorLinkEvent : std::uint8_t {
@@ -82,31 +78,21 @@ enum class MotorLinkEvent : std::uint8_t {
   fault_entered,
   recovered,  ///< a Q probe was answered after a timeout
 };
-inline constexpr auto kMotorLinkEventNames = common::make_enum_names<MotorLinkEvent>(
-    {{MotorLinkEvent::command_sent, "command_sent"},
-     {MotorLinkEvent::ack, "ack"},
-     {MotorLinkEvent::position_reply, "position_reply"},
-     {MotorLinkEvent::state_reply, "state_reply"},
-     {MotorLinkEvent::error_syntax, "error_syntax"},
-     {MotorLinkEvent::error_range, "error_range"},
-     {MotorLinkEvent::error_fault, "error_fault"},
-     {MotorLinkEvent::invalid_reply, "invalid_reply"},
-     {MotorLinkEvent::velocity_replaced, "velocity_replaced"},
-     {MotorLinkEvent::velocity_unchanged, "velocity_unchanged"},
-     {MotorLinkEvent::velocity_clamped, "velocity_clamped"},
-     {MotorLinkEvent::angle_clamped, "angle_clamped"},
-     {MotorLinkEvent::refused_non_finite, "refused_non_finite"},
-     {MotorLinkEvent::refused_axis, "refused_axis"},
-     {MotorLinkEvent::discarded_by_stop, "discarded_by_stop"},
-     {MotorLinkEvent::reply_timeout, "reply_timeout"},
-     {MotorLinkEvent::late_reply, "late_reply"},
-     {MotorLinkEvent::unsolicited_reply, "unsolicited_reply"},
-     {MotorLinkEvent::fault_entered, "fault_entered"},
-     {MotorLinkEvent::recovered, "recovered"}});
-constexpr const auto& enum_names(MotorLinkEvent) { return kMotorLinkEventNames; }
+constexpr auto enum_names(MotorLinkEvent) {
+  return common::make_enum_names<MotorLinkEvent>({"command_sent",       "ack",
+                                                  "position_reply",     "state_reply",
+                                                  "error_syntax",       "error_range",
+                                                  "error_fault",        "invalid_reply",
+                                                  "velocity_replaced",  "velocity_unchanged",
+                                                  "velocity_clamped",   "angle_clamped",
+                                                  "refused_non_finite", "refused_axis",
+                                                  "discarded_by_stop",  "reply_timeout",
+                                                  "late_reply",         "unsolicited_reply",
+                                                  "fault_entered",      "recovered"});
+}
+inline constexpr const auto& kMotorLinkEventNames = common::enum_table<MotorLinkEvent>();
 inline constexpr std::size_t kMotorLinkEventCount = kMotorLinkEventNames.size();
-constexpr std::string_view name(MotorLinkEvent e) { return common::enum_name(e); }
-using MotorLinkEventCounters = Counters<MotorLinkEvent, kMotorLinkEventCount>;
+using MotorLinkEventCounters = Counters<MotorLinkEvent>;
 
 /// What the owner is told about as replies arrive (besides the counters).
 struct MotorLinkReport {

@@ -113,19 +113,14 @@ enum class ProbocomEvent : std::uint8_t {
   refused,        ///< VAL answered "?"
   invalid_reply,  ///< a reply line broke a line rule (the reason is in rejections())
 };
-inline constexpr auto kProbocomEventNames =
-    common::make_enum_names<ProbocomEvent>({{ProbocomEvent::request_sent, "request_sent"},
-                                            {ProbocomEvent::sample, "sample"},
-                                            {ProbocomEvent::timeout, "timeout"},
-                                            {ProbocomEvent::stale_reply, "stale_reply"},
-                                            {ProbocomEvent::unsolicited, "unsolicited"},
-                                            {ProbocomEvent::wrong_kind, "wrong_kind"},
-                                            {ProbocomEvent::refused, "refused"},
-                                            {ProbocomEvent::invalid_reply, "invalid_reply"}});
-constexpr const auto& enum_names(ProbocomEvent) { return kProbocomEventNames; }
+constexpr auto enum_names(ProbocomEvent) {
+  return common::make_enum_names<ProbocomEvent>({"request_sent", "sample", "timeout", "stale_reply",
+                                                 "unsolicited", "wrong_kind", "refused",
+                                                 "invalid_reply"});
+}
+inline constexpr const auto& kProbocomEventNames = common::enum_table<ProbocomEvent>();
 inline constexpr std::size_t kProbocomEventCount = kProbocomEventNames.size();
-constexpr std::string_view name(ProbocomEvent e) { return common::enum_name(e); }
-using ProbocomEventCounters = Counters<ProbocomEvent, kProbocomEventCount>;
+using ProbocomEventCounters = Counters<ProbocomEvent>;
 
 /// A sample with its time. PROTOCOLS.md: VAL takes the sample between the request and the
 /// reply, so it is stamped at the reply's arrival minus half the round trip, that is midway

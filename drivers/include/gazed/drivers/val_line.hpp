@@ -28,17 +28,13 @@ enum class ValLineReject : std::uint8_t {
   position_range,  ///< |X|, |Y| or |Z| > 3000 mm (compound lines)
   angle_range,     ///< an angle (O, A, T or a joint) outside [-360, 360] deg
 };
-inline constexpr auto kValLineRejectNames =
-    common::make_enum_names<ValLineReject>({{ValLineReject::too_long, "too_long"},
-                                            {ValLineReject::unknown_tag, "unknown_tag"},
-                                            {ValLineReject::field_count, "field_count"},
-                                            {ValLineReject::not_a_number, "not_a_number"},
-                                            {ValLineReject::position_range, "position_range"},
-                                            {ValLineReject::angle_range, "angle_range"}});
-constexpr const auto& enum_names(ValLineReject) { return kValLineRejectNames; }
+constexpr auto enum_names(ValLineReject) {
+  return common::make_enum_names<ValLineReject>(
+      {"too_long", "unknown_tag", "field_count", "not_a_number", "position_range", "angle_range"});
+}
+inline constexpr const auto& kValLineRejectNames = common::enum_table<ValLineReject>();
 inline constexpr std::size_t kValLineRejectCount = kValLineRejectNames.size();
-constexpr std::string_view name(ValLineReject r) { return common::enum_name(r); }
-using ValLineRejectCounters = Counters<ValLineReject, kValLineRejectCount>;
+using ValLineRejectCounters = Counters<ValLineReject>;
 
 /// The tags of one of VAL's links.
 struct ValLineSyntax {

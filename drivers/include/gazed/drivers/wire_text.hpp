@@ -3,6 +3,8 @@
 // (encoders never allocate), counters indexed by an enum, the strict decimal parser and the
 // fixed-point formatter, and the splitting of a line into fields. Pure: no I/O, no locale.
 
+#include "gazed/common/enum_names.hpp"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -34,9 +36,16 @@ class FixedText {
   std::size_t size_ = 0;
 };
 
-/// One counter per value of an enum whose values are 0 .. N-1. The names for status output
-/// live beside each enum (a dense common::EnumNames table: names[i] labels counts()[i]).
-template <class Enum, std::size_t N>
+/// The name of a drivers/ enum with a table (common::enum_name): name(ValLineReject::too_long)
+/// is "too_long", the word of the status output, the docs and the captures.
+template <common::NamedEnum Enum>
+constexpr std::string_view name(Enum value) {
+  return common::enum_name(value);
+}
+
+/// One counter per value of an enum whose values are 0 .. N-1, N from the enum's table by
+/// default. The names for status output are the table's (names[i] labels counts()[i]).
+template <class Enum, std::size_t N = common::enum_count<Enum>()>
 class Counters {
  public:
   static constexpr std::size_t size() { return N; }

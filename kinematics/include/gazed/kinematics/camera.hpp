@@ -32,12 +32,10 @@ struct StereoView {
 };
 
 enum class StereoStatus { ok, too_few_views, degenerate, non_finite_input };
-inline constexpr auto kStereoStatusNames = common::make_enum_names<StereoStatus>(
-    {{StereoStatus::ok, "ok"},
-     {StereoStatus::too_few_views, "fewer than two views"},
-     {StereoStatus::degenerate, "rays parallel or views degenerate"},
-     {StereoStatus::non_finite_input, "non-finite input"}});
-constexpr const auto& enum_names(StereoStatus) { return kStereoStatusNames; }
+constexpr auto enum_names(StereoStatus) {
+  return common::make_enum_names<StereoStatus>(
+      {"ok", "fewer than two views", "rays parallel or views degenerate", "non-finite input"});
+}
 constexpr const char* to_string(StereoStatus s) { return common::enum_c_str(s, "unknown"); }
 
 struct StereoResult {

@@ -11,9 +11,7 @@
 namespace gazed::kin {
 
 enum class Side { left, right };
-inline constexpr auto kSideNames =
-    common::make_enum_names<Side>({{Side::left, "left"}, {Side::right, "right"}});
-constexpr const auto& enum_names(Side) { return kSideNames; }
+constexpr auto enum_names(Side) { return common::make_enum_names<Side>({"left", "right"}); }
 
 /// Head configuration (TR394 2.1 "Head"): shared tilt phi and the two pans theta_L, theta_R, rad.
 struct HeadAngles {
@@ -33,14 +31,11 @@ enum class AimStatus {
   tilt_out_of_range,   ///< aimable, but the tilt is outside the configured range
   pan_out_of_range,    ///< aimable, but a pan is outside the configured range
 };
-inline constexpr auto kAimStatusNames = common::make_enum_names<AimStatus>(
-    {{AimStatus::ok, "ok"},
-     {AimStatus::non_finite_input, "non-finite input"},
-     {AimStatus::inside_tilt_circle, "target inside the tilt offset circle"},
-     {AimStatus::behind_head, "target behind the head"},
-     {AimStatus::tilt_out_of_range, "tilt out of range"},
-     {AimStatus::pan_out_of_range, "pan out of range"}});
-constexpr const auto& enum_names(AimStatus) { return kAimStatusNames; }
+constexpr auto enum_names(AimStatus) {
+  return common::make_enum_names<AimStatus>(
+      {"ok", "non-finite input", "target inside the tilt offset circle", "target behind the head",
+       "tilt out of range", "pan out of range"});
+}
 constexpr const char* to_string(AimStatus s) { return common::enum_c_str(s, "unknown"); }
 
 /// Largest |coordinate| (mm) of a target in EYE coordinates that aim accepts: squares and the

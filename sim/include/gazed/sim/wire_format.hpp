@@ -39,9 +39,9 @@ inline std::size_t reply_bytes(const drivers::MotorReply& reply) {
 
 enum class ValProtocol : unsigned char { robotalk, probocom };
 /// The words of the command lines (`--protocol robotalk`) and the configuration.
-inline constexpr auto kValProtocolNames = common::make_enum_names<ValProtocol>(
-    {{ValProtocol::robotalk, "robotalk"}, {ValProtocol::probocom, "probocom"}});
-constexpr const auto& enum_names(ValProtocol) { return kValProtocolNames; }
+constexpr auto enum_names(ValProtocol) {
+  return common::make_enum_names<ValProtocol>({"robotalk", "probocom"});
+}
 
 /// What VAL's programs (drivers/val/) print for a compound transformation (X, Y, Z mm; O, A,
 /// T deg): robotalk `C <X> <Y> <Z> <O> <A> <T>\r\n`, one decimal (drivers::format_fixed: the
@@ -56,6 +56,7 @@ std::string format_val_location(ValProtocol protocol, const std::array<double, 6
 
 /// The six numbers of a frame as the host's decoder reads them (drivers::parse_val_line with
 /// the protocol's tags), or nullopt when the host would drop the line.
-std::optional<std::array<double, 6>> parse_val_location(ValProtocol protocol, std::string_view frame);
+std::optional<std::array<double, 6>> parse_val_location(ValProtocol protocol,
+                                                        std::string_view frame);
 
 }  // namespace gazed::sim

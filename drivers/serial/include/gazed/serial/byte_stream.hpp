@@ -28,9 +28,7 @@ namespace gazed::serial {
 
 /// rx: bytes the daemon received from the device; tx: bytes it sent (PROTOCOLS.md "Captures").
 enum class Direction : std::uint8_t { rx, tx };
-inline constexpr auto kDirectionNames =
-    common::make_enum_names<Direction>({{Direction::rx, "rx"}, {Direction::tx, "tx"}});
-constexpr const auto& enum_names(Direction) { return kDirectionNames; }
+constexpr auto enum_names(Direction) { return common::make_enum_names<Direction>({"rx", "tx"}); }
 inline std::string_view to_string(Direction dir) {
   return common::enum_name(dir, "(invalid direction)");
 }
@@ -59,13 +57,10 @@ enum class CloseReason : std::uint8_t {
   end_of_data,  ///< a replayed capture ran out
 };
 /// The reason as logged and written in a capture's "# event ... down" line.
-inline constexpr auto kCloseReasonNames =
-    common::make_enum_names<CloseReason>({{CloseReason::stopped, "stopped"},
-                                          {CloseReason::end_of_file, "end of file"},
-                                          {CloseReason::read_error, "read error"},
-                                          {CloseReason::write_error, "write error"},
-                                          {CloseReason::end_of_data, "end of data"}});
-constexpr const auto& enum_names(CloseReason) { return kCloseReasonNames; }
+constexpr auto enum_names(CloseReason) {
+  return common::make_enum_names<CloseReason>(
+      {"stopped", "end of file", "read error", "write error", "end of data"});
+}
 inline std::string_view to_string(CloseReason reason) {
   return common::enum_name(reason, "(invalid close reason)");
 }
@@ -83,11 +78,9 @@ struct StreamEvent {
   unsigned attempt = 0;  ///< open_failed: consecutive failed attempts, 1 for the first
   std::chrono::milliseconds retry_in{0};  ///< closed (not stopped) and open_failed
 };
-inline constexpr auto kStreamEventKindNames =
-    common::make_enum_names<StreamEvent::Kind>({{StreamEvent::Kind::opened, "opened"},
-                                                {StreamEvent::Kind::closed, "closed"},
-                                                {StreamEvent::Kind::open_failed, "open failed"}});
-constexpr const auto& enum_names(StreamEvent::Kind) { return kStreamEventKindNames; }
+constexpr auto enum_names(StreamEvent::Kind) {
+  return common::make_enum_names<StreamEvent::Kind>({"opened", "closed", "open failed"});
+}
 inline std::string_view to_string(StreamEvent::Kind kind) {
   return common::enum_name(kind, "(invalid event kind)");
 }
@@ -98,11 +91,9 @@ enum class WriteResult : std::uint8_t {
   refused_closed,  ///< the device is closed (or the stream stopped): nothing was queued
   refused_full,    ///< the bytes do not fit in the write queue's bound: nothing was queued
 };
-inline constexpr auto kWriteResultNames =
-    common::make_enum_names<WriteResult>({{WriteResult::queued, "queued"},
-                                          {WriteResult::refused_closed, "refused: closed"},
-                                          {WriteResult::refused_full, "refused: queue full"}});
-constexpr const auto& enum_names(WriteResult) { return kWriteResultNames; }
+constexpr auto enum_names(WriteResult) {
+  return common::make_enum_names<WriteResult>({"queued", "refused: closed", "refused: queue full"});
+}
 inline std::string_view to_string(WriteResult result) {
   return common::enum_name(result, "(invalid write result)");
 }

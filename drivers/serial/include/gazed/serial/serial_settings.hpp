@@ -19,19 +19,17 @@ namespace gazed::serial {
 /// Names as in the configuration and describe() ("none", "even", ...); read them back with
 /// common::enum_from_name<Parity>.
 enum class Parity { none, even, odd };
-inline constexpr auto kParityNames = common::make_enum_names<Parity>(
-    {{Parity::none, "none"}, {Parity::even, "even"}, {Parity::odd, "odd"}});
-constexpr const auto& enum_names(Parity) { return kParityNames; }
+constexpr auto enum_names(Parity) {
+  return common::make_enum_names<Parity>({"none", "even", "odd"});
+}
 inline std::string_view to_string(Parity parity) {
   return common::enum_name(parity, "(invalid parity)");
 }
 
 enum class FlowControl { none, rtscts, xonxoff };
-inline constexpr auto kFlowControlNames =
-    common::make_enum_names<FlowControl>({{FlowControl::none, "none"},
-                                          {FlowControl::rtscts, "rtscts"},
-                                          {FlowControl::xonxoff, "xonxoff"}});
-constexpr const auto& enum_names(FlowControl) { return kFlowControlNames; }
+constexpr auto enum_names(FlowControl) {
+  return common::make_enum_names<FlowControl>({"none", "rtscts", "xonxoff"});
+}
 inline std::string_view to_string(FlowControl flow_control) {
   return common::enum_name(flow_control, "(invalid flow control)");
 }
@@ -39,8 +37,8 @@ inline std::string_view to_string(FlowControl flow_control) {
 /// How a line is framed on the wire. Boundary units are in the names (baud is bits per second).
 struct SerialSettings {
   unsigned baud =
-      9600;  ///< one of the standard rates 50..4000000 (those with a termios B-constant)
-  int data_bits = 8;     ///< 5..8
+      9600;           ///< one of the standard rates 50..4000000 (those with a termios B-constant)
+  int data_bits = 8;  ///< 5..8
   Parity parity = Parity::none;
   int stop_bits = 1;  ///< 1 or 2
   FlowControl flow_control = FlowControl::none;
