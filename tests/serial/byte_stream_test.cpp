@@ -49,9 +49,10 @@ TEST(StreamHooks, ReadChunksAreCountedRecordedThenHandedOn) {
   std::vector<Logged> log;
   StreamHooks hooks("val");
   hooks.set_recorder(std::make_shared<LogRecorder>(log));
-  hooks.set_handlers({.on_read = [&](Clock::time_point t, std::string_view bytes) {
-                        log.push_back({"handler", t, "", Direction::rx, std::string(bytes)});
-                      },
+  hooks.set_handlers({.on_read =
+                          [&](Clock::time_point t, std::string_view bytes) {
+                            log.push_back({"handler", t, "", Direction::rx, std::string(bytes)});
+                          },
                       .on_event = {}});
   const Clock::time_point t1{1500ms};
   const Clock::time_point t2{1600ms};
@@ -106,14 +107,6 @@ TEST(Clocks, SteadyClockFollowsStdSteadyClock) {
   const auto after = std::chrono::steady_clock::now();
   EXPECT_LE(before.time_since_epoch(), t.time_since_epoch());
   EXPECT_LE(t.time_since_epoch(), after.time_since_epoch());
-}
-
-TEST(TextOfEnums, AreTheDocumentedWords) {
-  EXPECT_EQ(to_string(Direction::rx), "rx");
-  EXPECT_EQ(to_string(Direction::tx), "tx");
-  EXPECT_EQ(to_string(CloseReason::read_error), "read error");
-  EXPECT_EQ(to_string(StreamEvent::Kind::open_failed), "open failed");
-  EXPECT_EQ(to_string(WriteResult::refused_full), "refused: queue full");
 }
 
 TEST(SerialLineWithoutDevice, BadOptionsThrowNamingTheProblem) {

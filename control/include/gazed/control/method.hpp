@@ -3,6 +3,8 @@
 // stabilizer, the configuration (config::StabilizationConfig, YAML stabilization.mode and
 // stabilization.pid_input) and the control socket share.
 
+#include "gazed/common/enum_names.hpp"
+
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -11,9 +13,14 @@ namespace gazed::control {
 
 /// TR394 5 (differencing), 6.1 (jacobian), 8's plan (predictive).
 enum class Method : std::uint8_t { predictive, differencing, jacobian };
+constexpr auto enum_names(Method) {
+  return common::make_enum_names<Method>({"predictive", "differencing", "jacobian"});
+}
 /// "predictive", "differencing", "jacobian"; "unknown" for a value that is none of them.
-const char* to_string(Method m);
-std::optional<Method> method_from_string(std::string_view name);
+constexpr const char* to_string(Method m) { return common::enum_c_str(m, "unknown"); }
+constexpr std::optional<Method> method_from_string(std::string_view name) {
+  return common::enum_from_name<Method>(name);
+}
 /// No method: what StabilizerConfig::method holds until it is set (check_config refuses it).
 inline constexpr Method kMethodNotSet = static_cast<Method>(0xff);
 
@@ -27,8 +34,12 @@ enum class PidInput : std::uint8_t {
   /// (a reading of TR394 6.1's "desired and current actual eye velocities").
   velocity_error,
 };
+/// The configuration's words (config's stabilization.pid_input).
+constexpr auto enum_names(PidInput) {
+  return common::make_enum_names<PidInput>({"desired_velocity", "velocity_error"});
+}
 /// "desired_velocity", "velocity_error"; "unknown" for a value that is neither.
-const char* to_string(PidInput p);
+constexpr const char* to_string(PidInput p) { return common::enum_c_str(p, "unknown"); }
 /// No input: what StabilizerConfig::pid_input holds until it is set (check_config refuses it).
 inline constexpr PidInput kPidInputNotSet = static_cast<PidInput>(0xff);
 

@@ -16,6 +16,7 @@
 //    for the motor's lag) and the angle error between the aim at the predicted pose and the
 //    motor's angle (dead-reckoned from the commands, corrected by read-backs) is fed back.
 
+#include "gazed/common/enum_names.hpp"
 #include "gazed/control/axis_model.hpp"
 #include "gazed/control/estimator.hpp"
 #include "gazed/control/gaze_rate.hpp"
@@ -108,7 +109,13 @@ enum class Status : std::uint8_t {
   non_finite,          ///< a computation was not finite: the head is held
   invalid_config,      ///< check_config failed: nothing is ever sent
 };
-const char* to_string(Status s);
+/// The words of the daemon's status ("stabilizer_status") and gazesim's JSON.
+constexpr auto enum_names(Status) {
+  return common::make_enum_names<Status>(
+      {"ok", "warming up", "holding", "target unreachable", "no target", "no data",
+       "motor angles unknown", "bad sample", "non-finite result", "invalid configuration"});
+}
+constexpr const char* to_string(Status s) { return common::enum_c_str(s, "unknown"); }
 
 /// One stamped VAL location as the host received it (drivers/: robotalk or probocom).
 struct PoseSample {
@@ -221,7 +228,9 @@ class Stabilizer {
   };
   Timing timing(double t_now, const MotorLineTiming& line) const;
   MotorLineTiming immediate_line(double t_now_s) const;
-  const AxisLimits& limits(std::size_t axis) const { return axis == 0 ? config_.tilt_limits : config_.pan_limits; }
+  const AxisLimits& limits(std::size_t axis) const {
+    return axis == 0 ? config_.tilt_limits : config_.pan_limits;
+  }
   bool in_range(const AxisArray& aim) const;
   /// The method's desired velocities; false with result_.status set when there are none.
   bool predictive(const Timing& tm, AxisArray& desired);
@@ -253,19 +262,19 @@ class Stabilizer {
   std::uint64_t target_generation_ = 0;  // counts set_target calls (history aims cache on it)
   bool holding_ = false;
 
-  std::array<double, 3> last_command_{};   // rad/s, as last sent
-  std::array<double, 3> last_sent_t_{};    // host time of the last send, per axis
+  std::array<double, 3> last_command_{};  // rad/s, as last sent
+  std::array<double, 3> last_sent_t_{};   // host time of the last send, per axis
   std::array<bool, 3> ever_sent_{};
-  std::array<double, 3> bump_offset_{};    // bumpless transfer
+  std::array<double, 3> bump_offset_{};  // bumpless transfer
   double bump_t_s_ = 0;
-  std::uint64_t samples_ = 0;              // accepted samples since start
-  std::uint64_t method_samples_ = 0;       // samples since the method last changed
+  std::uint64_t samples_ = 0;         // accepted samples since start
+  std::uint64_t method_samples_ = 0;  // samples since the method last changed
   double last_stamp_s_ = 0;
   bool prime_pids_ = false;
   bool retuned_ = false;  // reconfigure() since the last active step: bumpless transfer
   std::array<AxisMotion, 3> motion_{};  // each axis where its command takes effect (this step)
-  AxisArray pid_output_{};   // the PIDs' last outputs
-  double pid_t_s_ = 0;       // the sample time of their last iteration
+  AxisArray pid_output_{};              // the PIDs' last outputs
+  double pid_t_s_ = 0;                  // the sample time of their last iteration
   bool pid_has_time_ = false;
   StepResult result_;
 };

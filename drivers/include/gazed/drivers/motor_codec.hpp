@@ -5,6 +5,7 @@
 //     host:  V<axis> <deg/s>\r   A<axis> <deg>\r   P<axis>\r   S\r   Q\r
 //     ctrl:  K\r\n   P<axis> <deg>\r\n   Q <OK|FAULT> <free>\r\n   E1\r\n   E2\r\n   E3\r\n
 
+#include "gazed/common/enum_names.hpp"
 #include "gazed/drivers/line_framer.hpp"
 #include "gazed/drivers/protocol_types.hpp"
 #include "gazed/drivers/wire_text.hpp"
@@ -46,6 +47,13 @@ std::optional<MotorLine> encode_motor_command_thousandths(MotorCommand::Kind kin
 /// 0 .. kMotorFreeSlotsMax.
 std::optional<MotorLine> encode_motor_reply(const MotorReply& reply);
 
+/// Bytes of the line on the wire, terminator included ("VL -5.730\r" is 10, "K\r\n" 3): the
+/// encoders' own output measured (allocation-free), so the codec is the one source of a motor
+/// frame's length (wire times, flow control). 0 for what the encoder refuses: it never reaches
+/// the wire.
+std::size_t motor_command_bytes(const MotorCommand& command);
+std::size_t motor_reply_bytes(const MotorReply& reply);
+
 // ---------------------------------------------------------------------------------------------
 // Host side: replies
 
@@ -56,11 +64,13 @@ enum class MotorReplyReject : std::uint8_t {
   not_a_number,   ///< an angle or free count that is not a decimal (free: not an integer)
   out_of_range,   ///< |angle| > 360 deg, or free > kMotorFreeSlotsMax
 };
-inline constexpr std::size_t kMotorReplyRejectCount = 5;
-inline constexpr std::array<std::string_view, kMotorReplyRejectCount> kMotorReplyRejectNames{
-    "too_long", "unknown_reply", "field_count", "not_a_number", "out_of_range"};
-constexpr std::string_view name(MotorReplyReject r) { return kMotorReplyRejectNames[static_cast<std::size_t>(r)]; }
-using MotorReplyRejectCounters = Counters<MotorReplyReject, kMotorReplyRejectCount>;
+constexpr auto enum_names(MotorReplyReject) {
+  return common::make_enum_names<MotorReplyReject>(
+      {"too_long", "unknown_reply", "field_count", "not_a_number", "out_of_range"});
+}
+inline constexpr const auto& kMotorReplyRejectNames = common::enum_table<MotorReplyReject>();
+inline constexpr std::size_t kMotorReplyRejectCount = kMotorReplyRejectNames.size();
+using MotorReplyRejectCounters = Counters<MotorReplyReject>;
 
 /// Parses one reply line without its terminator (fields separated by runs of blanks).
 /// Position angles may carry any number of decimals.
@@ -98,11 +108,14 @@ enum class MotorCommandReject : std::uint8_t {
   not_a_number,       ///< a value that is not a decimal
   too_many_decimals,  ///< more than three fraction digits
 };
-inline constexpr std::size_t kMotorCommandRejectCount = 6;
-inline constexpr std::array<std::string_view, kMotorCommandRejectCount> kMotorCommandRejectNames{
-    "too_long", "unknown_command", "field_count", "wrong_axis", "not_a_number", "too_many_decimals"};
-constexpr std::string_view name(MotorCommandReject r) { return kMotorCommandRejectNames[static_cast<std::size_t>(r)]; }
-using MotorCommandRejectCounters = Counters<MotorCommandReject, kMotorCommandRejectCount>;
+constexpr auto enum_names(MotorCommandReject) {
+  return common::make_enum_names<MotorCommandReject>({"too_long", "unknown_command", "field_count",
+                                                      "wrong_axis", "not_a_number",
+                                                      "too_many_decimals"});
+}
+inline constexpr const auto& kMotorCommandRejectNames = common::enum_table<MotorCommandReject>();
+inline constexpr std::size_t kMotorCommandRejectCount = kMotorCommandRejectNames.size();
+using MotorCommandRejectCounters = Counters<MotorCommandReject>;
 
 /// One decoded command line. !command is a syntax error: the controller answers E1.
 /// Limits are not checked here (a value beyond them is the controller's E2).

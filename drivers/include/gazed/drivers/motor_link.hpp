@@ -5,6 +5,7 @@
 // docs/protocols.md for the choices made where PROTOCOLS.md is silent.
 
 #include "gazed/drivers/controller_timing.hpp"
+#include "gazed/common/enum_names.hpp"
 #include "gazed/drivers/motor_codec.hpp"
 #include "gazed/drivers/protocol_types.hpp"
 #include "gazed/drivers/wire_text.hpp"
@@ -57,8 +58,9 @@ enum class MotorLinkState : std::uint8_t {
   fault,         ///< E3 or "Q FAULT" seen: nothing is sent until the owner calls stop()
   unresponsive,  ///< a reply timed out: only Q probes are sent until one is answered
 };
-inline constexpr std::array<std::string_view, 4> kMotorLinkStateNames{"ok", "stopping", "fault", "unresponsive"};
-constexpr std::string_view name(MotorLinkState s) { return kMotorLinkStateNames[static_cast<std::size_t>(s)]; }
+constexpr auto enum_names(MotorLinkState) {
+  return common::make_enum_names<MotorLinkState>({"ok", "stopping", "fault", "unresponsive"});
+}
 
 /// Counted events of the link, with names for status output.
 enum class MotorLinkEvent : std::uint8_t {
@@ -78,20 +80,26 @@ enum class MotorLinkEvent : std::uint8_t {
   refused_axis,        ///< an axis this controller does not drive
   discarded_by_stop,   ///< queued (unsent) commands dropped by stop()
   reply_timeout,
-  late_reply,          ///< a reply that cannot answer the oldest unanswered command: dropped
-  unsolicited_reply,   ///< a reply while nothing is unanswered: dropped
+  late_reply,         ///< a reply that cannot answer the oldest unanswered command: dropped
+  unsolicited_reply,  ///< a reply while nothing is unanswered: dropped
   fault_entered,
-  recovered,           ///< a Q probe was answered after a timeout
+  recovered,  ///< a Q probe was answered after a timeout
 };
-inline constexpr std::size_t kMotorLinkEventCount = 20;
-inline constexpr std::array<std::string_view, kMotorLinkEventCount> kMotorLinkEventNames{
-    "command_sent",       "ack",           "position_reply",    "state_reply",
-    "error_syntax",       "error_range",   "error_fault",       "invalid_reply",
-    "velocity_replaced",  "velocity_unchanged", "velocity_clamped", "angle_clamped",
-    "refused_non_finite", "refused_axis",  "discarded_by_stop", "reply_timeout",
-    "late_reply",         "unsolicited_reply", "fault_entered", "recovered"};
-constexpr std::string_view name(MotorLinkEvent e) { return kMotorLinkEventNames[static_cast<std::size_t>(e)]; }
-using MotorLinkEventCounters = Counters<MotorLinkEvent, kMotorLinkEventCount>;
+constexpr auto enum_names(MotorLinkEvent) {
+  return common::make_enum_names<MotorLinkEvent>({"command_sent",       "ack",
+                                                  "position_reply",     "state_reply",
+                                                  "error_syntax",       "error_range",
+                                                  "error_fault",        "invalid_reply",
+                                                  "velocity_replaced",  "velocity_unchanged",
+                                                  "velocity_clamped",   "angle_clamped",
+                                                  "refused_non_finite", "refused_axis",
+                                                  "discarded_by_stop",  "reply_timeout",
+                                                  "late_reply",         "unsolicited_reply",
+                                                  "fault_entered",      "recovered"});
+}
+inline constexpr const auto& kMotorLinkEventNames = common::enum_table<MotorLinkEvent>();
+inline constexpr std::size_t kMotorLinkEventCount = kMotorLinkEventNames.size();
+using MotorLinkEventCounters = Counters<MotorLinkEvent>;
 
 /// What the owner is told about as replies arrive (besides the counters).
 struct MotorLinkReport {
@@ -181,8 +189,6 @@ class MotorLink {
   /// True while a velocity or slew of `axis` waits for a slot in the window (set, not yet
   /// handed out by poll(), nor dropped by stop()).
   bool motion_queued(Axis axis) const { return motion_[axis_index(axis)].pending; }
-  /// Latest read-back of an axis (nullopt before the first P reply).
-  std::optional<MotorLinkReport> last_angle(Axis axis) const { return last_angle_[axis_index(axis)]; }
   const MotorLinkConfig& config() const { return config_; }
   const MotorLinkEventCounters& events() const { return events_; }
   const MotorReplyRejectCounters& reply_rejections() const { return decoder_.rejections(); }
@@ -217,8 +223,10 @@ class MotorLink {
   std::optional<MotorLine> send(Sent s);
   void check_timeout(double now_s);
   void schedule_read_backs(double now_s);
-  std::optional<MotorLinkReport> handle_reply(const MotorReply& reply, double now_s, std::size_t bytes);
-  std::optional<MotorLinkReport> enter_fault(const Sent& answered, const MotorReply& reply, double now_s);
+  std::optional<MotorLinkReport> handle_reply(const MotorReply& reply, double now_s,
+                                              std::size_t bytes);
+  std::optional<MotorLinkReport> enter_fault(const Sent& answered, const MotorReply& reply,
+                                             double now_s);
   void forget_velocities();
   void resend_stop();
   const Sent& oldest() const { return in_flight_[in_flight_head_]; }
@@ -247,7 +255,6 @@ class MotorLink {
   std::array<Velocity, 3> velocity_{};
   std::array<double, 3> next_read_back_s_{};
   bool started_ = false;
-  std::array<std::optional<MotorLinkReport>, 3> last_angle_{};
   ControllerTiming timing_;
   std::size_t reply_bytes_ = 0;  // bytes of the reply line being read
 };
@@ -269,18 +276,25 @@ class MotorLinks {
   MotorLink& line(std::size_t i) { return links_[i]; }
   const MotorLink& line(std::size_t i) const { return links_[i]; }
   /// The line that drives an axis.
-  std::size_t line_of(Axis axis) const { return topology_ == MotorTopology::shared_line ? 0 : axis_index(axis); }
+  std::size_t line_of(Axis axis) const {
+    return topology_ == MotorTopology::shared_line ? 0 : axis_index(axis);
+  }
   MotorLink& link_for(Axis axis) { return links_[line_of(axis)]; }
 
-  MotorRequest set_velocity(Axis axis, double velocity_dps) { return link_for(axis).set_velocity(axis, velocity_dps); }
-  MotorRequest slew_to(Axis axis, double angle_deg) { return link_for(axis).slew_to(axis, angle_deg); }
+  MotorRequest set_velocity(Axis axis, double velocity_dps) {
+    return link_for(axis).set_velocity(axis, velocity_dps);
+  }
+  MotorRequest slew_to(Axis axis, double angle_deg) {
+    return link_for(axis).slew_to(axis, angle_deg);
+  }
   /// S on every line.
   void stop();
   /// MotorLink::retune on every line.
   std::optional<std::string> retune(double position_period_s, const LinkLimits& limits);
 
  private:
-  static MotorLinkConfig config_for(MotorTopology topology, const MotorLinkConfig& base, std::size_t line);
+  static MotorLinkConfig config_for(MotorTopology topology, const MotorLinkConfig& base,
+                                    std::size_t line);
   MotorTopology topology_;
   std::array<MotorLink, 3> links_;
 };

@@ -6,6 +6,8 @@
 // drivers/' field formatters (the ones encode_robotalk and encode_probocom_reply use) and are
 // read back with drivers/' line parser.
 
+#include "gazed/common/enum_names.hpp"
+#include "gazed/drivers/motor_codec.hpp"
 #include "gazed/drivers/protocol_types.hpp"
 
 #include <array>
@@ -27,6 +29,10 @@ std::string format_command(const drivers::MotorCommand& command);
 std::string format_reply(const drivers::MotorReply& reply);
 
 enum class ValProtocol : unsigned char { robotalk, probocom };
+/// The words of the command lines (`--protocol robotalk`) and the configuration.
+constexpr auto enum_names(ValProtocol) {
+  return common::make_enum_names<ValProtocol>({"robotalk", "probocom"});
+}
 
 /// What VAL's programs (drivers/val/) print for a compound transformation (X, Y, Z mm; O, A,
 /// T deg): robotalk `C <X> <Y> <Z> <O> <A> <T>\r\n`, one decimal (drivers::format_fixed: the

@@ -11,6 +11,7 @@
 // Bytes are carried in std::string_view: any byte value, NUL included; a chunk need not be a
 // whole frame (PROTOCOLS.md "Captures").
 
+#include "gazed/common/enum_names.hpp"
 #include "gazed/serial/clock.hpp"
 
 #include <chrono>
@@ -27,7 +28,10 @@ namespace gazed::serial {
 
 /// rx: bytes the daemon received from the device; tx: bytes it sent (PROTOCOLS.md "Captures").
 enum class Direction : std::uint8_t { rx, tx };
-std::string_view to_string(Direction dir);
+constexpr auto enum_names(Direction) { return common::make_enum_names<Direction>({"rx", "tx"}); }
+inline std::string_view to_string(Direction dir) {
+  return common::enum_name(dir, "(invalid direction)");
+}
 
 /// The recorder hook: one call for every chunk read and every chunk written, in time order.
 /// A capture writer implements it (t relative to its own start, PROTOCOLS.md "Captures").
@@ -52,7 +56,14 @@ enum class CloseReason : std::uint8_t {
   write_error,  ///< write failed
   end_of_data,  ///< a replayed capture ran out
 };
-std::string_view to_string(CloseReason reason);
+/// The reason as logged and written in a capture's "# event ... down" line.
+constexpr auto enum_names(CloseReason) {
+  return common::make_enum_names<CloseReason>(
+      {"stopped", "end of file", "read error", "write error", "end of data"});
+}
+inline std::string_view to_string(CloseReason reason) {
+  return common::enum_name(reason, "(invalid close reason)");
+}
 
 struct StreamEvent {
   enum class Kind : std::uint8_t {
@@ -63,11 +74,16 @@ struct StreamEvent {
   Kind kind = Kind::opened;
   CloseReason reason = CloseReason::stopped;  ///< closed only
   std::error_code error;                      ///< closed (not for stopped or EOF), open_failed
-  std::string message;     ///< one line for a log, naming the port, the path and the failed call
-  unsigned attempt = 0;    ///< open_failed: consecutive failed attempts, 1 for the first
+  std::string message;   ///< one line for a log, naming the port, the path and the failed call
+  unsigned attempt = 0;  ///< open_failed: consecutive failed attempts, 1 for the first
   std::chrono::milliseconds retry_in{0};  ///< closed (not stopped) and open_failed
 };
-std::string_view to_string(StreamEvent::Kind kind);
+constexpr auto enum_names(StreamEvent::Kind) {
+  return common::make_enum_names<StreamEvent::Kind>({"opened", "closed", "open failed"});
+}
+inline std::string_view to_string(StreamEvent::Kind kind) {
+  return common::enum_name(kind, "(invalid event kind)");
+}
 
 /// What write() did with the bytes.
 enum class WriteResult : std::uint8_t {
@@ -75,7 +91,12 @@ enum class WriteResult : std::uint8_t {
   refused_closed,  ///< the device is closed (or the stream stopped): nothing was queued
   refused_full,    ///< the bytes do not fit in the write queue's bound: nothing was queued
 };
-std::string_view to_string(WriteResult result);
+constexpr auto enum_names(WriteResult) {
+  return common::make_enum_names<WriteResult>({"queued", "refused: closed", "refused: queue full"});
+}
+inline std::string_view to_string(WriteResult result) {
+  return common::enum_name(result, "(invalid write result)");
+}
 
 /// Running totals since the stream was made; the daemon exposes them on its control socket.
 struct StreamCounters {
@@ -83,7 +104,7 @@ struct StreamCounters {
   std::uint64_t bytes_read = 0;
   std::uint64_t chunks_written = 0;  ///< completed writes to the device
   std::uint64_t bytes_written = 0;
-  std::uint64_t writes_queued = 0;   ///< write() calls accepted
+  std::uint64_t writes_queued = 0;  ///< write() calls accepted
   std::uint64_t writes_refused_closed = 0;
   std::uint64_t writes_refused_full = 0;
   std::uint64_t bytes_discarded = 0;  ///< accepted bytes dropped unwritten when the device closed
