@@ -36,7 +36,7 @@ motors:
   flow_control: none         # restart
   reopen_backoff_ms: [100, 5000]  # restart
   buffer_size: 8             # restart. the controller's input buffer (one more overflows it)
-  in_flight: 2               # restart. unanswered commands allowed per controller, <= buffer_size
+  in_flight: 4               # restart. unanswered commands allowed per controller, <= buffer_size
   readback_hz: 5             # P angle read-backs per axis per second; 0 = dead reckoning only
   reply_timeout_ms: 250      # restart. no reply after this long: query and reset the window
   limits:                    # never commanded beyond these
@@ -75,8 +75,8 @@ stabilization:
   range_margin_deg: 1        # the stabilizer slows to a stop this far inside motors.limits
   predictive:                # the predictive method (docs/config.md "Predictive parameters")
     position: {alpha: 0.784, beta: 0.384, gamma: 0.032}   # g-h-k filter, fading memory theta 0.6
-    rotation: {alpha: 0.784, beta: 0.384, gamma: 0.032}   # the same on the orientation
-    feedback_gain_per_s: 10  # rate added per radian of angle error, 1/s
+    rotation: {alpha: 0.657, beta: 0.2295, gamma: 0.0135} # the same on the orientation, theta 0.7
+    feedback_gain_per_s: 15  # rate added per radian of angle error, 1/s
     readback_gain: 1         # share of a read-back's disagreement taken at once, 0..1
     send_every: 1            # a command every n samples
 

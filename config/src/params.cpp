@@ -164,7 +164,7 @@ std::vector<Decl> build_table() {
       "(PROTOCOLS.md: 8)",
       [](auto& c) -> auto& { return c.motors.buffer_size; }));
   t.push_back(integer(
-      "motors.in_flight", 2, {1, 64}, "commands", kRestart,
+      "motors.in_flight", 4, {1, 64}, "commands", kRestart,
       "unanswered commands gazed allows itself per controller, at most "
       "buffer_size",
       [](auto& c) -> auto& { return c.motors.in_flight; }));
@@ -274,17 +274,18 @@ std::vector<Decl> build_table() {
       "the stabilizer slows to a stop this far inside motors.limits' angle "
       "ranges",
       [](auto& c) -> auto& { return c.stabilization.range_margin_deg; }));
-  // The predictive method (control/tuning.hpp): g-h-k filters of
-  // docs/config.md, defaults the fading-memory gains of theta = 0.6: 1 -
-  // theta^3, 1.5 (1 - theta)^2 (1 + theta), (1 - theta)^3 / 2.
+  // The predictive method: g-h-k filters of docs/config.md, defaults the fading-memory gains
+  // of theta: 1 - theta^3, 1.5 (1 - theta)^2 (1 + theta), (1 - theta)^3 / 2. Tuned on gazed's
+  // own host (docs/stabilization.md "Tuning"): theta 0.6 for the position, 0.7 for the
+  // orientation.
   add_filter(
       t, "stabilization.predictive.position", "position", {0.784, 0.384, 0.032},
       [](auto& c) -> auto& { return c.stabilization.predictive.position; });
   add_filter(
-      t, "stabilization.predictive.rotation", "orientation", {0.784, 0.384, 0.032},
+      t, "stabilization.predictive.rotation", "orientation", {0.657, 0.2295, 0.0135},
       [](auto& c) -> auto& { return c.stabilization.predictive.rotation; });
   t.push_back(real(
-      "stabilization.predictive.feedback_gain_per_s", 10, {0, 1000}, "1/s", kStabilizer,
+      "stabilization.predictive.feedback_gain_per_s", 15, {0, 1000}, "1/s", kStabilizer,
       "predictive: rate added per radian of angle error (aim at predicted pose "
       "- motor angle)",
       [](auto& c) -> auto& { return c.stabilization.predictive.feedback_gain_per_s; }));

@@ -65,7 +65,7 @@ TEST(ConfigDefaults, AreTheReportsAndProtocolsNumbers) {
   EXPECT_TRUE(c.motors.simulated());
   EXPECT_FALSE(c.motors.per_axis());
   EXPECT_EQ(c.motors.buffer_size, 8);
-  EXPECT_EQ(c.motors.in_flight, 2);
+  EXPECT_EQ(c.motors.in_flight, 4);  // half the buffer (docs/stabilization.md "Tuning")
   EXPECT_EQ(c.motors.readback_hz, 5.0);
   EXPECT_EQ(c.motors.limits.tilt_deg, (Interval<double>{-40, 40}));
   EXPECT_EQ(c.motors.limits.pan_deg, (Interval<double>{-60, 60}));
@@ -84,14 +84,16 @@ TEST(ConfigDefaults, AreTheReportsAndProtocolsNumbers) {
   EXPECT_EQ(c.stabilization.pid.tilt, (control::PidGains{1.5, 0.1, 0.5, 0.46, 0.58}));
   EXPECT_EQ(c.stabilization.pid.pan, (control::PidGains{1.0, 0.1, 0.5, 0.46, 0.58}));
   EXPECT_EQ(c.stabilization.pid_input, control::PidInput::desired_velocity);
-  // Fading-memory g-h-k gains for theta = 0.6 (docs/config.md, control/tuning.hpp).
-  const double theta = 0.6;
-  for (const control::AbgGains& f :
-       {c.stabilization.predictive.position, c.stabilization.predictive.rotation}) {
+  // Fading-memory g-h-k gains (docs/config.md): theta 0.6 for the position, 0.7 for the
+  // orientation (docs/stabilization.md "Tuning").
+  const std::pair<control::AbgGains, double> filters[] = {
+      {c.stabilization.predictive.position, 0.6}, {c.stabilization.predictive.rotation, 0.7}};
+  for (const auto& [f, theta] : filters) {
     EXPECT_NEAR(f.alpha, 1 - std::pow(theta, 3), 1e-12);
     EXPECT_NEAR(f.beta, 1.5 * std::pow(1 - theta, 2) * (1 + theta), 1e-12);
     EXPECT_NEAR(f.gamma, std::pow(1 - theta, 3) / 2, 1e-12);
   }
+  EXPECT_EQ(c.stabilization.predictive.feedback_gain_per_s, 15.0);
   EXPECT_EQ(c.stabilization.predictive.send_every, 1);
   EXPECT_EQ(c.watchdog.stream_timeout_ms, 250);
   EXPECT_EQ(c.control.socket, "/run/gazed/gazed.sock");

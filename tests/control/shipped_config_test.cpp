@@ -109,13 +109,14 @@ TEST(ShippedConfig, IsTheParameterTablesDefaultsInTheStabilizersUnits) {
   EXPECT_EQ(c.predictive.send_every, 1);
   EXPECT_EQ(c.tilt_pid, (PidGains{1.5, 0.1, 0.5, 0.46, 0.58}));
   EXPECT_EQ(c.pan_pid, (PidGains{1.0, 0.1, 0.5, 0.46, 0.58}));
-  const double theta = 0.6;
-  for (const AbgGains& g : {c.predictive.position, c.predictive.rotation}) {
+  const std::pair<AbgGains, double> filters[] = {{c.predictive.position, 0.6},
+                                                  {c.predictive.rotation, 0.7}};
+  for (const auto& [g, theta] : filters) {
     EXPECT_NEAR(g.alpha, 1 - theta * theta * theta, 1e-12);
     EXPECT_NEAR(g.beta, 1.5 * (1 - theta) * (1 - theta) * (1 + theta), 1e-12);
     EXPECT_NEAR(g.gamma, 0.5 * (1 - theta) * (1 - theta) * (1 - theta), 1e-12);
   }
-  EXPECT_EQ(c.predictive.feedback_gain_per_s, 10.0);
+  EXPECT_EQ(c.predictive.feedback_gain_per_s, 15.0);
   EXPECT_EQ(c.predictive.readback_gain, 1.0);
   const double deg = std::acos(-1.0) / 180.0;
   EXPECT_NEAR(c.tilt_limits.min_rad, -39 * deg, 1e-12);

@@ -237,9 +237,16 @@ TEST(Stabilizer, MethodSwitchesAreBumpless) {
       double after = 0;
       for (double s : steps) after = std::max(after, s);
       // The transfer is exponential (bumpless_tau_s = 0.3 s): one command covers at most
-      // 1 - e^(-0.154 / 0.3) = 40% of the gap at the PID methods' send interval, plus what the
-      // new method's own command does meanwhile. A jump would cover all of it at once.
-      EXPECT_LE(after, std::max(1.5 * normal, 0.6 * total) + 1e-6) << what << ": " << after << " of " << total;
+      // 1 - e^(-h / 0.3) of the gap, h the send interval (the PID methods: 0.154 s, 40%;
+      // predictive: every 0.0385 s sample, 12%), plus what the new method's own command does
+      // meanwhile: the PID methods' smoothed rate 20% of the gap; predictive's angle feedback
+      // takes feedback_gain_per_s * h of the error it inherits (15/s: 58%). A jump would cover
+      // all of it at once.
+      const double interval_s = to == Method::predictive ? 0.0385 : 0.154;
+      const double own = to == Method::predictive ? cfg.predictive.feedback_gain_per_s * interval_s : 0.2;
+      const double share = 1.0 - std::exp(-interval_s / cfg.bumpless_tau_s) + own;
+      EXPECT_LE(after, std::max(1.5 * normal, share * total) + 1e-6)
+          << what << ": " << after << " of " << total;
     }
   }
 }
