@@ -80,8 +80,17 @@ void Engine::apply(const control::StepResult& r, double t_sample_s) {
 
 void Engine::on_motor_bytes(Port port, double t_s, std::string_view bytes) {
   if (port < 1 || port > links_.line_count()) return;
-  links_.line(port - 1).on_bytes(
-      bytes, t_s, [&](const drivers::MotorLinkReport& r) { supervisor_.on_motor_report(r); });
+  // A read that returns more than one reply (the loop was late) stamps each by the bytes
+  // behind its LF at the line's rate, as VAL's frames are: the link dates executions by them.
+  const double byte_s = static_cast<double>(config_.motors.bits_per_byte()) / config_.motors.baud;
+  auto report = [&](const drivers::MotorLinkReport& r) { supervisor_.on_motor_report(r); };
+  while (!bytes.empty()) {
+    const std::size_t lf = bytes.find('\n');
+    const std::size_t n = lf == std::string_view::npos ? bytes.size() : lf + 1;
+    const double behind = static_cast<double>(bytes.size() - n) * byte_s;
+    links_.line(port - 1).on_bytes(bytes.substr(0, n), t_s - behind, report);
+    bytes.remove_prefix(n);
+  }
   supervisor_.after_motor_bytes(t_s);
   pump(t_s);
 }

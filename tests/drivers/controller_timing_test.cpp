@@ -55,6 +55,22 @@ TEST(ControllerTiming, AQueuedReplyIsNeverDatedAfterItLeft) {
   EXPECT_NEAR(q.t_s, 1.0, 1e-12);
 }
 
+TEST(ControllerTiming, ARepliesReadLateIsDatedOnItsTick) {
+  // The grid from an answer read on time: K ran at 10.000. The next answers are read 2 ms and
+  // 3.5 ms late (a loaded host): each is dated on the tick it left after, 10.005 and 10.010,
+  // and the grid does not move later by more than a creep (0.1 ms a reply).
+  ControllerTiming t;
+  EXPECT_NEAR(t.on_reply(10.0 + 3 * kByte, 3, 9.99).t_s, 10.0, 1e-12);
+  const auto late2 = t.on_reply(10.005 + 3 * kByte + 0.002, 3, 10.0);
+  EXPECT_TRUE(late2.exact);
+  EXPECT_NEAR(late2.t_s, 10.005, 2e-4);
+  const auto late4 = t.on_reply(10.010 + 3 * kByte + 0.0035, 3, 10.0);
+  EXPECT_NEAR(late4.t_s, 10.010, 3e-4);
+  // One read on time again: exactly on the grid.
+  EXPECT_NEAR(std::fmod(t.on_reply(10.020 + 3 * kByte, 3, 10.0).t_s - 10.0 + 1e-9, 0.005), 0.0,
+              3e-4);
+}
+
 TEST(MotorLink, AVelocityAnsweredByKIsReportedWithItsExecutionTime) {
   MotorLinkConfig c;
   c.position_period_s = 0;

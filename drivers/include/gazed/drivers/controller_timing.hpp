@@ -8,7 +8,8 @@
 // the previous reply, so it says only that its command ran at or before that moment. Such a
 // reply is dated from the one before: the controller runs a command no sooner than a tick after
 // the previous one, nor before it arrived, and on the tick grid learned from the replies that
-// were not queued. (A queued read-back dated by its own arrival was 4-6 ms late on TR394's
+// were not queued. A host reads late, never early (a loaded machine, a pty): the grid is
+// learned from the earliest replies, and a reply read late is dated on its tick. (A queued read-back dated by its own arrival was 4-6 ms late on TR394's
 // circle: every pan read-back queued behind the tilt's, docs/stabilization.md.)
 
 #include <cstddef>
@@ -42,6 +43,8 @@ class ControllerTiming {
   /// controller at `arrival_s` (on_sent): when the controller ran that command.
   Execution on_reply(double t_s, std::size_t bytes, double arrival_s);
 
+  /// The latest tick at or before t (t itself while the grid is unknown).
+  double tick_at_or_before(double t_s) const;
   /// The last execution dated by on_reply (-infinity before any).
   double last_execution_s() const { return last_execution_s_; }
   /// When the host's line is free of what was handed to it.
@@ -53,6 +56,11 @@ class ControllerTiming {
   void reset() { *this = ControllerTiming(config_); }
 
  private:
+  /// How far the tick grid moves later per reply that left after it (a late read, or the
+  /// controller's clock running apart from the host's).
+  static constexpr double kPhaseCreepS = 0.0001;
+  void learn_phase(double start_s);
+
   ControllerTimingConfig config_;
   static constexpr double kLongAgo = -std::numeric_limits<double>::infinity();
   double line_free_s_ = kLongAgo;
