@@ -17,11 +17,12 @@ foreach(what deterministic altered badline golden)
 endforeach()
 
 # Real time: ptys and the gazed binary (the capture's length, 8 s).
-# Compared over the first 3 s (S, read-backs, the slews, the first velocities): later the
+# Compared over the first second (S, read-backs, the slews, the first velocities): later the
 # capture's motor replies, which answered the live commands, no longer fit those of this run
-# (docs/replay.md "Real time").
+# (docs/replay.md "Real time"). With motors.in_flight 4 the read-backs' times drift apart from
+# about 1.2 s (they were 3 s with 2 in flight).
 add_test(NAME Replay.Realtime.robotalk-predictive
-         COMMAND gazereplay --realtime --gazed $<TARGET_FILE:gazed> --compare-until 3 ${probe})
+         COMMAND gazereplay --realtime --gazed $<TARGET_FILE:gazed> --compare-until 1 ${probe})
 # RUN_SERIAL like every e2e test: its timing (±40 ms) must not share the cores with a parallel
 # ctest's other tests (it failed in one of two fresh-clone runs under `ctest -j` without it).
 set_tests_properties(Replay.Realtime.robotalk-predictive PROPERTIES LABELS e2e TIMEOUT 60

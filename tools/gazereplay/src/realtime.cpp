@@ -188,6 +188,9 @@ std::vector<TimedChunk> replay_realtime(const Input& input, const RealtimeOption
     if (s.event && s.event->kind == drivers::CaptureEventKind::up && s.event->port == 0)
       when = std::max(0.0, when - 0.02);
     pump(wall(when));
+    // After the capture's shutdown gazed stops once its S is answered; what the capture holds
+    // after that (a VAL frame already on its way) has nobody to read it.
+    if (exited && stopped) break;
     if (exited) fail("gazed exited at " + std::to_string(since(origin, Clock::now())) + " s of the capture");
     if (s.record) {
       write_all(s.record->port == drivers::CapturePort::val ? val.master_fd() : motor.master_fd(), s.record->bytes);
