@@ -21,6 +21,9 @@ constexpr double kAimToleranceDeg = 0.01;
 /// feedback takes the rest. A slew would stand the head still while the arm moves on, for the
 /// slew and the read-backs that confirm it (0.3 s, 0.16 deg on TR394's circle).
 constexpr double kOnTargetDeg = 0.5;
+/// A new target whose aim is this close to the present angles on every axis is followed by the
+/// stabilizer instead of slewed to (a moving target's next leg, a small correction).
+constexpr double kFollowDeg = 2.0;
 /// At the start, how long the first sample waits for the first read-back of every axis before
 /// the head is aimed without them.
 constexpr double kStartReadBackWaitS = 0.5;
@@ -384,6 +387,22 @@ bool Supervisor::resume(double t_s) {
 }
 
 void Supervisor::retarget(double t_s, bool releases_hold) {
+  if (phase_ == Phase::stabilizing && parts_.gate.last()) {
+    // A new target the stabilizer can follow from here (every axis within kFollowDeg of its
+    // aim) is followed, not slewed to: a slew stands the head still while the arm moves on.
+    const kin::AimResult aim =
+        parts_.head.aim(parts_.gate.last()->loc, parts_.stabilizer.target_at(t_s));
+    if (aim.ok()) {
+      const auto present = present_motor_deg(t_s);
+      const std::array<double, 3> kin_deg{kin::rad_to_deg(aim.angles.tilt),
+                                          kin::rad_to_deg(aim.angles.pan_left),
+                                          kin::rad_to_deg(aim.angles.pan_right)};
+      bool near = true;
+      for (std::size_t i = 0; i < 3; ++i)
+        near &= std::abs(kin_deg[i] + offsets_deg_[i] - present[i]) <= kFollowDeg;
+      if (near) return;
+    }
+  }
   if (phase_ == Phase::stabilizing || phase_ == Phase::unreachable ||
       (releases_hold && phase_ == Phase::holding))
     begin_aim(t_s, false);

@@ -425,6 +425,35 @@ TEST(EngineReload, ReadBackRateAndLimitsReachTheMotorLink) {
   EXPECT_GT(fastest, 3.9) << "the circle needs more than the new limit";
 }
 
+TEST(EngineReload, ATargetTheHeadCanFollowIsFollowedAFarOneSlewedTo) {
+  auto o = circle_options();
+  ClosedLoop loop(o);
+  loop.run_until(10.0);
+  ASSERT_EQ(loop.engine().phase(), Phase::stabilizing);
+  auto slews_after = [&](std::size_t from) {
+    int n = 0;
+    for (const auto& c : commands_in(loop.motor_tx().substr(from)))
+      n += c.kind == drivers::MotorCommand::Kind::slew;
+    return n;
+  };
+  // 20 mm sideways at 84 cm: about 1.4 deg of pan, within the 2 deg the stabilizer follows.
+  config::Config near = loop.engine().config();
+  near.stabilization.target_lab_mm[1] += 20.0;
+  std::size_t mark = loop.motor_tx().size();
+  ASSERT_FALSE(loop.engine().reload(near, loop.now()).empty());
+  loop.run_until(11.0);
+  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
+  EXPECT_EQ(slews_after(mark), 0) << "followed, not slewed to";
+  // 400 mm: far beyond it; the head is slewed (A) onto the new target and stabilizes again.
+  config::Config far = near;
+  far.stabilization.target_lab_mm[1] += 400.0;
+  mark = loop.motor_tx().size();
+  ASSERT_FALSE(loop.engine().reload(far, loop.now()).empty());
+  loop.run_until(14.0);
+  EXPECT_EQ(slews_after(mark), 3) << "one A per axis";
+  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
+}
+
 TEST(EngineReload, ThePollRateAndTheWatchdogTimeoutAreApplied) {
   auto o = circle_options();
   o.config.val.protocol = config::Protocol::probocom;
