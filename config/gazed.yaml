@@ -77,7 +77,7 @@ stabilization:
     position: {alpha: 0.784, beta: 0.384, gamma: 0.032}   # g-h-k filter, fading memory theta 0.6
     rotation: {alpha: 0.657, beta: 0.2295, gamma: 0.0135} # the same on the orientation, theta 0.7
     feedback_gain_per_s: 15  # rate added per radian of angle error, 1/s
-    readback_gain: 0.25      # share of a read-back's disagreement taken at once, 0..1
+    readback_gain: 1         # share of a read-back's disagreement taken at once, 0..1
     send_every: 1            # a command every n samples
 
 watchdog:

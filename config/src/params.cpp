@@ -290,7 +290,7 @@ std::vector<Decl> build_table() {
       "- motor angle)",
       [](auto& c) -> auto& { return c.stabilization.predictive.feedback_gain_per_s; }));
   t.push_back(real(
-      "stabilization.predictive.readback_gain", 0.25, {0, 1}, "", kStabilizer,
+      "stabilization.predictive.readback_gain", 1, {0, 1}, "", kStabilizer,
       "predictive: share of a read-back's disagreement with the dead-reckoned "
       "angle taken at once",
       [](auto& c) -> auto& { return c.stabilization.predictive.readback_gain; }));

@@ -117,7 +117,7 @@ TEST(ShippedConfig, IsTheParameterTablesDefaultsInTheStabilizersUnits) {
     EXPECT_NEAR(g.gamma, 0.5 * (1 - theta) * (1 - theta) * (1 - theta), 1e-12);
   }
   EXPECT_EQ(c.predictive.feedback_gain_per_s, 15.0);
-  EXPECT_EQ(c.predictive.readback_gain, 0.25);
+  EXPECT_EQ(c.predictive.readback_gain, 1.0);
   const double deg = std::acos(-1.0) / 180.0;
   EXPECT_NEAR(c.tilt_limits.min_rad, -39 * deg, 1e-12);
   EXPECT_NEAR(c.tilt_limits.max_rad, 39 * deg, 1e-12);
