@@ -12,7 +12,9 @@ set(gazed_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=a
 # The drivers sources once more, instrumented for coverage and the sanitizers.
 get_target_property(gazed_drivers_fuzz_sources gazed_drivers SOURCES)
 add_library(gazed_drivers_fuzz STATIC ${gazed_drivers_fuzz_sources})
-target_include_directories(gazed_drivers_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/drivers/include)
+# drivers' headers use kinematics/axis.hpp and common/enum_names.hpp, both header only.
+target_include_directories(gazed_drivers_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/drivers/include
+  ${PROJECT_SOURCE_DIR}/kinematics/include ${PROJECT_SOURCE_DIR}/common/include)
 target_compile_options(gazed_drivers_fuzz PRIVATE -fsanitize=fuzzer-no-link,address,undefined
   -fno-sanitize-recover=all -fno-exceptions)
 target_link_libraries(gazed_drivers_fuzz PRIVATE gazed_warnings)

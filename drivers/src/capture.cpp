@@ -441,7 +441,9 @@ CaptureParse parse_capture(std::string_view text) {
     }
     if (line.empty()) continue;
     if (line[0] == '#') {
-      if (line.substr(2, kEventPrefix.size()) == kEventPrefix && line[1] == ' ') {
+      // A line "#" alone is a comment too (found by capture_fuzz).
+      if (line.size() >= 2 && line[1] == ' ' &&
+          line.substr(2, kEventPrefix.size()) == kEventPrefix) {
         auto e = parse_capture_event(line.substr(2));
         if (!e.ok()) return fail(p, n, *e.error);
         p.capture.events.push_back({p.capture.records.size(), std::move(e.event)});

@@ -592,3 +592,17 @@ TEST(CaptureSocat, RejectsBrokenTranscriptsWithTheLine) {
 
 }  // namespace
 }  // namespace gazed::drivers
+
+namespace gazed::drivers {
+namespace {
+
+TEST(Capture, ALineThatIsOnlyAHashIsAComment) {
+  // Found by capture_fuzz: "#" alone made the event check read past the line's end.
+  const auto p = parse_capture("# gazecap 1\n#\n0.000100 val rx \"x\"\n#\n");
+  ASSERT_TRUE(p.ok()) << p.error->message;
+  EXPECT_EQ(p.capture.records.size(), 1u);
+  EXPECT_TRUE(p.capture.events.empty());
+}
+
+}  // namespace
+}  // namespace gazed::drivers
