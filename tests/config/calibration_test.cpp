@@ -127,13 +127,18 @@ TEST_F(Calibration, AFolderThatCannotTakeTheFileIsAnErrorNamingIt) {
 }
 
 TEST_F(Calibration, AFolderWithoutWritePermissionIsAnError) {
-  // Root writes anyway: then there is nothing to see.
+  // Root writes into a folder without write permission anyway; sysfs refuses new files to
+  // everyone, root included (EACCES, or EROFS where it is mounted read-only).
   fs::create_directories(dir_ / "ro");
   fs::permissions(dir_ / "ro", fs::perms::owner_read | fs::perms::owner_exec);
-  if (::access((dir_ / "ro").c_str(), W_OK) == 0) GTEST_SKIP() << "running as root";
-  const auto e3 = save_calibration(path("ro/calibration.yaml"), {0, 0, 0});
+  const bool root = ::access((dir_ / "ro").c_str(), W_OK) == 0;
+  const std::string folder = root ? std::string("/sys") : path("ro");
+  const auto e3 = save_calibration(folder + "/calibration.yaml", {0, 0, 0});
   ASSERT_TRUE(e3.has_value());
-  EXPECT_THAT(*e3, HasSubstr("Permission denied"));
+  EXPECT_THAT(*e3, HasSubstr(": cannot create a temporary file in " + folder));
+  if (!root) {
+    EXPECT_THAT(*e3, HasSubstr("Permission denied"));
+  }
 }
 
 TEST_F(Calibration, AFailedRenameLeavesTheOldFileAndNoTemporary) {
