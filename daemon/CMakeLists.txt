@@ -12,5 +12,5 @@ target_link_libraries(gazed_daemon
 target_link_libraries(gazed_daemon PUBLIC gazed::serial yaml-cpp)
 
 add_executable(gazed src/main.cpp)
-target_link_libraries(gazed PRIVATE gazed::daemon gazed::closed_loop spdlog::spdlog CLI11::CLI11 gazed_warnings)
+target_link_libraries(gazed PRIVATE gazed::daemon gazed::closed_loop gazed::cli spdlog::spdlog gazed_warnings)
 install(TARGETS gazed RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -10,6 +10,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -32,6 +33,12 @@ void Reporter::error(std::string key, std::string message) {
 }
 
 std::optional<std::string> read_text_file(const std::string& path, Reporter& r) {
+  // An ifstream opens a folder and reads nothing from it: an empty file, all defaults.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    r.error("", "cannot read the file: it is a folder");
+    return std::nullopt;
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     r.error("", std::string("cannot read the file: ") + std::strerror(errno));

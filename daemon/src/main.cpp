@@ -1,6 +1,7 @@
 // gazed: the gaze-stabilization daemon. `gazed --config FILE` runs it; `gazed --check-config
 // FILE` validates a file and exits. docs/daemon.md is the operator's guide.
 
+#include "gazed/common/cli.hpp"
 #include "gazed/config/head_file.hpp"
 #include "gazed/config/load.hpp"
 #include "gazed/daemon/app.hpp"
@@ -8,7 +9,6 @@
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
-#include <CLI/CLI.hpp>
 
 #include "gazed/sim/pty_server.hpp"
 #include "gazed/sim/world_config.hpp"
@@ -45,25 +45,26 @@ int main(int argc, char** argv) {
       "gazed: keeps the robot head's cameras fixed on a LAB point while the Puma arm moves"};
   std::string config_path, check_path, val_device, motor_device;
   double duration_s = 0;
-  cli.add_option("--config", config_path, "configuration file (YAML)");
-  cli.add_option("--check-config", check_path, "validate a configuration file and exit (0: valid)");
+  cli.add_option("--config", config_path, "configuration file (YAML)")
+      ->check(gazed::cli::regular_file());
+  cli.add_option("--check-config", check_path, "validate a configuration file and exit (0: valid)")
+      ->check(gazed::cli::regular_file());
   cli.add_option("--val-device", val_device, "VAL line device, instead of val.device");
   cli.add_option("--motor-device", motor_device,
                  "motor line device (shared line), instead of motors.device");
   cli.add_option("--duration", duration_s,
-                 "stop (as on SIGTERM) after this many seconds; 0: run until stopped")
-      ->check(CLI::NonNegativeNumber);
-  CLI11_PARSE(cli, argc, argv);
+                 "stop (as on SIGTERM) after this many seconds (at most a year); 0: run until "
+                 "stopped")
+      ->check(gazed::cli::non_negative(365 * 24 * 3600.0));
+  if (const int rc = gazed::cli::parse(cli, argc, argv); rc >= 0) return rc;
 
   if (!check_path.empty()) {
     const auto r = gazed::config::check_config_file(check_path);
     for (const auto& m : r.messages) (r.ok ? std::cout : std::cerr) << m << "\n";
     return r.ok ? 0 : 1;
   }
-  if (config_path.empty()) {
-    std::cerr << "gazed: --config FILE is required (or --check-config FILE)\n";
-    return 2;
-  }
+  if (config_path.empty())
+    return gazed::cli::usage_error("gazed", "--config FILE is required (or --check-config FILE)");
   const auto loaded = gazed::config::load_config_file(config_path);
   if (!loaded.ok()) {
     for (const auto& m : loaded.messages()) std::cerr << m << "\n";

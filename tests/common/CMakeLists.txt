@@ -16,3 +16,5 @@ foreach(defect REPEATED_NAME REPEATED_VALUE EMPTY_NAME)
   set_tests_properties(EnumNames.${defect}DoesNotCompile PROPERTIES LABELS unit)
 endforeach()
 set_tests_properties(EnumNames.CorrectTableCompiles PROPERTIES LABELS unit)
+# gazed::cli: the one rule for bad command lines (validators, parse wrapper).
+gazed_add_gtest(cli_tests SOURCES cli_test.cpp LIBS gazed::cli)

@@ -1,7 +1,8 @@
 // gazectl: talks to a running gazed over its control socket (one JSON object per line).
 // Human-readable by default, --json for the raw replies. See docs/daemon.md "Control socket".
 
-#include <CLI/CLI.hpp>
+#include "gazed/common/cli.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <sys/socket.h>
@@ -36,7 +37,8 @@ class Client {
     if (fd_ < 0) throw std::runtime_error(std::string("socket: ") + std::strerror(errno));
     sockaddr_un addr{};
     addr.sun_family = AF_UNIX;
-    if (path.size() >= sizeof(addr.sun_path)) throw std::runtime_error("socket path too long: " + path);
+    if (path.size() >= sizeof(addr.sun_path))
+      throw std::runtime_error("socket path too long: " + path);
     std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
     if (::connect(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0)
       throw std::runtime_error("cannot connect to gazed at " + path + ": " + std::strerror(errno) +
@@ -66,7 +68,8 @@ class Client {
         std::string line = buffer_.substr(0, nl);
         buffer_.erase(0, nl + 1);
         json reply = json::parse(line, nullptr, false);
-        if (reply.is_discarded()) throw std::runtime_error("gazed sent a line that is not JSON: " + line);
+        if (reply.is_discarded())
+          throw std::runtime_error("gazed sent a line that is not JSON: " + line);
         return reply;
       }
       char chunk[4096];
@@ -130,20 +133,22 @@ void print_status(const json& s) {
   auto row = [](const char* name, const std::string& value) {
     std::cout << "  " << name << std::string(13 - std::strlen(name), ' ') << value << "\n";
   };
-  row("state", s.value("state", "?") + " (" + s.value("mode", "?") + ")" +
-                   (s.contains("state_reason") ? " - " + s["state_reason"].get<std::string>() : ""));
+  row("state",
+      s.value("state", "?") + " (" + s.value("mode", "?") + ")" +
+          (s.contains("state_reason") ? " - " + s["state_reason"].get<std::string>() : ""));
   row("target", triple(s.value("target_lab_mm", json()), 1, "mm (LAB)"));
   if (const auto& ls = s.value("last_sample", json()); ls.is_object())
-    row("last sample", triple(json::array({ls["loc"][0], ls["loc"][1], ls["loc"][2]}), 1, "mm") +
-                           "  O,A,T " +
-                           triple(json::array({ls["loc"][3], ls["loc"][4], ls["loc"][5]}), 2, "deg") +
-                           "  (" + fixed(ls.value("age_ms", json()), 0) + " ms ago)");
+    row("last sample",
+        triple(json::array({ls["loc"][0], ls["loc"][1], ls["loc"][2]}), 1, "mm") + "  O,A,T " +
+            triple(json::array({ls["loc"][3], ls["loc"][4], ls["loc"][5]}), 2, "deg") + "  (" +
+            fixed(ls.value("age_ms", json()), 0) + " ms ago)");
   else
     row("last sample", "none yet");
   row("head", axes(s.value("head_deg", json()), 3, "°"));
   row("commanded", axes(s.value("commanded_dps", json()), 3, "°/s"));
   if (const auto& c = s.value("counters", json()); c.is_object())
-    for (const auto& [line, counters] : c.items()) row(("line " + line).c_str(), counters_line(counters));
+    for (const auto& [line, counters] : c.items())
+      row(("line " + line).c_str(), counters_line(counters));
   row("motor faults", std::to_string(s.value("motor_faults", 0)));
   if (const auto& cfg = s.value("config", json()); cfg.is_object())
     row("config", "generation " + std::to_string(cfg.value("generation", 0)) + ", " +
@@ -171,7 +176,8 @@ void print_reply(const json& reply, bool as_json) {
     return;
   }
   if (!reply.value("ok", false)) {
-    std::cerr << "gazectl: gazed refused: " << reply.value("error", std::string("(no reason given)")) << "\n";
+    std::cerr << "gazectl: gazed refused: "
+              << reply.value("error", std::string("(no reason given)")) << "\n";
     return;
   }
   if (reply.contains("state")) return print_status(reply);
@@ -179,7 +185,8 @@ void print_reply(const json& reply, bool as_json) {
     const auto& a = reply["angles_deg"];
     std::cout << "  angles       " << axes(a, 3, "°") << "\n";
     std::cout << "  reachable    " << (reply.value("reachable", false) ? "yes" : "no") << "\n";
-    if (reply.contains("reason")) std::cout << "  reason       " << reply["reason"].get<std::string>() << "\n";
+    if (reply.contains("reason"))
+      std::cout << "  reason       " << reply["reason"].get<std::string>() << "\n";
     if (reply.value("dry_run", false)) std::cout << "  (dry run: nothing moved)\n";
     return;
   }
@@ -193,36 +200,49 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string socket_path = default_socket();
   bool as_json = false;
-  app.add_option("--socket", socket_path, "control socket of gazed (default $GAZED_SOCKET or /run/gazed/gazed.sock)");
+  app.add_option("--socket", socket_path,
+                 "control socket of gazed (default $GAZED_SOCKET or /run/gazed/gazed.sock)");
   app.add_flag("--json", as_json, "print gazed's JSON replies as they are");
 
-  auto* status = app.add_subcommand("status", "show state, mode, target, last sample, angles, counters");
+  auto* status =
+      app.add_subcommand("status", "show state, mode, target, last sample, angles, counters");
   double watch_hz = 2;
   auto* watch = app.add_subcommand("watch", "stream the status until interrupted");
-  watch->add_option("--rate", watch_hz, "updates per second")->check(CLI::Range(0.1, 50.0));
+  watch->add_option("--rate", watch_hz, "updates per second")->check(gazed::cli::number(0.1, 50.0));
   std::vector<double> target;
   std::vector<double> target_velocity;
   bool dry_run = false;
   auto* tgt = app.add_subcommand("target", "set the LAB target (mm); refused if unreachable");
-  tgt->add_option("xyz", target, "X Y Z in LAB, mm")->expected(3)->required();
-  tgt->add_option("--velocity", target_velocity, "target velocity VX VY VZ, mm/s")->expected(3);
-  tgt->add_flag("--dry-run", dry_run, "show the angles and whether they are reachable, move nothing");
+  tgt->add_option("xyz", target, "X Y Z in LAB, mm")
+      ->expected(3)
+      ->required()
+      ->check(gazed::cli::number());
+  tgt->add_option("--velocity", target_velocity, "target velocity VX VY VZ, mm/s")
+      ->expected(3)
+      ->check(gazed::cli::number());
+  tgt->add_flag("--dry-run", dry_run,
+                "show the angles and whether they are reachable, move nothing");
   std::string mode_name;
   auto* mode = app.add_subcommand("mode", "switch the stabilization method (bumpless)");
   mode->add_option("name", mode_name, "predictive | differencing | jacobian")
       ->required()
-      ->check(CLI::IsMember({"predictive", "differencing", "jacobian"}));
+      ->check(gazed::cli::one_of({"predictive", "differencing", "jacobian"}));
   auto* hold = app.add_subcommand("hold", "stop the motors and hold the head");
   auto* resume = app.add_subcommand("resume", "re-aim at the target and stabilize again");
   auto* reload = app.add_subcommand("reload", "re-read the config file (as SIGHUP)");
   std::string jog_axis;
   double jog_deg = 0;
   auto* jog = app.add_subcommand("jog", "move one axis by DEG degrees (calibration, TR394 6.2)");
-  jog->add_option("axis", jog_axis, "tilt | left | right")->required()->check(CLI::IsMember({"tilt", "left", "right"}));
-  jog->add_option("deg", jog_deg, "relative move, degrees")->required();
-  auto* zero = app.add_subcommand("zero", "make the present angles the straight-ahead, parallel reference");
+  jog->add_option("axis", jog_axis, "tilt | left | right")
+      ->required()
+      ->check(gazed::cli::one_of({"tilt", "left", "right"}));
+  jog->add_option("deg", jog_deg, "relative move, degrees")
+      ->required()
+      ->check(gazed::cli::number());
+  auto* zero =
+      app.add_subcommand("zero", "make the present angles the straight-ahead, parallel reference");
 
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = gazed::cli::parse(app, argc, argv); rc >= 0) return rc;
 
   json request;
   if (*status) request = {{"cmd", "status"}};

@@ -5,12 +5,12 @@
 // Units at this boundary: mm and degrees (VAL's), except the Jacobian (rad per mm, rad per rad).
 // The subcommands and their JSON keys are a contract: outside checks call them.
 
+#include "gazed/common/cli.hpp"
 #include "gazed/config/head_file.hpp"
 #include "gazed/kinematics/camera.hpp"
 #include "gazed/kinematics/head.hpp"
 #include "gazed/kinematics/loc.hpp"
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <charconv>
@@ -32,7 +32,7 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-constexpr int kExitBadInput = 2;
+constexpr int kExitBadInput = gazed::cli::kExitUsage;
 
 std::string trim(std::string_view s) {
   const auto b = s.find_first_not_of(" \t");
@@ -55,7 +55,8 @@ std::vector<double> parse_numbers(const std::string& option, const std::string& 
     std::size_t start = 0;
     while (true) {
       const std::size_t comma = text.find(',', start);
-      items.push_back(trim(std::string_view(text).substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+      items.push_back(trim(std::string_view(text).substr(
+          start, comma == std::string::npos ? std::string::npos : comma - start)));
       if (comma == std::string::npos) break;
       start = comma + 1;
     }
@@ -78,7 +79,8 @@ std::vector<double> parse_numbers(const std::string& option, const std::string& 
       throw UsageError(option + ": " + which + " ('" + item + "') is out of the range of a double");
     if (ec != std::errc() || end != last || first == last)
       throw UsageError(option + ": " + which + " ('" + item + "') is not a number");
-    if (!std::isfinite(v)) throw UsageError(option + ": " + which + " ('" + item + "') is not finite");
+    if (!std::isfinite(v))
+      throw UsageError(option + ": " + which + " ('" + item + "') is not finite");
     values.push_back(v);
   }
   return values;
@@ -155,13 +157,15 @@ void add_loc(CLI::App* sub, Options& o) {
 
 /// --profile NAME|PATH, the geometry file option, and --tool.
 void add_geometry(CLI::App* sub, Options& o, const std::string& file_option_names) {
-  CLI::Option* profile = sub->add_option(
-      "--profile", o.profile, "head constants: tr394 (default), tr394-text, tr259, or a head file path");
+  CLI::Option* profile =
+      sub->add_option("--profile", o.profile,
+                      "head constants: tr394 (default), tr394-text, tr259, or a head file path");
   CLI::Option* file = sub->add_option(file_option_names, o.head_file,
                                       "head geometry YAML file (config/head_file.hpp format)");
   profile->excludes(file);
-  sub->add_option("--tool", o.tool,
-                  "VAL's TOOL setting relative to T6: X,Y,Z,O,A,T (default NULLTOOL 0,0,0,90,-90,0)");
+  sub->add_option(
+      "--tool", o.tool,
+      "VAL's TOOL setting relative to T6: X,Y,Z,O,A,T (default NULLTOOL 0,0,0,90,-90,0)");
 }
 
 std::string range_text(const kin::AngleRange& r) {
@@ -173,22 +177,24 @@ void check_aim(const kin::AimResult& aim, const kin::HeadGeometry& g, bool allow
   const kin::HeadAngles& a = aim.angles;
   switch (aim.status) {
     case kin::AimStatus::ok: return;
-    case kin::AimStatus::non_finite_input:
-      throw UsageError("--loc/--target: not finite");
+    case kin::AimStatus::non_finite_input: throw UsageError("--loc/--target: not finite");
     case kin::AimStatus::inside_tilt_circle:
-      throw UsageError("--target: unreachable: within |ALT_OFFSET| = " + fmt(std::abs(g.alt_offset)) +
-                       " mm of the tilt axis, no optic axis passes through it");
+      throw UsageError(
+          "--target: unreachable: within |ALT_OFFSET| = " + fmt(std::abs(g.alt_offset)) +
+          " mm of the tilt axis, no optic axis passes through it");
     case kin::AimStatus::behind_head:
       throw UsageError("--target: unreachable: behind the head (or behind a camera's pan axis)");
     case kin::AimStatus::tilt_out_of_range:
       if (allow_out_of_range) return;
-      throw UsageError("--target: tilt " + fmt(kin::rad_to_deg(a.tilt)) + " deg is outside the tilt range " +
-                       range_text(g.tilt) + " (--allow-out-of-range prints it anyway)");
+      throw UsageError("--target: tilt " + fmt(kin::rad_to_deg(a.tilt)) +
+                       " deg is outside the tilt range " + range_text(g.tilt) +
+                       " (--allow-out-of-range prints it anyway)");
     case kin::AimStatus::pan_out_of_range:
       if (allow_out_of_range) return;
       throw UsageError("--target: pans " + fmt(kin::rad_to_deg(a.pan_left)) + ", " +
-                       fmt(kin::rad_to_deg(a.pan_right)) + " deg are not both inside the pan range " +
-                       range_text(g.pan) + " (--allow-out-of-range prints them anyway)");
+                       fmt(kin::rad_to_deg(a.pan_right)) +
+                       " deg are not both inside the pan range " + range_text(g.pan) +
+                       " (--allow-out-of-range prints them anyway)");
   }
   throw UsageError("--target: cannot aim");
 }
@@ -202,20 +208,21 @@ json cmd_mat2loc(const Options& o) {
   Eigen::Matrix4d m;
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) m(r, c) = v[static_cast<std::size_t>(4 * r + c)];
-  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
-    throw UsageError("--tolerance: must be a positive number");
   const Eigen::RowVector4d last = m.row(3);
   if ((last - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > o.tolerance)
     throw UsageError("--matrix: not a rigid transform: the last row must be 0,0,0,1");
   const kin::Mat3 r = m.topLeftCorner<3, 3>();
   const double orth = (r.transpose() * r - kin::Mat3::Identity()).cwiseAbs().maxCoeff();
   if (orth > o.tolerance)
-    throw UsageError("--matrix: not a rigid transform: the rotation part is not orthonormal (max |R^T R - I| = " +
-                     fmt(orth) + " > " + fmt(o.tolerance) + ")");
+    throw UsageError(
+        "--matrix: not a rigid transform: the rotation part is not orthonormal (max |R^T R - I| "
+        "= " +
+        fmt(orth) + " > " + fmt(o.tolerance) + ")");
   if (r.determinant() < 0)
     throw UsageError("--matrix: not a rigid transform: the rotation part is a reflection (det -1)");
   if (!kin::is_rigid(m, o.tolerance)) throw UsageError("--matrix: not a rigid transform");
-  const std::array<double, 6> loc = kin::loc_from_lab_from_tool(kin::transform_from_matrix(m)).to_val();
+  const std::array<double, 6> loc =
+      kin::loc_from_lab_from_tool(kin::transform_from_matrix(m)).to_val();
   return {{"loc", loc}};
 }
 
@@ -248,8 +255,9 @@ json cmd_camera(const Options& o) {
   const kin::HeadModel head = head_model(o);
   const kin::Loc loc = parse_loc("--loc", o.loc);
   const kin::HeadAngles angles = parse_head_angles("--head", o.head_angles);
-  return {{"camera_left", matrix_json(head.lab_from_camera(loc, angles, kin::Side::left).matrix())},
-          {"camera_right", matrix_json(head.lab_from_camera(loc, angles, kin::Side::right).matrix())}};
+  return {
+      {"camera_left", matrix_json(head.lab_from_camera(loc, angles, kin::Side::left).matrix())},
+      {"camera_right", matrix_json(head.lab_from_camera(loc, angles, kin::Side::right).matrix())}};
 }
 
 json cmd_project(const Options& o) {
@@ -259,8 +267,10 @@ json cmd_project(const Options& o) {
   const kin::Vec3 point = parse_vec3("--point", o.point);
   json out;
   for (const auto& [side, name] : gazed::common::enum_table<kin::Side>()) {
-    const kin::Pixel px = kin::project(head.geometry().camera, head.lab_from_camera(loc, angles, side), point);
-    if (!px.in_front) throw UsageError(std::string("--point: behind the ") + name + " camera (no image)");
+    const kin::Pixel px =
+        kin::project(head.geometry().camera, head.lab_from_camera(loc, angles, side), point);
+    if (!px.in_front)
+      throw UsageError(std::string("--point: behind the ") + name + " camera (no image)");
     out[std::string("pixel_") + name] = {px.xy.x(), px.xy.y()};
   }
   return out;
@@ -270,15 +280,19 @@ json cmd_triangulate(const Options& o) {
   const kin::HeadModel head = head_model(o);
   const kin::Loc loc = parse_loc("--loc", o.loc);
   const kin::HeadAngles angles = parse_head_angles("--head", o.head_angles);
-  const kin::StereoView views[2] = {
-      {head.lab_from_camera(loc, angles, kin::Side::left), parse_vec2("--pixel-left", o.pixel_left)},
-      {head.lab_from_camera(loc, angles, kin::Side::right), parse_vec2("--pixel-right", o.pixel_right)}};
+  const kin::StereoView views[2] = {{head.lab_from_camera(loc, angles, kin::Side::left),
+                                     parse_vec2("--pixel-left", o.pixel_left)},
+                                    {head.lab_from_camera(loc, angles, kin::Side::right),
+                                     parse_vec2("--pixel-right", o.pixel_right)}};
   const kin::CameraIntrinsics& cam = head.geometry().camera;
-  const kin::StereoResult r = o.method == "midpoint" ? kin::triangulate_midpoint(cam, views[0], views[1])
-                                                     : kin::triangulate_pseudoinverse(cam, views);
+  const kin::StereoResult r = o.method == "midpoint"
+                                  ? kin::triangulate_midpoint(cam, views[0], views[1])
+                                  : kin::triangulate_pseudoinverse(cam, views);
   if (!r.ok())
-    throw UsageError(std::string("--pixel-left/--pixel-right: cannot triangulate: ") + kin::to_string(r.status));
-  return {{"point_lab_mm", {r.point_lab.x(), r.point_lab.y(), r.point_lab.z()}}, {"gap_mm", r.gap_mm}};
+    throw UsageError(std::string("--pixel-left/--pixel-right: cannot triangulate: ") +
+                     kin::to_string(r.status));
+  return {{"point_lab_mm", {r.point_lab.x(), r.point_lab.y(), r.point_lab.z()}},
+          {"gap_mm", r.gap_mm}};
 }
 
 /// Every frame of kinematics/frames.md at one location (and head configuration).
@@ -294,8 +308,10 @@ json cmd_frames(const Options& o) {
   frames["lab_from_flange"] = matrix_json(head.lab_from_flange(loc).matrix());
   frames["lab_from_eye_left"] = matrix_json(head.lab_from_eye(loc, kin::Side::left).matrix());
   frames["lab_from_eye_right"] = matrix_json(head.lab_from_eye(loc, kin::Side::right).matrix());
-  frames["lab_from_camera_left"] = matrix_json(head.lab_from_camera(loc, angles, kin::Side::left).matrix());
-  frames["lab_from_camera_right"] = matrix_json(head.lab_from_camera(loc, angles, kin::Side::right).matrix());
+  frames["lab_from_camera_left"] =
+      matrix_json(head.lab_from_camera(loc, angles, kin::Side::left).matrix());
+  frames["lab_from_camera_right"] =
+      matrix_json(head.lab_from_camera(loc, angles, kin::Side::right).matrix());
   json out{{"frames", frames}};
   if (!o.point.empty()) {
     const kin::Vec3 p = parse_vec3("--point", o.point);
@@ -318,13 +334,16 @@ int main(int argc, char** argv) {
   Options o;
   json (*run)(const Options&) = nullptr;
 
-  CLI::App* loc2mat = app.add_subcommand("loc2mat", "TOOL in LAB (4x4) from a VAL location (TR259 7)");
+  CLI::App* loc2mat =
+      app.add_subcommand("loc2mat", "TOOL in LAB (4x4) from a VAL location (TR259 7)");
   add_loc(loc2mat, o);
   loc2mat->callback([&] { run = cmd_loc2mat; });
 
-  CLI::App* mat2loc = app.add_subcommand("mat2loc", "VAL location from a rigid 4x4 TOOL-in-LAB matrix (TR259 9)");
+  CLI::App* mat2loc =
+      app.add_subcommand("mat2loc", "VAL location from a rigid 4x4 TOOL-in-LAB matrix (TR259 9)");
   mat2loc->add_option("--matrix", o.matrix, "16 numbers m00,m01,...,m33, row-major")->required();
-  mat2loc->add_option("--tolerance", o.tolerance, "rigidity tolerance (default 1e-6)");
+  mat2loc->add_option("--tolerance", o.tolerance, "rigidity tolerance (default 1e-6)")
+      ->check(gazed::cli::positive());
   mat2loc->callback([&] { run = cmd_mat2loc; });
 
   // aim and jacobian take the same options: a location, a target, a geometry.
@@ -351,14 +370,16 @@ int main(int argc, char** argv) {
   add_geometry(camera, o, "--head-file");
   camera->callback([&] { run = cmd_camera; });
 
-  CLI::App* project = app.add_subcommand("project", "pixel coordinates of a LAB point in both cameras");
+  CLI::App* project =
+      app.add_subcommand("project", "pixel coordinates of a LAB point in both cameras");
   add_loc(project, o);
   project->add_option("--head", o.head_angles, "head angles TILT,LEFT,RIGHT (deg)")->required();
   project->add_option("--point", o.point, "LAB point x,y,z (mm)")->required();
   add_geometry(project, o, "--head-file");
   project->callback([&] { run = cmd_project; });
 
-  CLI::App* tri = app.add_subcommand("triangulate", "LAB point from a pixel in each camera (TR259 11-12)");
+  CLI::App* tri =
+      app.add_subcommand("triangulate", "LAB point from a pixel in each camera (TR259 11-12)");
   add_loc(tri, o);
   tri->add_option("--head", o.head_angles, "head angles TILT,LEFT,RIGHT (deg)")->required();
   tri->add_option("--pixel-left", o.pixel_left, "left camera pixel x,y")->required();
@@ -368,20 +389,15 @@ int main(int argc, char** argv) {
   add_geometry(tri, o, "--head-file");
   tri->callback([&] { run = cmd_triangulate; });
 
-  CLI::App* frames = app.add_subcommand("frames", "every frame of kinematics/frames.md in LAB (4x4)");
+  CLI::App* frames =
+      app.add_subcommand("frames", "every frame of kinematics/frames.md in LAB (4x4)");
   add_loc(frames, o);
   frames->add_option("--head", o.head_angles, "head angles TILT,LEFT,RIGHT (deg), default 0,0,0");
   frames->add_option("--point", o.point, "also give this LAB point in FLANGE and both EYE frames");
   add_geometry(frames, o, "--head-file");
   frames->callback([&] { run = cmd_frames; });
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::cerr << "gazekin: " << e.what() << " (see gazekin --help)\n";
-    return kExitBadInput;
-  }
+  if (const int rc = gazed::cli::parse(app, argc, argv); rc >= 0) return rc;
   try {
     if (run == nullptr) throw UsageError("no subcommand");
     const json out = run(o);

@@ -8,7 +8,7 @@ target_include_directories(gazed_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(gazed_replay PUBLIC gazed::engine gazed::drivers gazed::config PRIVATE gazed::serial yaml-cpp gazed_warnings)
 
 add_executable(gazereplay src/main.cpp)
-target_link_libraries(gazereplay PRIVATE gazed::replay CLI11::CLI11 gazed_warnings)
+target_link_libraries(gazereplay PRIVATE gazed::replay gazed::cli gazed_warnings)
 # --realtime runs this build's gazed unless one sits beside gazereplay (an installed pair).
 target_compile_definitions(gazereplay PRIVATE GAZED_REPLAY_BUILD_GAZED="$<TARGET_FILE:gazed>")
 add_dependencies(gazereplay gazed)

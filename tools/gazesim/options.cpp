@@ -1,12 +1,11 @@
 #include "options.hpp"
 
+#include "gazed/common/cli.hpp"
 #include "gazed/config/head_file.hpp"
 #include "gazed/config/load.hpp"
 #include "gazed/config/params.hpp"
 #include "gazed/control/estimator.hpp"
 #include "gazed/sim/world_config.hpp"
-
-#include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <cstdlib>
@@ -36,7 +35,7 @@ bool set_named(const std::optional<std::string>& name, const std::string& what, 
   std::string known;
   for (std::string_view n : sim::config_enum_names<E>())
     known += (known.empty() ? "" : ", ") + std::string(n);
-  error = "unknown " + what + " '" + *name + "' (" + known + ")";
+  error = what + ": unknown value '" + *name + "' (one of: " + known + ")";
   return false;
 }
 
@@ -51,9 +50,9 @@ bool apply_overrides(const Options& o, config::Config& c, std::string& error) {
   std::optional<std::string> pid_input = o.pid_input;
   if (pid_input == "desired") pid_input = "desired_velocity";
   if (pid_input == "error") pid_input = "velocity_error";
-  if (!set_named(o.scenario, "scenario", c.simulator.scenario, error) ||
-      !set_named(o.method, "method", c.stabilization.mode, error) ||
-      !set_named(o.protocol, "protocol", c.val.protocol, error) ||
+  if (!set_named(o.scenario, "--scenario", c.simulator.scenario, error) ||
+      !set_named(o.method, "--method", c.stabilization.mode, error) ||
+      !set_named(o.protocol, "--protocol", c.val.protocol, error) ||
       !set_named(pid_input, "--pid-input", c.stabilization.pid_input, error))
     return false;
   if (o.profile) c.head.profile = *o.profile;
@@ -73,18 +72,49 @@ bool apply_overrides(const Options& o, config::Config& c, std::string& error) {
   return true;
 }
 
+/// The option that set configuration key `key` (the overrides of apply_overrides), or "".
+std::string option_of(const Options& o, const std::string& key) {
+  struct Override {
+    bool given;
+    const char* option;
+    const char* key;  ///< the key, or the prefix of the keys, the option sets
+  };
+  const Override overrides[] = {
+      {o.profile.has_value(), "--profile", "head.profile"},
+      {o.seed.has_value(), "--seed", "simulator.seed"},
+      {o.baud.has_value(), "--baud", "val.baud"},
+      {o.baud.has_value(), "--baud", "motors.baud"},
+      {o.val_baud.has_value(), "--val-baud", "val.baud"},
+      {o.motor_baud.has_value(), "--motor-baud", "motors.baud"},
+      {o.window.has_value(), "--window", "stabilization.window"},
+      {o.send_every.has_value(), "--send-every", "stabilization.send_every"},
+      {o.in_flight.has_value(), "--in-flight", "motors.in_flight"},
+      {o.motor_lag_ms.has_value(), "--motor-lag-ms", "simulator.motor_lag_ms"},
+      {o.model_lag_ms.has_value(), "--model-lag-ms", "motors.delay_ms"},
+      {o.readback_hz.has_value(), "--readback-hz", "motors.readback_hz"},
+      {o.filter_theta.has_value(), "--filter-theta", "stabilization.predictive.position"},
+      {o.rotation_theta.has_value(), "--rotation-theta", "stabilization.predictive.rotation"},
+      {o.feedback_gain.has_value(), "--feedback-gain",
+       "stabilization.predictive.feedback_gain_per_s"},
+      {o.pid_input.has_value(), "--pid-input", "stabilization.pid_input"},
+  };
+  for (const Override& v : overrides)
+    if (v.given && key.rfind(v.key, 0) == 0) return v.option;
+  return "";
+}
+
 /// The overridden configuration through gazed's own loader: the parameter table's bounds and
-/// rules, the same messages (their line numbers would be of generated text: left out).
-bool validate(config::Config& c, std::string& error) {
+/// rules, the same messages. A usage error is one line: the first error, under the option that
+/// caused it (its line number would be of generated text: left out).
+bool validate(const Options& o, config::Config& c, std::string& error) {
   const config::LoadResult r = config::parse_config(config::to_yaml(c), "options");
   if (r.ok()) {
     c = *r.config;
     return true;
   }
-  for (config::Error e : r.errors) {
-    e.line = e.column = 0;
-    error += (error.empty() ? "" : "\ngazesim: ") + config::format(e);
-  }
+  config::Error e = r.errors.front();
+  const std::string option = option_of(o, e.key);
+  error = (option.empty() ? "options" : option) + ": " + e.key + ": " + e.message;
   return false;
 }
 
@@ -121,7 +151,8 @@ int parse(int argc, char** argv, Options& o) {
   double motor_lag_ms = 0, model_lag_ms = 0, readback_hz = 0, theta = 0, rotation_theta = 0,
          feedback = 0, truth_from = 0;
   app.add_option("--config", o.config_path,
-                 "gazed's configuration file (YAML); default: gazed's defaults");
+                 "gazed's configuration file (YAML); default: gazed's defaults")
+      ->check(cli::regular_file());
   app.add_flag("--print-config", o.print_config,
                "print the configuration the run would use (YAML) and exit");
   std::string scenarios;
@@ -129,12 +160,15 @@ int parse(int argc, char** argv, Options& o) {
     scenarios += (scenarios.empty() ? "" : ", ") + std::string(n);
   app.add_option("--scenario", scenario, "simulator.scenario: " + scenarios);
   app.add_option("--method", method, "stabilization.mode: predictive, differencing, jacobian");
-  app.add_option("--duration", o.duration_s, "simulated seconds")->capture_default_str();
-  app.add_option("--seed", seed, "simulator.seed (same seed, same output)");
+  app.add_option("--duration", o.duration_s, "simulated seconds (at most a week)")
+      ->check(cli::positive(7 * 24 * 3600.0))
+      ->capture_default_str();
+  app.add_option("--seed", seed, "simulator.seed (same seed, same output)")
+      ->check(cli::whole<std::int64_t>());
   app.add_flag("--json", o.json, "print the result as JSON");
   app.add_option("--csv", o.csv_path, "write the ground-truth time series to FILE");
   app.add_option("--csv-every-ms", o.csv_every_ms, "one CSV row every N ms")
-      ->check(CLI::PositiveNumber)
+      ->check(cli::whole<int>(1))
       ->capture_default_str();
   app.add_option("--command-log", o.command_log_path,
                  "write every command line gazed sent to the motors to FILE (lines: t_s command)");
@@ -142,47 +176,61 @@ int parse(int argc, char** argv, Options& o) {
                "every method on every scenario, or on the --scenario / with the --method given "
                "(Markdown, or JSON with --json)");
   app.add_option("--protocol", protocol, "val.protocol: robotalk or probocom");
-  auto* both_baud = app.add_option("--baud", baud, "val.baud and motors.baud (both lines)");
-  app.add_option("--val-baud", val_baud, "val.baud")->excludes(both_baud);
-  app.add_option("--motor-baud", motor_baud, "motors.baud")->excludes(both_baud);
+  auto* both_baud = app.add_option("--baud", baud, "val.baud and motors.baud (both lines)")
+                        ->check(cli::whole<int>());
+  app.add_option("--val-baud", val_baud, "val.baud")->check(cli::whole<int>())->excludes(both_baud);
+  app.add_option("--motor-baud", motor_baud, "motors.baud")
+      ->check(cli::whole<int>())
+      ->excludes(both_baud);
   app.add_option("--motor-lag-ms", motor_lag_ms,
-                 "simulator.motor_lag_ms: the simulated motors' velocity lag");
-  app.add_option("--model-lag-ms", model_lag_ms, "motors.delay_ms: the lag gazed assumes");
+                 "simulator.motor_lag_ms: the simulated motors' velocity lag")
+      ->check(cli::number());
+  app.add_option("--model-lag-ms", model_lag_ms, "motors.delay_ms: the lag gazed assumes")
+      ->check(cli::number());
   app.add_option("--readback-hz", readback_hz,
-                 "motors.readback_hz: P read-backs per axis per second; 0: none");
+                 "motors.readback_hz: P read-backs per axis per second; 0: none")
+      ->check(cli::number());
   app.add_option("--in-flight", in_flight,
-                 "motors.in_flight: unanswered commands gazed allows itself");
+                 "motors.in_flight: unanswered commands gazed allows itself")
+      ->check(cli::whole<int>());
   app.add_option("--jitter-ms", o.jitter_ms,
                  "the host reads VAL's bytes late by up to this, uniformly")
+      ->check(cli::non_negative())
       ->capture_default_str();
   app.add_option("--noise-mm", o.noise_mm, "uniform noise on X, Y, Z before VAL rounds")
+      ->check(cli::non_negative())
       ->capture_default_str();
   app.add_option("--noise-deg", o.noise_deg, "uniform noise on O, A, T before VAL rounds")
+      ->check(cli::non_negative())
       ->capture_default_str();
   app.add_option("--val-gap-ms", o.val_gap_ms, "robotalk: VAL's pause between frames")
+      ->check(cli::non_negative())
       ->capture_default_str();
   app.add_option("--val-field-width", o.val_field_width,
                  "VAL prints each number in N columns, 0 .. 14 (0: one space between numbers)")
+      ->check(cli::whole<int>(0, 14))
       ->capture_default_str();
-  app.add_option("--window", window, "stabilization.window: samples differenced (TR394: 10)");
-  app.add_option("--send-every", send_every, "stabilization.send_every (differencing, jacobian)");
+  app.add_option("--window", window, "stabilization.window: samples differenced (TR394: 10)")
+      ->check(cli::whole<int>());
+  app.add_option("--send-every", send_every, "stabilization.send_every (differencing, jacobian)")
+      ->check(cli::whole<int>());
   app.add_option("--pid-input", pid_input, "stabilization.pid_input: desired (TR394 5) or error");
   app.add_option("--profile", profile, "head.profile: tr394, tr394-text, tr259 or a head file");
   app.add_option("--filter-theta", theta,
-                 "stabilization.predictive.position: the fading-memory gains of this discount");
+                 "stabilization.predictive.position: the fading-memory gains of this discount")
+      ->check(cli::number(0.0, 1.0, false, true));  // AbgGains::fading_memory: [0, 1)
   app.add_option("--rotation-theta", rotation_theta,
-                 "stabilization.predictive.rotation: the fading-memory gains of this discount");
-  app.add_option("--feedback-gain", feedback, "stabilization.predictive.feedback_gain_per_s, 1/s");
+                 "stabilization.predictive.rotation: the fading-memory gains of this discount")
+      ->check(cli::number(0.0, 1.0, false, true));  // AbgGains::fading_memory: [0, 1)
+  app.add_option("--feedback-gain", feedback, "stabilization.predictive.feedback_gain_per_s, 1/s")
+      ->check(cli::number());
   app.add_option("--switch", o.switches,
                  "switch stabilization.mode during the run: SECONDS:METHOD (repeatable)");
   app.add_option(
-      "--truth-from", truth_from,
-      "count the gaze error from this time on, s (default: from when gazed is first on target)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+         "--truth-from", truth_from,
+         "count the gaze error from this time on, s (default: from when gazed is first on target)")
+      ->check(cli::non_negative());
+  if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   given(app, "--scenario", scenario, o.scenario);
   given(app, "--method", method, o.method);
   given(app, "--protocol", protocol, o.protocol);
@@ -216,18 +264,10 @@ std::optional<Run> make_run(const Options& o, std::string& error) {
     }
     c = *loaded.config;
   }
-  if (!apply_overrides(o, c, error) || !validate(c, error)) return std::nullopt;
-  if (!(std::isfinite(o.duration_s) && o.duration_s > 0 && o.duration_s <= 7 * 24 * 3600.0)) {
-    error = "--duration must be positive (at most a week)";
-    return std::nullopt;
-  }
-  if (!(o.jitter_ms >= 0 && o.noise_mm >= 0 && o.noise_deg >= 0 && o.val_gap_ms >= 0)) {
-    error = "--jitter-ms, --noise-mm, --noise-deg and --val-gap-ms must be >= 0";
-    return std::nullopt;
-  }
+  if (!apply_overrides(o, c, error) || !validate(o, c, error)) return std::nullopt;
   const config::HeadFileResult head = config::resolve_head_profile(c.head.profile);
   if (!head.ok()) {
-    error = "head.profile: " + head.error_message();
+    error = (o.profile ? "--profile: " : "head.profile: ") + head.error_message();
     return std::nullopt;
   }
   Run run;

@@ -6,9 +6,9 @@
 
 #include "gazed/sim/serve_cli.hpp"
 
+#include "gazed/common/cli.hpp"
 #include "gazed/sim/pty_server.hpp"
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <atomic>
@@ -27,7 +27,9 @@ void on_signal(int) { g_stop = true; }
 nlohmann::json to_json(const gazed::sim::WorldStats& s) {
   nlohmann::json reopens = nlohmann::json::array();
   for (const auto& r : s.val_reopens)
-    reopens.push_back({{"t_s", r.t_s}, {"stopped_while_away", r.stopped_while_away}, {"resumed_after_ms", r.resumed_after_ms}});
+    reopens.push_back({{"t_s", r.t_s},
+                       {"stopped_while_away", r.stopped_while_away},
+                       {"resumed_after_ms", r.resumed_after_ms}});
   return {{"rms_deg", s.rms_deg},
           {"p95_deg", s.p95_deg},
           {"max_deg", s.max_deg},
@@ -40,10 +42,16 @@ nlohmann::json to_json(const gazed::sim::WorldStats& s) {
           {"syntax_errors", s.syntax_errors},
           {"val_frames", s.val_frames},
           {"truth_samples", s.truth_samples},
-          {"injected", {{"garbage_bytes", s.injected_garbage_bytes}, {"bitflips", s.injected_bitflips},
-                        {"dropped_frames", s.dropped_frames}, {"truncated_frames", s.truncated_frames},
-                        {"val_closures", s.val_closures}, {"garbage_bursts", s.garbage_bursts}, {"corrupted_frames", s.corrupted_frames},
-                        {"flood_frames", s.flood_frames}, {"flooded_commands", s.flooded_commands}}},
+          {"injected",
+           {{"garbage_bytes", s.injected_garbage_bytes},
+            {"bitflips", s.injected_bitflips},
+            {"dropped_frames", s.dropped_frames},
+            {"truncated_frames", s.truncated_frames},
+            {"val_closures", s.val_closures},
+            {"garbage_bursts", s.garbage_bursts},
+            {"corrupted_frames", s.corrupted_frames},
+            {"flood_frames", s.flood_frames},
+            {"flooded_commands", s.flooded_commands}}},
           {"val_bytes", s.val_bytes},
           {"final_commanded_dps", s.final_commanded_dps},
           {"max_abs_commanded_dps", s.max_abs_commanded_dps},
@@ -64,21 +72,25 @@ std::vector<gazed::drivers::CaptureHeader> record_header(const gazed::sim::PtySe
                                                          const std::string& protocol) {
   const auto& f = c.world.faults;
   char faults[512];
-  std::snprintf(faults, sizeof faults,
-                "garbage_per_s=%g bitflip=%g drop=%g truncate=%g stall_at=%g stall_ms=%g val_close_every=%g "
-                "val_close_ms=%g val_close_count=%d val_close_at=%g motor_silent_at=%g motor_silent_ms=%g flood_at=%g flood_count=%d "
-                "val_flood_at=%g val_flood_ms=%g val_flood_hz=%g",
-                f.garbage_per_s, f.bitflip_per_byte, f.drop_frame_prob, f.truncate_frame_prob, f.stall_at_s, f.stall_ms,
-                f.val_close_every_s, f.val_close_ms, f.val_close_count, f.val_close_at_s, f.motor_silent_at_s, f.motor_silent_ms,
-                f.flood_at_s, f.flood_count, f.val_flood_at_s, f.val_flood_ms, f.val_flood_hz);
+  std::snprintf(
+      faults, sizeof faults,
+      "garbage_per_s=%g bitflip=%g drop=%g truncate=%g stall_at=%g stall_ms=%g val_close_every=%g "
+      "val_close_ms=%g val_close_count=%d val_close_at=%g motor_silent_at=%g motor_silent_ms=%g "
+      "flood_at=%g flood_count=%d "
+      "val_flood_at=%g val_flood_ms=%g val_flood_hz=%g",
+      f.garbage_per_s, f.bitflip_per_byte, f.drop_frame_prob, f.truncate_frame_prob, f.stall_at_s,
+      f.stall_ms, f.val_close_every_s, f.val_close_ms, f.val_close_count, f.val_close_at_s,
+      f.motor_silent_at_s, f.motor_silent_ms, f.flood_at_s, f.flood_count, f.val_flood_at_s,
+      f.val_flood_ms, f.val_flood_hz);
   return {{"tool", "gazesim serve"},
           {"scenario", c.world.scenario},
           {"seed", std::to_string(c.world.seed)},
           {"protocol", protocol},
           {"serial", "9600 8N1 none (simulated wire times)"},
           {"faults", faults},
-          {"note", "t = seconds since gazesim serve started; rx = bytes the simulator wrote to the daemon, "
-                   "tx = bytes it read from the daemon"}};
+          {"note",
+           "t = seconds since gazesim serve started; rx = bytes the simulator wrote to the daemon, "
+           "tx = bytes it read from the daemon"}};
 }
 
 }  // namespace
@@ -92,43 +104,77 @@ int serve_main(int argc, char** argv) {
   c.dir = "/tmp/gazesim-" + std::to_string(::getpid());
   std::string protocol = "robotalk";
   double status_every_s = 1.0;
-  app.add_option("--scenario", c.world.scenario, "circle | circle-swing | sweep-y | sweep-o | step | random | moving-target")
-      ->check(CLI::IsMember(gazed::sim::scenario_names()));
-  app.add_option("--seed", c.world.seed, "seed of every random draw");
-  app.add_option("--duration", c.duration_s, "seconds to run (0: until interrupted)")->check(CLI::NonNegativeNumber);
+  app.add_option("--scenario", c.world.scenario,
+                 "circle | circle-swing | sweep-y | sweep-o | step | random | moving-target")
+      ->check(cli::one_of(gazed::sim::scenario_names()));
+  app.add_option("--seed", c.world.seed, "seed of every random draw")
+      ->check(cli::whole<std::uint64_t>());
+  app.add_option("--duration", c.duration_s,
+                 "seconds to run (0: until interrupted; at most a year)")
+      ->check(cli::non_negative(365 * 24 * 3600.0));
   app.add_option("--dir", c.dir, "folder for the device links val and motor");
   app.add_option("--protocol", protocol,
                  gazed::common::enum_name_list<gazed::sim::ValProtocol>(" | "))
       ->check(gazed::common::enum_name_error<gazed::sim::ValProtocol>);
-  app.add_option("--motor-lag-ms", c.world.motor.lag_s, "motor velocity lag, ms")
-      ->transform([](std::string v) { return std::to_string(std::stod(v) / 1000.0); });
-  app.add_option("--truth-from", c.world.truth_from_s, "count the gaze error from this time on, s (after the start-up slew)");
-  app.add_option("--truth-until", c.world.truth_until_s, "... and until this time, s");
-  app.add_option("--status-every", status_every_s, "a status line on stderr this often, s (0: none)");
+  double motor_lag_ms = 0;
+  app.add_option("--motor-lag-ms", motor_lag_ms, "motor velocity lag, ms")
+      ->check(cli::non_negative());
+  app.add_option("--truth-from", c.world.truth_from_s,
+                 "count the gaze error from this time on, s (after the start-up slew)")
+      ->check(cli::non_negative());
+  app.add_option("--truth-until", c.world.truth_until_s, "... and until this time, s")
+      ->check(cli::non_negative());
+  app.add_option("--status-every", status_every_s,
+                 "a status line on stderr this often, s (0: none)")
+      ->check(cli::non_negative());
   auto& f = c.world.faults;
-  app.add_option("--garbage-per-s", f.garbage_per_s, "bursts of random bytes per second on the VAL line");
-  app.add_option("--bitflip", f.bitflip_per_byte, "probability of a bit flip per VAL byte")->check(CLI::Range(0.0, 1.0));
-  app.add_option("--drop", f.drop_frame_prob, "probability that a VAL frame is dropped")->check(CLI::Range(0.0, 1.0));
-  app.add_option("--truncate", f.truncate_frame_prob, "probability that a VAL frame is truncated")->check(CLI::Range(0.0, 1.0));
-  app.add_option("--stall-at", f.stall_at_s, "VAL stops sending at this time, s");
-  app.add_option("--stall-ms", f.stall_ms, "for this long, ms");
-  app.add_option("--val-close-every", f.val_close_every_s, "the VAL device goes away this often, s");
-  app.add_option("--val-close-ms", f.val_close_ms, "for this long, ms");
-  app.add_option("--val-close-count", f.val_close_count, "this many times (0: unlimited)");
-  app.add_option("--val-close-at", f.val_close_at_s, "the first time it goes away, s (default: --val-close-every)");
-  app.add_option("--motor-silent-at", f.motor_silent_at_s, "the motor controller stops replying at this time, s");
-  app.add_option("--motor-silent-ms", f.motor_silent_ms, "for this long, ms");
-  app.add_option("--flood-at", f.flood_at_s, "another program writes --flood-count velocity commands at once onto the motor line at this time, s");
-  app.add_option("--flood-count", f.flood_count, "commands of that flood (more than 8 overflow the controller)")->check(CLI::NonNegativeNumber);
-  app.add_option("--val-flood-at", f.val_flood_at_s, "VAL sends extra valid frames at --val-flood-hz from this time, s");
-  app.add_option("--val-flood-ms", f.val_flood_ms, "for this long, ms");
-  app.add_option("--val-flood-hz", f.val_flood_hz, "frames per second of that flood")->check(CLI::PositiveNumber);
-  app.add_option("--record", c.record_path, "write a gazecap 1 capture of both lines to this file (rx: to the daemon)");
+  app.add_option("--garbage-per-s", f.garbage_per_s,
+                 "bursts of random bytes per second on the VAL line")
+      ->check(cli::non_negative());
+  app.add_option("--bitflip", f.bitflip_per_byte, "probability of a bit flip per VAL byte")
+      ->check(cli::probability());
+  app.add_option("--drop", f.drop_frame_prob, "probability that a VAL frame is dropped")
+      ->check(cli::probability());
+  app.add_option("--truncate", f.truncate_frame_prob, "probability that a VAL frame is truncated")
+      ->check(cli::probability());
+  app.add_option("--stall-at", f.stall_at_s, "VAL stops sending at this time, s")
+      ->check(cli::non_negative());
+  app.add_option("--stall-ms", f.stall_ms, "for this long, ms")->check(cli::non_negative());
+  app.add_option("--val-close-every", f.val_close_every_s, "the VAL device goes away this often, s")
+      ->check(cli::non_negative());
+  app.add_option("--val-close-ms", f.val_close_ms, "for this long, ms")->check(cli::non_negative());
+  app.add_option("--val-close-count", f.val_close_count, "this many times (0: unlimited)")
+      ->check(cli::whole<int>(0));
+  app.add_option("--val-close-at", f.val_close_at_s,
+                 "the first time it goes away, s (default: --val-close-every)")
+      ->check(cli::non_negative());
+  app.add_option("--motor-silent-at", f.motor_silent_at_s,
+                 "the motor controller stops replying at this time, s")
+      ->check(cli::non_negative());
+  app.add_option("--motor-silent-ms", f.motor_silent_ms, "for this long, ms")
+      ->check(cli::non_negative());
+  app.add_option("--flood-at", f.flood_at_s,
+                 "another program writes --flood-count velocity commands at once onto the motor "
+                 "line at this time, s")
+      ->check(cli::non_negative());
+  app.add_option("--flood-count", f.flood_count,
+                 "commands of that flood (more than 8 overflow the controller)")
+      ->check(cli::whole<int>(0));
+  app.add_option("--val-flood-at", f.val_flood_at_s,
+                 "VAL sends extra valid frames at --val-flood-hz from this time, s")
+      ->check(cli::non_negative());
+  app.add_option("--val-flood-ms", f.val_flood_ms, "for this long, ms")->check(cli::non_negative());
+  app.add_option("--val-flood-hz", f.val_flood_hz, "frames per second of that flood")
+      ->check(cli::positive());
+  app.add_option("--record", c.record_path,
+                 "write a gazecap 1 capture of both lines to this file (rx: to the daemon)");
   std::string command_log_path;
-  app.add_option("--command-log", command_log_path,
-                 "at the end, write every change of a commanded velocity at the controller to this file "
-                 "(lines: t_s axis from_dps to_dps; axis 0 tilt, 1 left, 2 right)");
-  CLI11_PARSE(app, argc, argv);
+  app.add_option(
+      "--command-log", command_log_path,
+      "at the end, write every change of a commanded velocity at the controller to this file "
+      "(lines: t_s axis from_dps to_dps; axis 0 tilt, 1 left, 2 right)");
+  if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
+  if (app.count("--motor-lag-ms") > 0) c.world.motor.lag_s = motor_lag_ms / 1000.0;
   c.world.val.protocol =
       *gazed::common::enum_from_name<gazed::sim::ValProtocol>(protocol);  // checked above
   c.world.keep_command_log = !command_log_path.empty();
@@ -147,22 +193,28 @@ int serve_main(int argc, char** argv) {
         next_status += status_every_s;
         const auto e = server.last_error_deg();
         const auto s = server.summary();
-        std::fprintf(stderr, "t %7.1f s  gaze error L %.4f° R %.4f°  rms %.4f° max %.4f°  commands %llu faults %llu\n",
+        std::fprintf(stderr,
+                     "t %7.1f s  gaze error L %.4f° R %.4f°  rms %.4f° max %.4f°  commands %llu "
+                     "faults %llu\n",
                      server.world_time_s(), e[0], e[1], s.rms_deg, s.max_deg,
-                     static_cast<unsigned long long>(s.commands_received), static_cast<unsigned long long>(s.faults));
+                     static_cast<unsigned long long>(s.commands_received),
+                     static_cast<unsigned long long>(s.faults));
       }
     }
     server.stop();
     if (const std::string err = server.record_error(); !err.empty())
-      std::cerr << "gazesim-serve: --record " << c.record_path << ": capture stopped: " << err << "\n";
+      std::cerr << "gazesim-serve: --record " << c.record_path << ": capture stopped: " << err
+                << "\n";
     if (!command_log_path.empty()) {
       std::ofstream log(command_log_path, std::ios::trunc);
       char line[128];
       for (const auto& ch : server.command_log()) {
-        std::snprintf(line, sizeof line, "%.6f %zu %.3f %.3f\n", ch.t_s, ch.axis, ch.from_dps, ch.to_dps);
+        std::snprintf(line, sizeof line, "%.6f %zu %.3f %.3f\n", ch.t_s, ch.axis, ch.from_dps,
+                      ch.to_dps);
         log << line;
       }
-      if (!log.flush()) std::cerr << "gazesim-serve: --command-log " << command_log_path << ": cannot be written\n";
+      if (!log.flush())
+        std::cerr << "gazesim-serve: --command-log " << command_log_path << ": cannot be written\n";
     }
     std::cout << to_json(server.summary()).dump() << std::endl;
   } catch (const std::exception& e) {
