@@ -525,6 +525,15 @@ TEST(ConfigErrors, AFileThatCannotBeReadIsOneError) {
   EXPECT_THAT(format(r.errors[0]), HasSubstr("/nonexistent/gazed.yaml: cannot read the file"));
 }
 
+// A folder opens as a stream that reads nothing: it must not load as an empty file (defaults).
+TEST(ConfigErrors, AFolderIsNotAConfigurationFile) {
+  const std::string dir = ::testing::TempDir();  // an existing folder
+  const LoadResult r = load_config_file(dir);
+  EXPECT_FALSE(r.ok());
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_THAT(format(r.errors[0]), HasSubstr("cannot read the file: it is a folder"));
+}
+
 // --- 4. Particular kinds of value
 
 TEST(ConfigValues, MotorsOnOneLineOrOnePerAxis) {

@@ -202,14 +202,14 @@ TEST(GazesimCli, TableNarrowsToTheScenarioAndMethodGiven) {
 TEST(GazesimCli, BadValuesAreNamed) {
   const CliRun scenario = gazesim({"--scenario", "nope"});
   EXPECT_EQ(scenario.status, 2);
-  EXPECT_THAT(scenario.err, HasSubstr("unknown scenario 'nope'"));
+  EXPECT_THAT(scenario.err, HasSubstr("--scenario: unknown value 'nope'"));
   EXPECT_THAT(scenario.err, HasSubstr("circle"));
   const CliRun width = gazesim({"--val-field-width", "15"});
   EXPECT_EQ(width.status, 2);
-  EXPECT_THAT(width.err, HasSubstr("field width"));
-  EXPECT_THAT(width.err, HasSubstr("15"));
+  EXPECT_THAT(width.err, HasSubstr("--val-field-width"));
+  EXPECT_THAT(width.err, HasSubstr("[0, 14], not '15'"));
   const CliRun baud = gazesim({"--baud", "19200", "--val-baud", "9600"});
-  EXPECT_NE(baud.status, 0);
+  EXPECT_EQ(baud.status, 2);
   EXPECT_THAT(baud.err, HasSubstr("--baud"));
 }
 
