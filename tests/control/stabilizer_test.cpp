@@ -21,7 +21,8 @@ const kin::Vec3 kTarget(2140, -170, 805);  // TR394 7
 
 kin::Loc circle(double t) {
   const double w = 2.0 * kin::kPi / 10.9;
-  return kin::Loc::from_val(1300, -98 + 150 * std::cos(w * t), 780 + 150 * std::sin(w * t), -6.4, -90, 0);
+  return kin::Loc::from_val(1300, -98 + 150 * std::cos(w * t), 780 + 150 * std::sin(w * t), -6.4,
+                            -90, 0);
 }
 
 struct Harness {
@@ -126,7 +127,8 @@ TEST(Stabilizer, BadSamplesAreIgnored) {
   kin::Loc bad = circle(0.1);
   bad.y = NAN;
   EXPECT_EQ(h.stab.step(PoseSample{1.0, 0.0385, bad}, 1.0).status, Status::bad_sample);
-  EXPECT_EQ(h.stab.step(PoseSample{0.01, 0.0385, circle(0.0)}, 1.0).status, Status::bad_sample);  // older
+  EXPECT_EQ(h.stab.step(PoseSample{0.01, 0.0385, circle(0.0)}, 1.0).status,
+            Status::bad_sample);  // older
   EXPECT_EQ(h.stab.step(PoseSample{1.0, -0.1, circle(0.0)}, 1.0).status, Status::bad_sample);
   EXPECT_EQ(h.stab.step(PoseSample{INFINITY, 0.0, circle(0.0)}, 1.0).status, Status::bad_sample);
   EXPECT_EQ(h.stab.history().size(), n);
@@ -145,16 +147,18 @@ TEST(Stabilizer, NothingNonFiniteOrBeyondTheLimitsLeavesUnderRandomInput) {
   const AxisLimits* lim[3] = {&cfg.tilt_limits, &cfg.pan_limits, &cfg.pan_limits};
   double worst_excess = 0;
   for (int i = 0; i < 20000; ++i) {
-    if (i % 500 == 0) h.stab.set_method(static_cast<Method>(static_cast<int>((u(gen) + 1.0) * 1.5)));
+    if (i % 500 == 0)
+      h.stab.set_method(static_cast<Method>(static_cast<int>((u(gen) + 1.0) * 1.5)));
     if (i % 300 == 0) {
       const kin::Vec3 target(2000 + 3000 * u(gen), 2000 * u(gen), 800 + 1500 * u(gen));
       h.stab.set_target(target, kin::Vec3(200 * u(gen), 200 * u(gen), 0), h.t);
     }
     if (i % 700 == 0) h.stab.hold();
     if (i % 700 == 50) h.stab.resume();
-    kin::Loc loc = kin::Loc::from_val(1300 + 400 * u(gen) * (i % 7 == 0), -98 + 300 * std::sin(0.01 * i),
-                                      780 + 300 * std::cos(0.013 * i), -6.4 + 60 * std::sin(0.002 * i),
-                                      -90 + 40 * u(gen) * (i % 11 == 0), 30 * u(gen) * (i % 5 == 0));
+    kin::Loc loc =
+        kin::Loc::from_val(1300 + 400 * u(gen) * (i % 7 == 0), -98 + 300 * std::sin(0.01 * i),
+                           780 + 300 * std::cos(0.013 * i), -6.4 + 60 * std::sin(0.002 * i),
+                           -90 + 40 * u(gen) * (i % 11 == 0), 30 * u(gen) * (i % 5 == 0));
     if (i % 97 == 0) loc.z = NAN;
     if (i % 89 == 0) loc.x = 1e300;
     const StepResult& r = h.feed(loc, 0.02 + 0.04 * std::fabs(u(gen)));
@@ -179,7 +183,8 @@ TEST(Stabilizer, NothingNonFiniteOrBeyondTheLimitsLeavesUnderRandomInput) {
       worst_excess = std::max({worst_excess, a - lim[k]->max_rad, lim[k]->min_rad - a});
     }
   }
-  EXPECT_LE(worst_excess, kin::deg_to_rad(0.05)) << "the range was left by " << kin::rad_to_deg(worst_excess) << "°";
+  EXPECT_LE(worst_excess, kin::deg_to_rad(0.05))
+      << "the range was left by " << kin::rad_to_deg(worst_excess) << "°";
 }
 
 /// The largest change between successive sent commands of any axis over a run; optionally
@@ -187,7 +192,8 @@ TEST(Stabilizer, NothingNonFiniteOrBeyondTheLimitsLeavesUnderRandomInput) {
 double largest_step(Harness& h, double seconds, std::vector<double>* at_sample = nullptr,
                     std::vector<double>* excursion = nullptr) {
   std::array<double, 3> last{}, start{};
-  for (std::size_t k = 0; k < 3; ++k) last[k] = start[k] = h.stab.axis_model(static_cast<Axis>(k)).commanded();
+  for (std::size_t k = 0; k < 3; ++k)
+    last[k] = start[k] = h.stab.axis_model(static_cast<Axis>(k)).commanded();
   double worst = 0;
   const double end = h.t + seconds;
   while (h.t < end) {
@@ -233,7 +239,8 @@ TEST(Stabilizer, MethodSwitchesAreBumpless) {
       for (double e : excursion) total = std::max(total, e);
       EXPECT_EQ(h.stab.method(), to);
       const std::string what = std::string(to_string(from)) + " -> " + to_string(to);
-      EXPECT_LE(steps.front(), normal * 1.5 + 1e-6) << what << ": " << steps.front() << " vs " << normal;
+      EXPECT_LE(steps.front(), normal * 1.5 + 1e-6)
+          << what << ": " << steps.front() << " vs " << normal;
       double after = 0;
       for (double s : steps) after = std::max(after, s);
       // The transfer is exponential (bumpless_tau_s = 0.3 s): one command covers at most
@@ -243,7 +250,8 @@ TEST(Stabilizer, MethodSwitchesAreBumpless) {
       // takes feedback_gain_per_s * h of the error it inherits (15/s: 58%). A jump would cover
       // all of it at once.
       const double interval_s = to == Method::predictive ? 0.0385 : 0.154;
-      const double own = to == Method::predictive ? cfg.predictive.feedback_gain_per_s * interval_s : 0.2;
+      const double own =
+          to == Method::predictive ? cfg.predictive.feedback_gain_per_s * interval_s : 0.2;
       const double share = 1.0 - std::exp(-interval_s / cfg.bumpless_tau_s) + own;
       EXPECT_LE(after, std::max(1.5 * normal, share * total) + 1e-6)
           << what << ": " << after << " of " << total;
@@ -262,7 +270,8 @@ TEST(Stabilizer, SameInputSameOutputBitForBit) {
     const StepResult ra = a.feed(loc);
     const StepResult& rb = b.feed(loc);
     for (std::size_t k = 0; k < 3; ++k) {
-      ASSERT_EQ(std::memcmp(&ra.axes[k].velocity_rad_s, &rb.axes[k].velocity_rad_s, sizeof(double)), 0);
+      ASSERT_EQ(std::memcmp(&ra.axes[k].velocity_rad_s, &rb.axes[k].velocity_rad_s, sizeof(double)),
+                0);
       ASSERT_EQ(ra.axes[k].send, rb.axes[k].send);
     }
   }
@@ -281,7 +290,8 @@ TEST(Stabilizer, HoldStopsTheHeadAndResumeRestarts) {
     EXPECT_LE(v, previous);
     previous = v;
   }
-  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(h.stab.axis_model(static_cast<Axis>(k)).commanded(), 0.0);
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_EQ(h.stab.axis_model(static_cast<Axis>(k)).commanded(), 0.0);
   h.stab.resume();
   EXPECT_EQ(h.feed(circle(h.t + 0.0385)).status, Status::ok);
 }
@@ -294,7 +304,8 @@ TEST(Stabilizer, AnUnreachableTargetHoldsTheHeadAndSaysSo) {
   for (int i = 0; i < 40; ++i) r = h.feed(circle(h.t + 0.0385));
   EXPECT_EQ(r.status, Status::target_unreachable);
   EXPECT_EQ(r.aim_status, kin::AimStatus::behind_head);
-  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(h.stab.axis_model(static_cast<Axis>(k)).commanded(), 0.0);
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_EQ(h.stab.axis_model(static_cast<Axis>(k)).commanded(), 0.0);
   // A target beside the head, reachable in geometry but beyond the pan range.
   h.stab.set_target(kin::Vec3(1400, -2000, 805), kin::Vec3::Zero(), h.t);
   EXPECT_EQ(h.feed(circle(h.t + 0.0385)).status, Status::target_unreachable);
@@ -333,19 +344,33 @@ TEST(Stabilizer, DifferencingSettlesToThePidsStaticGain) {
   for (int i = 1; i <= 200; ++i) r = s.step(PoseSample{0.04 * i, 0.0, sweep(0.04 * i)}, 0.04 * i);
   const double h = 0.2;  // the aim rate by a central difference over the differencing window
   const double rate = (head.aim(sweep(0.04 * 200), target).angles.pan_left -
-                       head.aim(sweep(0.04 * 200 - 2 * h), target).angles.pan_left) / (2 * h);
-  EXPECT_NEAR(r.axes[1].velocity_rad_s, 0.58 * (1.0 + 0.1 / 0.54) * rate, 2e-4 * std::fabs(rate) + 2e-5);
+                       head.aim(sweep(0.04 * 200 - 2 * h), target).angles.pan_left) /
+                      (2 * h);
+  EXPECT_NEAR(r.axes[1].velocity_rad_s, 0.58 * (1.0 + 0.1 / 0.54) * rate,
+              2e-4 * std::fabs(rate) + 2e-5);
 }
 
 TEST(Stabilizer, PidMethodsSendEveryNthSample) {
   StabilizerConfig cfg = shipped_config();
   cfg.method = Method::differencing;
   Harness h(cfg);
+  ASSERT_EQ(cfg.send_every, 4);  // TR394 6.2's threshold, the shipped default
   std::vector<int> sends;
-  for (int i = 0; i < 24; ++i)
-    if (h.feed(circle(h.t + 0.0385)).any_send()) sends.push_back(i);
-  // The first sample only warms up; from the second on every fourth is sent (TR394 threshold 4).
-  for (std::size_t k = 1; k < sends.size(); ++k) EXPECT_EQ(sends[k] - sends[k - 1], 4);
+  for (int i = 0; i < 24; ++i) {
+    const StepResult& r = h.feed(circle(h.t + 0.0385));
+    if (!r.any_send()) continue;
+    sends.push_back(i);
+    if (i == 0) {
+      // One pose, nothing to difference: an inactive step, which sends a stop.
+      EXPECT_EQ(r.status, Status::warming_up);
+      for (const AxisCommand& a : r.axes) EXPECT_EQ(a.velocity_rad_s, 0.0);
+    }
+  }
+  // Sample 0 warms up (the stop above); the PID then iterates, and a command goes out, on the
+  // method's samples 1, 1 + N, 1 + 2N, ... (sample i is the method's sample i + 1): 4, 8, .. 20.
+  std::vector<int> expected{0};
+  for (int i = cfg.send_every; i < 24; i += cfg.send_every) expected.push_back(i);
+  EXPECT_EQ(sends, expected);
 }
 
 TEST(Stabilizer, PredictiveFeedsForwardTheAimRate) {
@@ -368,9 +393,11 @@ TEST(Stabilizer, PredictiveFeedsForwardTheAimRate) {
   }
   const double te = r.t_effect_s[1], h = 1e-4;
   const double rate = (head.aim(sweep(te + h), target).angles.pan_left -
-                       head.aim(sweep(te - h), target).angles.pan_left) / (2 * h);
+                       head.aim(sweep(te - h), target).angles.pan_left) /
+                      (2 * h);
   EXPECT_NEAR(r.axes[1].velocity_rad_s, rate, 1e-3 * std::fabs(rate));
-  EXPECT_NEAR(plant.angle_at(te), head.aim(sweep(te), target).angles.pan_left, kin::deg_to_rad(0.01));
+  EXPECT_NEAR(plant.angle_at(te), head.aim(sweep(te), target).angles.pan_left,
+              kin::deg_to_rad(0.01));
 }
 
 TEST(Stabilizer, AMovingTargetIsFollowed) {
@@ -386,7 +413,8 @@ TEST(Stabilizer, AMovingTargetIsFollowed) {
   for (int i = 1; i <= 100; ++i) r = s.step(PoseSample{0.0385 * i, 0.0385, still}, 0.0385 * i);
   const double te = r.t_effect_s[1], h = 1e-3;
   const double rate = (head.aim(still, kTarget + v * (te + h)).angles.pan_left -
-                       head.aim(still, kTarget + v * (te - h)).angles.pan_left) / (2 * h);
+                       head.aim(still, kTarget + v * (te - h)).angles.pan_left) /
+                      (2 * h);
   EXPECT_NEAR(r.axes[1].velocity_rad_s, rate, 2e-3 * std::fabs(rate) + 2e-5);
 }
 
@@ -432,7 +460,8 @@ TEST(StabilizerReconfigure, NewPidGainsActOnTheKeptPidStateAsTheFormulaSays) {
   s.set_motor_angles(w.head.aim(Sweep::at(0), w.target).angles, 0);
   s.set_target(w.target, kin::Vec3::Zero(), 0);
   const int n = 200;
-  for (int i = 1; i <= n; ++i) s.step(PoseSample{Sweep::t_of(i), 0.0, Sweep::at(Sweep::t_of(i))}, Sweep::t_of(i));
+  for (int i = 1; i <= n; ++i)
+    s.step(PoseSample{Sweep::t_of(i), 0.0, Sweep::at(Sweep::t_of(i))}, Sweep::t_of(i));
   const PidGains old = cfg.pan_pid;
   EXPECT_NEAR(s.last().desired_rad_s[1],
               old.kg * (old.kp * w.e(n) + old.ki * w.decayed_sum(n, old.c) +
@@ -442,12 +471,14 @@ TEST(StabilizerReconfigure, NewPidGainsActOnTheKeptPidStateAsTheFormulaSays) {
   next.pan_pid = kNewPan;
   ASSERT_TRUE(s.reconfigure(next).ok());
   EXPECT_EQ(s.config().pan_pid.kp, 2.0);
-  const StepResult& r = s.step(PoseSample{Sweep::t_of(n + 1), 0.0, Sweep::at(Sweep::t_of(n + 1))}, Sweep::t_of(n + 1));
+  const StepResult& r = s.step(PoseSample{Sweep::t_of(n + 1), 0.0, Sweep::at(Sweep::t_of(n + 1))},
+                               Sweep::t_of(n + 1));
   // The new gains on the old state: I_(n+1) = c' I_n + e_(n+1), the derivative from e_n.
   const PidGains g = kNewPan;
   const double e1 = w.e(n + 1);
   const double i1 = g.c * w.decayed_sum(n, old.c) + e1;
-  const double m1 = g.kg * (g.kp * e1 + g.ki * i1 + g.kd * (e1 - w.e(n)) / (Sweep::t_of(n + 1) - Sweep::t_of(n)));
+  const double m1 =
+      g.kg * (g.kp * e1 + g.ki * i1 + g.kd * (e1 - w.e(n)) / (Sweep::t_of(n + 1) - Sweep::t_of(n)));
   EXPECT_NEAR(r.desired_rad_s[1], m1, 1e-9);
   // A reset PID would give Kg' (Kp' + Ki') e: far from it, so the check above tells them apart.
   EXPECT_GT(std::fabs(m1 - g.kg * (g.kp + g.ki) * e1), 1e-3 * std::fabs(e1));
@@ -470,14 +501,17 @@ TEST(StabilizerReconfigure, TheCommandIsContinuousAcrossTheSwapAndSettlesOnTheNe
         next.pan_pid = kNewPan;
         EXPECT_TRUE(s.reconfigure(next).ok());
       }
-      v.push_back(s.step(PoseSample{Sweep::t_of(i), 0.0, Sweep::at(Sweep::t_of(i))}, Sweep::t_of(i)).axes[1].velocity_rad_s);
+      v.push_back(s.step(PoseSample{Sweep::t_of(i), 0.0, Sweep::at(Sweep::t_of(i))}, Sweep::t_of(i))
+                      .axes[1]
+                      .velocity_rad_s);
     }
   };
   std::vector<double> bumpless, raw;
   run(0.3, bumpless);
   run(0.0, raw);
   double steady = 0;  // the largest sample-to-sample change over the 2 s before the swap
-  for (std::size_t k = 150; k < 200; ++k) steady = std::max(steady, std::fabs(bumpless[k] - bumpless[k - 1]));
+  for (std::size_t k = 150; k < 200; ++k)
+    steady = std::max(steady, std::fabs(bumpless[k] - bumpless[k - 1]));
   const double wire = kin::deg_to_rad(0.001);  // one step of the wire's rounding
   const double swap_step = std::fabs(bumpless[200] - bumpless[199]);
   const double raw_step = std::fabs(raw[200] - raw[199]);
@@ -491,8 +525,9 @@ TEST(StabilizerReconfigure, TheCommandIsContinuousAcrossTheSwapAndSettlesOnTheNe
     EXPECT_LE(std::fabs(bumpless[k] - bumpless[k - 1]), 0.125 * gap + steady + wire) << k;
   // 8 s later (27 tau) the command is the new gains' steady output, Kg' (Kp' + Ki' / (1 - c')) e.
   const int n = 400;
-  const double settled = kNewPan.kg * (kNewPan.kp * w.e(n) + kNewPan.ki * w.decayed_sum(n, kNewPan.c) +
-                                       kNewPan.kd * (w.e(n) - w.e(n - 1)) / 0.04);
+  const double settled =
+      kNewPan.kg * (kNewPan.kp * w.e(n) + kNewPan.ki * w.decayed_sum(n, kNewPan.c) +
+                    kNewPan.kd * (w.e(n) - w.e(n - 1)) / 0.04);
   EXPECT_NEAR(bumpless.back(), settled, wire);
   EXPECT_NEAR(raw.back(), settled, wire);
 }

@@ -56,9 +56,10 @@ TEST(Errata1, Tr394PrintedRAndTranslationColumnAreEyeFromLab) {
     const Mat3 r = printed_r(l.o, l.a, l.t);
     const Transform eye_from_lab = rigid_inverse(head.lab_from_eye(l, Side::left));
     EXPECT_LT(max_abs_diff(eye_from_lab.linear(), r), 1e-14);
-    const Vec3 tcol(-l.x * r(0, 0) - l.y * r(0, 1) - l.z * r(0, 2) - g.left_offset - g.tool_x_offset,
-                    -l.x * r(1, 0) - l.y * r(1, 1) - l.z * r(1, 2) - g.tool_y_offset,
-                    -l.x * r(2, 0) - l.y * r(2, 1) - l.z * r(2, 2));
+    const Vec3 tcol(
+        -l.x * r(0, 0) - l.y * r(0, 1) - l.z * r(0, 2) - g.left_offset - g.tool_x_offset,
+        -l.x * r(1, 0) - l.y * r(1, 1) - l.z * r(1, 2) - g.tool_y_offset,
+        -l.x * r(2, 0) - l.y * r(2, 1) - l.z * r(2, 2));
     EXPECT_LT((eye_from_lab.translation() - tcol).norm(), 1e-9);
     // The right eye: change LEFT_OFFSET to RIGHT_OFFSET.
     const Transform eye_r = rigid_inverse(head.lab_from_eye(l, Side::right));
@@ -117,7 +118,8 @@ TEST(Errata3, PrintedTwistFormulaBreaksTheRoundTrip) {
 TEST(Errata3, AtAMinus90OnlyOPlusTIsDetermined) {
   // At A = -90 the printed D becomes [[sin(O+T), cos(O+T), 0], [-cos(O+T), sin(O+T), 0], [0,0,1]]:
   // O + T alone. loc.hpp's canonical choice: T = 0, O carries O + T.
-  for (const auto& [o_deg, t_deg] : {std::pair{30.0, 20.0}, {-170.0, -30.0}, {100.0, 100.0}, {-6.4, 0.0}}) {
+  for (const auto& [o_deg, t_deg] :
+       {std::pair{30.0, 20.0}, {-170.0, -30.0}, {100.0, 100.0}, {-6.4, 0.0}}) {
     const Loc l = Loc::from_val(0, 0, 0, o_deg, -90, t_deg);
     const Loc back = loc_from_lab_from_tool(lab_from_tool(l));
     EXPECT_NEAR(back.a, -kPi / 2, 1e-15);
@@ -156,8 +158,10 @@ TEST(Errata4, NumeratorZeMissesTheTarget) {
     const double k = -g.alt_offset;
     const double phi = std::atan2(-e.y(), e.z()) - std::asin(k / std::hypot(e.y(), e.z()));
     const double w = e.z() * std::cos(phi) - e.y() * std::sin(phi);
-    const double right = distance_from_optic_axis(camera_by_hand(g, l, phi, std::atan2(e.x(), w), Side::left), target);
-    const double wrong = distance_from_optic_axis(camera_by_hand(g, l, phi, std::atan2(e.z(), w), Side::left), target);
+    const double right = distance_from_optic_axis(
+        camera_by_hand(g, l, phi, std::atan2(e.x(), w), Side::left), target);
+    const double wrong = distance_from_optic_axis(
+        camera_by_hand(g, l, phi, std::atan2(e.z(), w), Side::left), target);
     EXPECT_LT(right, 1e-9);
     if (wrong > 100) ++misses;
   }
@@ -174,12 +178,14 @@ TEST(Errata5, FlangeCoordinatesWithoutOffsetsMissBySideOffset) {
     const HeadModel head(*head_profile(name));
     const HeadGeometry& g = head.geometry();
     const Vec3 f = rigid_inverse(head.lab_from_joint6_flange(kExperiment)) * kExperimentTarget;
-    const double phi = std::atan2(-f.y(), f.z()) - std::asin(-g.alt_offset / std::hypot(f.y(), f.z()));
+    const double phi =
+        std::atan2(-f.y(), f.z()) - std::asin(-g.alt_offset / std::hypot(f.y(), f.z()));
     const double theta = std::atan2(f.x(), f.z() * std::cos(phi) - f.y() * std::sin(phi));
     for (const Side s : {Side::left, Side::right}) {
       const double side = s == Side::left ? g.left_offset : g.right_offset;
       const double offset = std::hypot(side + g.tool_x_offset, g.tool_y_offset);
-      const double miss = distance_from_optic_axis(camera_by_hand(g, kExperiment, phi, theta, s), kExperimentTarget);
+      const double miss = distance_from_optic_axis(camera_by_hand(g, kExperiment, phi, theta, s),
+                                                   kExperimentTarget);
       EXPECT_NEAR(miss, offset, 0.02 * offset) << name << (s == Side::left ? " left" : " right");
     }
   }
@@ -200,7 +206,8 @@ TEST(Errata5, Tr394Eqs1To3OnFlangeEqualTheEyeAim) {
       const AimResult aim = head.aim(l, target);
       ASSERT_NE(aim.status, AimStatus::behind_head);
       const Vec3 p = head.flange_point_from_lab(l, target);
-      const double phi = std::atan2(-p.y(), p.z()) - std::asin(-g.alt_offset / std::hypot(p.y(), p.z()));
+      const double phi =
+          std::atan2(-p.y(), p.z()) - std::asin(-g.alt_offset / std::hypot(p.y(), p.z()));
       const double w = p.z() * std::cos(phi) - p.y() * std::sin(phi);
       EXPECT_NEAR(aim.angles.tilt, phi, 1e-12) << name;
       EXPECT_NEAR(aim.angles.pan_left, std::atan2(p.x() - g.left_offset, w), 1e-12) << name;
@@ -225,10 +232,14 @@ TEST(Errata6, WrongAsinSignMissesByTwiceAltOffset) {
     const double h = std::hypot(e.y(), e.z());
     const double phi = std::atan2(-e.y(), e.z()) - std::asin(+g.alt_offset / h);
     const double theta = std::atan2(e.x(), e.z() * std::cos(phi) - e.y() * std::sin(phi));
-    const double miss = distance_from_optic_axis(camera_by_hand(g, l, phi, theta, Side::left), target);
+    const double miss =
+        distance_from_optic_axis(camera_by_hand(g, l, phi, theta, Side::left), target);
     EXPECT_NEAR(miss, 2 * 65.1, 1e-9);
     const AimResult right = head.aim(l, target);
-    EXPECT_LT(distance_from_optic_axis(camera_by_hand(g, l, right.angles.tilt, right.angles.pan_left, Side::left), target), 1e-9);
+    EXPECT_LT(
+        distance_from_optic_axis(
+            camera_by_hand(g, l, right.angles.tilt, right.angles.pan_left, Side::left), target),
+        1e-9);
   }
 }
 
@@ -254,7 +265,8 @@ TEST(Errata7, BothToolXOffsetsSelectable) {
 // ---- Item 8: AZ_OFFSET = 34.9 (TR259) in every set; it does not change the aim ----
 
 TEST(Errata8, AzOffsetIsTr259sAndDoesNotChangeTheAim) {
-  for (const std::string& name : head_profile_names()) EXPECT_EQ(head_profile(name)->az_offset, 34.9) << name;
+  for (const std::string& name : head_profile_names())
+    EXPECT_EQ(head_profile(name)->az_offset, 34.9) << name;
   HeadGeometry no_az;
   no_az.az_offset = 0;
   const HeadModel with(HeadGeometry{}), without(no_az);
@@ -267,8 +279,12 @@ TEST(Errata8, AzOffsetIsTr259sAndDoesNotChangeTheAim) {
     EXPECT_EQ(a.angles.pan_left, b.angles.pan_left);
     EXPECT_EQ(a.angles.pan_right, b.angles.pan_right);
     for (const Side s : {Side::left, Side::right}) {
-      EXPECT_LT(distance_from_optic_axis(camera_by_hand(HeadGeometry{}, l, a.angles.tilt, a.angles.pan(s), s), target), 1e-9);
-      EXPECT_LT(distance_from_optic_axis(camera_by_hand(no_az, l, b.angles.tilt, b.angles.pan(s), s), target), 1e-9);
+      EXPECT_LT(distance_from_optic_axis(
+                    camera_by_hand(HeadGeometry{}, l, a.angles.tilt, a.angles.pan(s), s), target),
+                1e-9);
+      EXPECT_LT(distance_from_optic_axis(
+                    camera_by_hand(no_az, l, b.angles.tilt, b.angles.pan(s), s), target),
+                1e-9);
     }
   }
 }
@@ -279,17 +295,20 @@ TEST(Errata8, AzOffsetIsTr259sAndDoesNotChangeTheAim) {
 /// l = LAB target, (x, y, z, o, a, t) = loc. dz_e/do is garbled in print: left out (NaN).
 Eigen::Matrix<double, 3, 6> printed_eye_partials(const Loc& loc, const Vec3& l) {
   const double x = loc.x, y = loc.y, z = loc.z, xl = l.x(), yl = l.y(), zl = l.z();
-  const double so = std::sin(loc.o), co = std::cos(loc.o), sa = std::sin(loc.a), ca = std::cos(loc.a);
+  const double so = std::sin(loc.o), co = std::cos(loc.o), sa = std::sin(loc.a),
+               ca = std::cos(loc.a);
   const double st = std::sin(loc.t), ct = std::cos(loc.t);
   Eigen::Matrix<double, 3, 6> p;
   p(0, 0) = ct * sa * so - co * st;
   p(0, 1) = -(co * ct * sa + so * st);
   p(0, 2) = ca * ct;
-  p(0, 3) = y * (ct * sa * so - co * st) + yl * (-ct * sa * so + co * st) + xl * (-co * ct * sa - so * st) +
-            x * (co * ct * sa + so * st);
-  p(0, 4) = -y * ca * co * ct + yl * ca * co * ct - z * ct * sa + zl * ct * sa + x * ca * ct * so - xl * ca * ct * so;
-  p(0, 5) = -z * ca * st + zl * ca * st - y * (ct * so - co * sa * st) + yl * (ct * so - co * sa * st) +
-            x * (-co * ct - sa * so * st) + xl * (co * ct + sa * so * st);
+  p(0, 3) = y * (ct * sa * so - co * st) + yl * (-ct * sa * so + co * st) +
+            xl * (-co * ct * sa - so * st) + x * (co * ct * sa + so * st);
+  p(0, 4) = -y * ca * co * ct + yl * ca * co * ct - z * ct * sa + zl * ct * sa + x * ca * ct * so -
+            xl * ca * ct * so;
+  p(0, 5) = -z * ca * st + zl * ca * st - y * (ct * so - co * sa * st) +
+            yl * (ct * so - co * sa * st) + x * (-co * ct - sa * so * st) +
+            xl * (co * ct + sa * so * st);
   p(1, 0) = ca * so;
   p(1, 1) = -ca * co;
   p(1, 2) = -sa;
@@ -300,9 +319,11 @@ Eigen::Matrix<double, 3, 6> printed_eye_partials(const Loc& loc, const Vec3& l) 
   p(2, 1) = -ct * so + co * sa * st;
   p(2, 2) = -ca * st;
   p(2, 3) = std::nan("");
-  p(2, 4) = y * ca * co * st - yl * ca * co * st + z * sa * st - zl * sa * st - x * ca * so * st + xl * ca * so * st;
-  p(2, 5) = -z * ca * ct + zl * ca * ct - x * (ct * sa * so - co * st) + xl * (ct * sa * so - co * st) +
-            yl * (-co * ct * sa - so * st) + y * (co * ct * sa + so * st);
+  p(2, 4) = y * ca * co * st - yl * ca * co * st + z * sa * st - zl * sa * st - x * ca * so * st +
+            xl * ca * so * st;
+  p(2, 5) = -z * ca * ct + zl * ca * ct - x * (ct * sa * so - co * st) +
+            xl * (ct * sa * so - co * st) + yl * (-co * ct * sa - so * st) +
+            y * (co * ct * sa + so * st);
   return p;
 }
 
@@ -332,10 +353,12 @@ TEST(Errata9, PrintedEyePartialsThatSurviveMatchCentralDifferences) {
 
 TEST(Errata9, ClosedFormJacobianIsTheChainRuleOfTheCorrectedPrintedPartials) {
   // TR394 9's structure with its errors corrected: phi's partial
-  //   (y_e de_z - z_e de_y - ALT (y_e de_y + z_e de_z) / sqrt(y_e^2 + z_e^2 - ALT^2)) / (y_e^2 + z_e^2)
+  //   (y_e de_z - z_e de_y - ALT (y_e de_y + z_e de_z) / sqrt(y_e^2 + z_e^2 - ALT^2)) / (y_e^2 +
+  //   z_e^2)
   // (exponent 1/2, not 2), theta's (w dx_e - x_e dw) / (x_e^2 + w^2) with x_e (not z_e),
-  // w = z_e cos(phi) - y_e sin(phi), dw = cos(phi) dz_e - y_e cos(phi) dphi - sin(phi) dy_e - z_e sin(phi) dphi.
-  // dz_e/do (garbled) is derived here: d/do of z_e = R_3 . (l - p) with R_3 from TR394's R.
+  // w = z_e cos(phi) - y_e sin(phi), dw = cos(phi) dz_e - y_e cos(phi) dphi - sin(phi) dy_e - z_e
+  // sin(phi) dphi. dz_e/do (garbled) is derived here: d/do of z_e = R_3 . (l - p) with R_3 from
+  // TR394's R.
   const HeadModel head;
   const HeadGeometry& g = head.geometry();
   Rng rng(110);
@@ -345,18 +368,23 @@ TEST(Errata9, ClosedFormJacobianIsTheChainRuleOfTheCorrectedPrintedPartials) {
     const AimWithJacobian aj = head.aim_and_jacobian(l, target);
     if (!aj.aim.ok()) continue;
     Eigen::Matrix<double, 3, 6> de = printed_eye_partials(l, target);
-    const double so = std::sin(l.o), co = std::cos(l.o), sa = std::sin(l.a), st = std::sin(l.t), ct = std::cos(l.t);
-    de(2, 3) = (-so * ct + co * sa * st) * (target.x() - l.x) + (co * ct + so * sa * st) * (target.y() - l.y);
+    const double so = std::sin(l.o), co = std::cos(l.o), sa = std::sin(l.a), st = std::sin(l.t),
+                 ct = std::cos(l.t);
+    de(2, 3) = (-so * ct + co * sa * st) * (target.x() - l.x) +
+               (co * ct + so * sa * st) * (target.y() - l.y);
     for (const Side s : {Side::left, Side::right}) {
       const Vec3 e = head.eye_point_from_lab(l, target, s);
       const double y = e.y(), z = e.z(), alt = g.alt_offset, h2 = y * y + z * z;
       const Eigen::Matrix<double, 1, 6> dphi =
-          (y * de.row(2) - z * de.row(1) - alt * (y * de.row(1) + z * de.row(2)) / std::sqrt(h2 - alt * alt)) / h2;
+          (y * de.row(2) - z * de.row(1) -
+           alt * (y * de.row(1) + z * de.row(2)) / std::sqrt(h2 - alt * alt)) /
+          h2;
       const double phi = aj.aim.angles.tilt;
       const double w = z * std::cos(phi) - y * std::sin(phi);
       const Eigen::Matrix<double, 1, 6> dw = std::cos(phi) * de.row(2) - y * std::cos(phi) * dphi -
                                              std::sin(phi) * de.row(1) - z * std::sin(phi) * dphi;
-      const Eigen::Matrix<double, 1, 6> dtheta = (w * de.row(0) - e.x() * dw) / (e.x() * e.x() + w * w);
+      const Eigen::Matrix<double, 1, 6> dtheta =
+          (w * de.row(0) - e.x() * dw) / (e.x() * e.x() + w * w);
       const int row = s == Side::left ? 1 : 2;
       for (int c = 0; c < 6; ++c) {
         const double scale = c < 3 ? 1e-3 : 1.0;
@@ -373,7 +401,8 @@ TEST(Errata9, PrintedDyeDtIsZero) {
   AimJacobian fd;
   const Loc l = Loc::from_val(1300, -98, 780, 25, -70, 40);
   const Vec3 e0 = head.eye_point_from_lab(l, kExperimentTarget, Side::left);
-  const Vec3 e1 = head.eye_point_from_lab(Loc{l.x, l.y, l.z, l.o, l.a, l.t + 0.3}, kExperimentTarget, Side::left);
+  const Vec3 e1 = head.eye_point_from_lab(Loc{l.x, l.y, l.z, l.o, l.a, l.t + 0.3},
+                                          kExperimentTarget, Side::left);
   EXPECT_NEAR(e1.y(), e0.y(), 1e-9);
   ASSERT_TRUE(central_difference_jacobian(head, l, kExperimentTarget, fd));
   EXPECT_NEAR(fd(0, 5), head.aim_and_jacobian(l, kExperimentTarget).jacobian(0, 5), 1e-8);
@@ -383,17 +412,19 @@ TEST(Errata9, PrintedDyeDtIsZero) {
 
 TEST(Errata10, PanRate573NeedsOStepOf000573DegPerTick) {
   // TR394 8: O from -6.40 to -0.67 in 1000 ticks of 1 ms; "without noise ... about 5.73 deg/s".
+  // The report's end points over its 1000 ticks: the O step of each tick.
   const double step_deg = (-0.67 - -6.40) / 1000;
-  EXPECT_NEAR(step_deg, 0.00573, 1e-12);
   const HeadModel head;
   const Vec3 target(11300, -82.55, 1214.3);
   const auto pan_rate_dps = [&](double o_step_deg) {
     const Loc a = Loc::from_val(1300, 0, 1000, -6.40, -90, 0);
     const Loc b = Loc::from_val(1300, 0, 1000, -6.40 + 10 * o_step_deg, -90, 0);
-    return rad_to_deg(head.aim(b, target).angles.pan_left - head.aim(a, target).angles.pan_left) / 0.010;
+    return rad_to_deg(head.aim(b, target).angles.pan_left - head.aim(a, target).angles.pan_left) /
+           0.010;
   };
-  EXPECT_NEAR(std::abs(pan_rate_dps(0.00573)), 5.73, 0.1);
-  EXPECT_NEAR(std::abs(pan_rate_dps(0.000573)), 0.573, 0.01);  // the printed step: ten times too slow
+  EXPECT_NEAR(std::abs(pan_rate_dps(step_deg)), 5.73, 0.1);
+  EXPECT_NEAR(std::abs(pan_rate_dps(step_deg / 10)), 0.573,
+              0.01);  // the printed 0.000573: ten times too slow
 }
 
 // ---- Item 11: pixels are centred (PhysPixel shift 255) before building rays ----
@@ -415,7 +446,8 @@ TEST(Errata11, UncentredPixelsMissThePoint) {
   StereoView views[2];
   for (const Side s : {Side::left, Side::right}) {
     const Transform cam = head.lab_from_camera(kExperiment, aim.angles, s);
-    views[s == Side::left ? 0 : 1] = StereoView{cam, project(head.geometry().camera, cam, point).xy};
+    views[s == Side::left ? 0 : 1] =
+        StereoView{cam, project(head.geometry().camera, cam, point).xy};
   }
   const StereoResult centred = triangulate_midpoint(head.geometry().camera, views[0], views[1]);
   EXPECT_LT((centred.point_lab - point).norm(), 1e-6);

@@ -17,9 +17,7 @@ nlohmann::json load_reference() {
   return nlohmann::json::parse(in);
 }
 
-Loc loc_of(const nlohmann::json& v) {
-  return Loc::from_val(v[0], v[1], v[2], v[3], v[4], v[5]);
-}
+Loc loc_of(const nlohmann::json& v) { return Loc::from_val(v[0], v[1], v[2], v[3], v[4], v[5]); }
 Vec3 vec3_of(const nlohmann::json& v) { return Vec3(v[0], v[1], v[2]); }
 
 HeadGeometry geometry_of(const nlohmann::json& c) {
@@ -45,6 +43,7 @@ TEST(ReferenceVectors, ConstantSetIsTheTr394Profile) {
   EXPECT_EQ(from_json.right_offset, tr394.right_offset);
   EXPECT_EQ(from_json.tool_x_offset, tr394.tool_x_offset);
   EXPECT_EQ(from_json.tool_y_offset, tr394.tool_y_offset);
+  EXPECT_EQ(from_json.tool_z_offset, tr394.tool_z_offset);
   EXPECT_EQ(from_json.az_offset, tr394.az_offset);
 }
 
@@ -59,14 +58,17 @@ TEST(ReferenceVectors, ToolTransformAimJacobianAndEyeCoordinates) {
 
     const Eigen::Matrix4d tool = lab_from_tool(loc).matrix();
     for (int r = 0; r < 4; ++r)
-      for (int c = 0; c < 4; ++c) EXPECT_NEAR(tool(r, c), v["tool_transform"][r][c].get<double>(), kTol);
+      for (int c = 0; c < 4; ++c)
+        EXPECT_NEAR(tool(r, c), v["tool_transform"][r][c].get<double>(), kTol);
 
     const auto back = loc_from_lab_from_tool(lab_from_tool(loc)).to_val();
     for (int i = 0; i < 6; ++i)
       EXPECT_NEAR(back[i], v["loc_from_tool_transform"][i].get<double>(), kTol);
 
-    EXPECT_LT((head.eye_point_from_lab(loc, target, Side::left) - vec3_of(v["eye_L"])).norm(), kTol);
-    EXPECT_LT((head.eye_point_from_lab(loc, target, Side::right) - vec3_of(v["eye_R"])).norm(), kTol);
+    EXPECT_LT((head.eye_point_from_lab(loc, target, Side::left) - vec3_of(v["eye_L"])).norm(),
+              kTol);
+    EXPECT_LT((head.eye_point_from_lab(loc, target, Side::right) - vec3_of(v["eye_R"])).norm(),
+              kTol);
 
     const AimWithJacobian aj = head.aim_and_jacobian(loc, target);
     ASSERT_TRUE(aj.aim.ok()) << to_string(aj.aim.status);

@@ -105,6 +105,8 @@ TEST(Acceptance, TheJacobianMethodDriftsDifferencingDoesNot) {
 
 TEST(Acceptance, PredictiveDoesNotDriftInAnyAxisOverTenMinutes) {
   const auto means = per_revolution_means(circle(control::Method::predictive));
+  // Ten minutes of 10.9 s revolutions: 55 of them (the first is the start-up slew's).
+  ASSERT_GT(means.size(), 50U);
   for (std::size_t a = 0; a < 3; ++a)
     EXPECT_LT(std::fabs(means.back()[a] - means[1][a]), 0.005) << a;
 }

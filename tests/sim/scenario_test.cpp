@@ -39,7 +39,8 @@ TEST(Scenarios, CircleIsTr394Section7) {
     EXPECT_TRUE(p.lab_from_tool.isApprox(
         kin::lab_from_tool_rotation(kin::deg_to_rad(-6.4), -kin::kPi / 2, 0)));
   }
-  EXPECT_NEAR(2 * kin::kPi * 150 / 10.9, 86.5, 0.1);
+  // TR394 7 gives the speed as 86.5 mm/s.
+  EXPECT_NEAR(speed_of(*s, 20.0).norm(), 86.5, 0.1);
   EXPECT_EQ(s->target(5.0).position_lab, kin::Vec3(2140, -170, 805));
 }
 
@@ -91,7 +92,9 @@ TEST(Scenarios, SweepOTurnsAtATenthOfARadianPerSecond) {
       control::so3_log(s->arm(0.5 + h).lab_from_tool * s->arm(0.5 - h).lab_from_tool.transpose()) /
       (2 * h);
   EXPECT_NEAR(w.norm(), kin::deg_to_rad(5.73), 1e-6);  // ERRATA 10: 5.73° in 1 s
-  EXPECT_LT(s->arm(0.7).position_lab.norm() - kin::Vec3(1300, 0, 1000).norm(), 1e-9);
+  // Only the orientation moves: the position stays TR394 8's start, (1300, 0, 1000) mm.
+  for (double t = 0; t < 6; t += 0.1)
+    EXPECT_LT((s->arm(t).position_lab - kin::Vec3(1300, 0, 1000)).norm(), 1e-9) << t;
 }
 
 TEST(Scenarios, RandomMotionIsSmoothAndBounded) {

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -87,9 +88,15 @@ M3 mul(const M3& a, const M3& b) {
       for (int k = 0; k < 3; ++k) c[i][j] += a[i][k] * b[k][j];
   return c;
 }
-M3 rx(double a) { return {{{1, 0, 0}, {0, std::cos(a), -std::sin(a)}, {0, std::sin(a), std::cos(a)}}}; }
-M3 ry(double a) { return {{{std::cos(a), 0, std::sin(a)}, {0, 1, 0}, {-std::sin(a), 0, std::cos(a)}}}; }
-M3 rz(double a) { return {{{std::cos(a), -std::sin(a), 0}, {std::sin(a), std::cos(a), 0}, {0, 0, 1}}}; }
+M3 rx(double a) {
+  return {{{1, 0, 0}, {0, std::cos(a), -std::sin(a)}, {0, std::sin(a), std::cos(a)}}};
+}
+M3 ry(double a) {
+  return {{{std::cos(a), 0, std::sin(a)}, {0, 1, 0}, {-std::sin(a), 0, std::cos(a)}}};
+}
+M3 rz(double a) {
+  return {{{std::cos(a), -std::sin(a), 0}, {std::sin(a), std::cos(a), 0}, {0, 0, 1}}};
+}
 
 void expect_matrix(const json& m, const M3& r, const std::array<double, 3>& p, double tol) {
   ASSERT_EQ(m.size(), 4u);
@@ -113,7 +120,8 @@ TEST(GazekinLoc2Mat, ZeroLocIsRotZMinus90RotY90) {
 
 TEST(GazekinLoc2Mat, GeneralLocIsTheErrataChain) {
   const double o = 23, a = -71, t = 140;
-  const M3 r = mul(mul(mul(mul(rz(-90 * kDeg), ry(90 * kDeg)), rx(-o * kDeg)), ry(a * kDeg)), rz(t * kDeg));
+  const M3 r =
+      mul(mul(mul(mul(rz(-90 * kDeg), ry(90 * kDeg)), rx(-o * kDeg)), ry(a * kDeg)), rz(t * kDeg));
   const json j = ok({"loc2mat", "--loc", csv({1300, -98, 780, o, a, t})}).parsed();
   expect_matrix(j["matrix"], r, {1300, -98, 780}, 1e-12);
 }
@@ -138,14 +146,16 @@ TEST(GazekinMat2Loc, AtAMinus90OnlyOPlusTIsDefinedAndTIsZero) {
     for (const auto& x : row) flat.push_back(x.get<double>());
   const json j = ok({"mat2loc", "--matrix", csv(flat)}).parsed();
   const std::vector<double> expected{100, 200, 300, 50, -90, 0};
-  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(j["loc"][i].get<double>(), expected[i], 1e-9) << i;
+  for (std::size_t i = 0; i < 6; ++i)
+    EXPECT_NEAR(j["loc"][i].get<double>(), expected[i], 1e-9) << i;
 }
 
 TEST(GazekinMat2Loc, IdentityIsNulltoolAtTheOrigin) {
   // TR259 3.2: NULLTOOL = (0,0,0,90,-90,0) makes TOOL parallel to LAB.
   const json j = ok({"mat2loc", "--matrix", "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1"}).parsed();
   const std::vector<double> expected{0, 0, 0, 90, -90, 0};
-  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(j["loc"][i].get<double>(), expected[i], 1e-12) << i;
+  for (std::size_t i = 0; i < 6; ++i)
+    EXPECT_NEAR(j["loc"][i].get<double>(), expected[i], 1e-12) << i;
 }
 
 // ---- aim / jacobian (TR394 3.4, ERRATA 4-6) ----
@@ -190,13 +200,15 @@ TEST(GazekinAim, Tr259ProfileAndHeadFileAgree) {
   const CliResult bad = gazekin({"aim", "--loc", kLoc, "--target", target, "--head", name});
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(bad.out, "");
-  EXPECT_THAT(bad.err, HasSubstr(std::string("gazekin: --head: ") + name + ":2: bogus_key: unknown key"));
+  EXPECT_THAT(bad.err,
+              HasSubstr(std::string("gazekin: --head: ") + name + ":2: bogus_key: unknown key"));
   std::remove(name);
 }
 
 TEST(GazekinAim, TranslationExperimentHasZeroTilt) {
   // TR394 8: the target sits on the line y_e = ALT_OFFSET, so the tilt is exactly 0.
-  const json j = ok({"aim", "--loc", "1300,0,1000,-6.4,-90,0", "--target", "11300,-82.55,1214.3"}).parsed();
+  const json j =
+      ok({"aim", "--loc", "1300,0,1000,-6.4,-90,0", "--target", "11300,-82.55,1214.3"}).parsed();
   EXPECT_NEAR(j["tilt_deg"].get<double>(), 0.0, 1e-9);
 }
 
@@ -273,18 +285,21 @@ TEST(GazekinTriangulate, RecoversTheProjectedPointBothMethods) {
   const std::vector<double> point{kP[0] + 34.9 + 2000, kP[1] + 21.22 - 100, kP[2] + 214.3 + 40};
   const json p = ok({"project", "--loc", kLoc, "--head", "0,0,0", "--point", csv(point)}).parsed();
   const std::string pl = csv({p["pixel_left"][0].get<double>(), p["pixel_left"][1].get<double>()});
-  const std::string pr = csv({p["pixel_right"][0].get<double>(), p["pixel_right"][1].get<double>()});
+  const std::string pr =
+      csv({p["pixel_right"][0].get<double>(), p["pixel_right"][1].get<double>()});
   for (const char* method : {"pseudoinverse", "midpoint"}) {
     const json t = ok({"triangulate", "--loc", kLoc, "--head", "0,0,0", "--pixel-left", pl,
                        "--pixel-right", pr, "--method", method})
                        .parsed();
     ASSERT_EQ(t["point_lab_mm"].size(), 3u);
     for (int i = 0; i < 3; ++i)
-      EXPECT_NEAR(t["point_lab_mm"][i].get<double>(), point[static_cast<std::size_t>(i)], 1e-6) << method;
+      EXPECT_NEAR(t["point_lab_mm"][i].get<double>(), point[static_cast<std::size_t>(i)], 1e-6)
+          << method;
     EXPECT_LT(t["gap_mm"].get<double>(), 1e-6) << method;
   }
   // One pixel of vertical disagreement opens a gap between the rays.
-  const std::string pr_off = csv({p["pixel_right"][0].get<double>(), p["pixel_right"][1].get<double>() + 1});
+  const std::string pr_off =
+      csv({p["pixel_right"][0].get<double>(), p["pixel_right"][1].get<double>() + 1});
   const json t = ok({"triangulate", "--loc", kLoc, "--head", "0,0,0", "--pixel-left", pl,
                      "--pixel-right", pr_off})
                      .parsed();
@@ -293,9 +308,9 @@ TEST(GazekinTriangulate, RecoversTheProjectedPointBothMethods) {
 
 TEST(GazekinFrames, EveryFrameNamedInFramesMd) {
   const json j = ok({"frames", "--loc", kLoc, "--point", "2500,0,1000"}).parsed();
-  for (const char* f : {"lab_from_t6", "lab_from_tool", "lab_from_joint6_flange", "lab_from_flange",
-                        "lab_from_eye_left", "lab_from_eye_right", "lab_from_camera_left",
-                        "lab_from_camera_right"})
+  for (const char* f :
+       {"lab_from_t6", "lab_from_tool", "lab_from_joint6_flange", "lab_from_flange",
+        "lab_from_eye_left", "lab_from_eye_right", "lab_from_camera_left", "lab_from_camera_right"})
     EXPECT_TRUE(j["frames"].contains(f)) << f;
   // JOINT_6_FLANGE by hand (see above); FLANGE = JOINT_6_FLANGE Trans(64, -149.2, 0).
   const M3 r{{{0, 0, 1}, {-1, 0, 0}, {0, -1, 0}}};
@@ -315,6 +330,11 @@ struct BadCase {
   std::string message;
 };
 
+void PrintTo(const BadCase& c, std::ostream* os) {
+  *os << "gazekin";
+  for (const std::string& a : c.args) *os << " " << a;
+}
+
 class GazekinBadInput : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(GazekinBadInput, ExitTwoNothingOnStdoutOneLineOnStderr) {
@@ -329,40 +349,90 @@ TEST_P(GazekinBadInput, ExitTwoNothingOnStdoutOneLineOnStderr) {
 
 const std::string kExpLoc = "1300,-98,780,-6.4,-90,0";
 
+/// "3_aim_target_number_2_of_3_abc_is_not_a_number": the case's index, its subcommand and the
+/// words of the message it expects (names hold letters, digits and '_' only).
+std::string bad_case_name(const ::testing::TestParamInfo<BadCase>& info) {
+  std::string words = info.param.message;
+  if (words.rfind("gazekin: ", 0) == 0) words.erase(0, 9);
+  std::string n = std::to_string(info.index) + "_" +
+                  (info.param.args.empty() ? std::string("none") : info.param.args[0]) + "_";
+  for (char c : words) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(c)) != 0;
+    if (keep)
+      n += c;
+    else if (n.back() != '_')
+      n += '_';
+  }
+  while (n.back() == '_') n.pop_back();
+  for (char& c : n)
+    if (c == '-') c = '_';
+  return n;
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Cases, GazekinBadInput,
     ::testing::Values(
-        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170"}, "gazekin: --target: expected 3 numbers, got 2"},
-        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170,805,1"}, "--target: expected 3 numbers, got 4"},
-        BadCase{{"aim", "--loc", "1300,-98,780,-6.4,-90", "--target", "2140,-170,805"}, "--loc: expected 6 numbers, got 5"},
-        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,abc,805"}, "--target: number 2 of 3 ('abc') is not a number"},
-        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,1.5.2,805"}, "--target: number 2 of 3 ('1.5.2') is not a number"},
-        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,,805"}, "--target: number 2 of 3 is empty"},
-        BadCase{{"aim", "--loc", kExpLoc, "--target", "nan,0,805"}, "--target: number 1 of 3 ('nan') is not finite"},
-        BadCase{{"aim", "--loc", "1300,-98,780,inf,-90,0", "--target", "2140,-170,805"}, "--loc: number 4 of 6 ('inf') is not finite"},
-        BadCase{{"aim", "--loc", kExpLoc, "--target", "1e999,0,0"}, "--target: number 1 of 3 ('1e999') is out of the range"},
-        BadCase{{"aim", "--loc", kExpLoc, "--target", "0,-98,780"}, "--target: unreachable: behind the head"},
-        BadCase{{"aim", "--loc", kExpLoc, "--target", "1310,-98,929.2"}, "--target: unreachable: within |ALT_OFFSET| = 65.1 mm of the tilt axis"},
+        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170"},
+                "gazekin: --target: expected 3 numbers, got 2"},
+        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170,805,1"},
+                "--target: expected 3 numbers, got 4"},
+        BadCase{{"aim", "--loc", "1300,-98,780,-6.4,-90", "--target", "2140,-170,805"},
+                "--loc: expected 6 numbers, got 5"},
+        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,abc,805"},
+                "--target: number 2 of 3 ('abc') is not a number"},
+        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,1.5.2,805"},
+                "--target: number 2 of 3 ('1.5.2') is not a number"},
+        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,,805"},
+                "--target: number 2 of 3 is empty"},
+        BadCase{{"aim", "--loc", kExpLoc, "--target", "nan,0,805"},
+                "--target: number 1 of 3 ('nan') is not finite"},
+        BadCase{{"aim", "--loc", "1300,-98,780,inf,-90,0", "--target", "2140,-170,805"},
+                "--loc: number 4 of 6 ('inf') is not finite"},
+        BadCase{{"aim", "--loc", kExpLoc, "--target", "1e999,0,0"},
+                "--target: number 1 of 3 ('1e999') is out of the range"},
+        BadCase{{"aim", "--loc", kExpLoc, "--target", "0,-98,780"},
+                "--target: unreachable: behind the head"},
+        BadCase{{"aim", "--loc", kExpLoc, "--target", "1310,-98,929.2"},
+                "--target: unreachable: within |ALT_OFFSET| = 65.1 mm of the tilt axis"},
         BadCase{{"aim", "--loc", kExpLoc, "--target", "1500,-2000,805"}, "--target: pans"},
         BadCase{{"aim", "--loc", kExpLoc, "--target", "1400,-98,2500"}, "--target: tilt"},
-        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170,805", "--profile", "tr999"}, "--profile: 'tr999' is neither a head profile"},
-        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170,805", "--head", "/nonexistent/head.yaml"}, "--head: /nonexistent/head.yaml: cannot read the file"},
-        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170,805", "--tool", "0,0,0"}, "--tool: expected 6 numbers, got 3"},
+        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170,805", "--profile", "tr999"},
+                "--profile: 'tr999' is neither a head profile"},
+        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170,805", "--head",
+                 "/nonexistent/head.yaml"},
+                "--head: /nonexistent/head.yaml: cannot read the file"},
+        BadCase{{"aim", "--loc", kExpLoc, "--target", "2140,-170,805", "--tool", "0,0,0"},
+                "--tool: expected 6 numbers, got 3"},
         BadCase{{"aim", "--target", "2140,-170,805"}, "--loc is required"},
-        BadCase{{"jacobian", "--loc", kExpLoc, "--target", "2140,-170"}, "--target: expected 3 numbers, got 2"},
+        BadCase{{"jacobian", "--loc", kExpLoc, "--target", "2140,-170"},
+                "--target: expected 3 numbers, got 2"},
         BadCase{{"jacobian", "--loc", kExpLoc, "--target", "0,-98,780"}, "--target: unreachable"},
         BadCase{{"loc2mat", "--loc", "1,2,3"}, "--loc: expected 6 numbers, got 3"},
-        BadCase{{"mat2loc", "--matrix", "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0"}, "--matrix: expected 16 numbers, got 15"},
-        BadCase{{"mat2loc", "--matrix", "2,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1"}, "--matrix: not a rigid transform: the rotation part is not orthonormal"},
-        BadCase{{"mat2loc", "--matrix", "-1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1"}, "--matrix: not a rigid transform: the rotation part is a reflection"},
-        BadCase{{"mat2loc", "--matrix", "1,0,0,0,0,1,0,0,0,0,1,0,0,0,1,1"}, "--matrix: not a rigid transform: the last row must be 0,0,0,1"},
+        BadCase{{"mat2loc", "--matrix", "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0"},
+                "--matrix: expected 16 numbers, got 15"},
+        BadCase{{"mat2loc", "--matrix", "2,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1"},
+                "--matrix: not a rigid transform: the rotation part is not orthonormal"},
+        BadCase{{"mat2loc", "--matrix", "-1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1"},
+                "--matrix: not a rigid transform: the rotation part is a reflection"},
+        BadCase{{"mat2loc", "--matrix", "1,0,0,0,0,1,0,0,0,0,1,0,0,0,1,1"},
+                "--matrix: not a rigid transform: the last row must be 0,0,0,1"},
         BadCase{{"camera", "--loc", kExpLoc, "--head", "0,0"}, "--head: expected 3 numbers, got 2"},
-        BadCase{{"camera", "--loc", kExpLoc, "--head", "0,0,0", "--head-file", "/nonexistent/h.yaml"}, "--head-file: /nonexistent/h.yaml: cannot read the file"},
-        BadCase{{"project", "--loc", kExpLoc, "--head", "0,0,0", "--point", "0,-98,780"}, "--point: behind the left camera"},
-        BadCase{{"triangulate", "--loc", kExpLoc, "--head", "0,0,0", "--pixel-left", "255", "--pixel-right", "255,255"}, "--pixel-left: expected 2 numbers, got 1"},
-        BadCase{{"triangulate", "--loc", kExpLoc, "--head", "0,0,0", "--pixel-left", "255,255", "--pixel-right", "255,255", "--method", "midpoint"}, "cannot triangulate: rays parallel"},
-        BadCase{{"triangulate", "--loc", kExpLoc, "--head", "0,0,0", "--pixel-left", "255,255", "--pixel-right", "255,255", "--method", "svd"}, "--method"},
-        BadCase{{"bogus-subcommand"}, "gazekin: "},
-        BadCase{{}, "subcommand"}));
+        BadCase{
+            {"camera", "--loc", kExpLoc, "--head", "0,0,0", "--head-file", "/nonexistent/h.yaml"},
+            "--head-file: /nonexistent/h.yaml: cannot read the file"},
+        BadCase{{"project", "--loc", kExpLoc, "--head", "0,0,0", "--point", "0,-98,780"},
+                "--point: behind the left camera"},
+        BadCase{{"triangulate", "--loc", kExpLoc, "--head", "0,0,0", "--pixel-left", "255",
+                 "--pixel-right", "255,255"},
+                "--pixel-left: expected 2 numbers, got 1"},
+        BadCase{{"triangulate", "--loc", kExpLoc, "--head", "0,0,0", "--pixel-left", "255,255",
+                 "--pixel-right", "255,255", "--method", "midpoint"},
+                "cannot triangulate: rays parallel"},
+        BadCase{{"triangulate", "--loc", kExpLoc, "--head", "0,0,0", "--pixel-left", "255,255",
+                 "--pixel-right", "255,255", "--method", "svd"},
+                "--method"},
+        BadCase{{"bogus-subcommand"}, "unknown subcommand 'bogus-subcommand'"},
+        BadCase{{}, "a subcommand is required"}),
+    bad_case_name);
 
 }  // namespace
