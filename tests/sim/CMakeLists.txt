@@ -12,3 +12,14 @@ if(TARGET gazesim)
   target_compile_definitions(gazesim_cli_test PRIVATE GAZESIM_PATH="$<TARGET_FILE:gazesim>")
   add_dependencies(gazesim_cli_test gazesim)
 endif()
+
+# The docs' gazesim tables against their commands (scripts/check-doc-commands): the SHORT
+# sections (120 s simulations, ~25 s); the 10-minute ones are run by hand with --long. The
+# figures are a Release build's (label "sim": not under the sanitizers).
+find_program(GAZED_PYTHON3 python3)
+if(TARGET gazesim AND GAZED_PYTHON3)
+  add_test(NAME Docs.GazesimTablesMatchTheirCommands
+    COMMAND ${GAZED_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/check-doc-commands
+            --gazesim $<TARGET_FILE:gazesim>)
+  set_tests_properties(Docs.GazesimTablesMatchTheirCommands PROPERTIES LABELS sim TIMEOUT 180)
+endif()
