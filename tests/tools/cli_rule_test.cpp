@@ -3,6 +3,8 @@
 // starts with the program's name, names the culprit (the option or word that is wrong) and
 // dumps no internal limit; --help exits 0 for every program. Every line is refused while its
 // command line is parsed, before a daemon starts, a socket is dialled or a capture is read.
+#include "run_program.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -25,16 +27,7 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
 
-struct ToolRun {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using ToolRun = gazed::test::ProgramRun;
 
 /// A folder of its own for each test: "config" in it is a folder, "gazed.yaml" a file.
 const std::string& scratch() {
@@ -50,25 +43,10 @@ const std::string& scratch() {
 }
 
 ToolRun run(const std::string& program, const std::vector<std::string>& args) {
-  const std::string err_path = scratch() + "/stderr";
   // The gazectl lines must never reach a daemon: a socket that cannot exist.
-  std::string cmd =
-      "cd " + quote(scratch()) + " && GAZED_SOCKET=/nonexistent/gazed.sock " + quote(program);
-  for (const std::string& a : args) cmd.append(" ").append(quote(a));
-  cmd.append(" 2>").append(quote(err_path));
-  ToolRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_path);
-  std::ostringstream err;
-  err << in.rdbuf();
-  r.err = err.str();
-  return r;
+  return gazed::test::run_program(
+      program, args,
+      "cd " + gazed::test::shell_quote(scratch()) + " && GAZED_SOCKET=/nonexistent/gazed.sock ");
 }
 
 enum class Tool { gazed, gazectl, gazesim, gazereplay, gazekin };

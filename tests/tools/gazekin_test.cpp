@@ -3,6 +3,8 @@
 // the tool's own outputs combined in a way that must close (project after aim gives the image
 // centre, mat2loc undoes loc2mat), or from central differences of `gazekin aim` — never from
 // numbers the tool printed.
+#include "run_program.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -34,34 +36,12 @@ struct CliResult {
   json parsed() const { return json::parse(out); }
 };
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 CliResult gazekin(const std::vector<std::string>& args) {
-  char err_name[] = "/tmp/gazekin_test_errXXXXXX";
-  const int fd = mkstemp(err_name);
-  EXPECT_GE(fd, 0);
-  if (fd >= 0) close(fd);
-  std::string cmd = quote(GAZEKIN_PATH);
-  for (const std::string& a : args) cmd.append(" ").append(quote(a));
-  cmd.append(" 2>").append(quote(err_name));
+  const gazed::test::ProgramRun run = gazed::test::run_program(GAZEKIN_PATH, args);
   CliResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  EXPECT_NE(p, nullptr);
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_name);
-  std::ostringstream err;
-  err << in.rdbuf();
-  r.err = err.str();
-  std::remove(err_name);
+  r.status = run.status;
+  r.out = run.out;
+  r.err = run.err;
   return r;
 }
 

@@ -78,17 +78,28 @@ CLI::Validator non_negative(double max) { return number(0.0, max); }
 
 CLI::Validator probability() { return number(0.0, 1.0); }
 
+namespace {
+
+/// `text` as a whole number of type T into `v`: "" when it is one, else the refusal.
+template <class T>
+std::string read_whole(const std::string& text, const std::string& wanted, T& v) {
+  const std::string_view t = unsigned_text(text);
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (r.ec == std::errc::result_out_of_range) return refusal(wanted, text, "out of range");
+  if (r.ec != std::errc() || r.ptr != t.data() + t.size() || t.empty() || leading_zero(t))
+    return refusal(wanted, text);
+  return {};
+}
+
+}  // namespace
+
 CLI::Validator whole(std::int64_t min, std::int64_t max, bool min_is_limit, bool max_is_limit) {
   const std::string wanted =
       bounded(std::string("a whole number"), !min_is_limit, min, !max_is_limit, max, false, false);
   return CLI::Validator(
       [=](std::string& text) -> std::string {
-        const std::string_view t = unsigned_text(text);
         std::int64_t v = 0;
-        const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-        if (r.ec == std::errc::result_out_of_range) return refusal(wanted, text, "out of range");
-        if (r.ec != std::errc() || r.ptr != t.data() + t.size() || t.empty() || leading_zero(t))
-          return refusal(wanted, text);
+        if (std::string problem = read_whole(text, wanted, v); !problem.empty()) return problem;
         if ((v < min && min_is_limit) || (v > max && max_is_limit))
           return refusal(wanted, text, "out of range");
         if (v < min || v > max) return refusal(wanted, text);
@@ -101,13 +112,8 @@ CLI::Validator whole_unsigned() {
   const std::string wanted = "a whole number >= 0";
   return CLI::Validator(
       [=](std::string& text) -> std::string {
-        const std::string_view t = unsigned_text(text);
         std::uint64_t v = 0;
-        const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-        if (r.ec == std::errc::result_out_of_range) return refusal(wanted, text, "out of range");
-        if (r.ec != std::errc() || r.ptr != t.data() + t.size() || t.empty() || leading_zero(t))
-          return refusal(wanted, text);
-        return {};
+        return read_whole(text, wanted, v);
       },
       wanted);
 }
