@@ -87,6 +87,17 @@ class Recorder final : public serial::ChunkRecorder {
 
 }  // namespace
 
+EngineSetup engine_setup(const config::Config& config, const kin::HeadGeometry& geometry,
+                         std::string& warning) {
+  const config::CalibrationLoad cal = config::load_calibration(config.calibration.path);
+  if (!cal.ok()) warning = cal.error_message() + " (calibration ignored: offsets 0)";
+  EngineSetup setup{config, geometry, cal.offsets_deg, {}};
+  setup.save_calibration = [path = config.calibration.path](const std::array<double, 3>& offsets) {
+    return config::save_calibration(path, offsets);
+  };
+  return setup;
+}
+
 // --- App -------------------------------------------------------------------------------------
 
 App::App(asio::io_context& io, AppOptions options, LogSink log)
@@ -99,10 +110,11 @@ App::App(asio::io_context& io, AppOptions options, LogSink log)
       exit_timer_(io),
       signals_(io, SIGINT, SIGTERM, SIGHUP) {
   start_s_ = now_s();
-  const config::CalibrationLoad cal = config::load_calibration(options_.config.calibration.path);
+  std::string warning;
+  const EngineSetup setup = engine_setup(options_.config, options_.geometry, warning);
   // this->: the parameter `log`, moved from above, hides App::log here.
-  if (!cal.ok()) this->log(Level::warn, cal.error_message() + " (calibration ignored: offsets 0)");
-  engine_ = std::make_unique<Engine>(EngineSetup{options_.config, options_.geometry, cal.offsets_deg}, start_s_);
+  if (!warning.empty()) this->log(Level::warn, warning);
+  engine_ = std::make_unique<Engine>(setup, start_s_);
 }
 
 App::~App() {
@@ -300,11 +312,6 @@ void App::flush() {
   if (!engine_) return;
   write_out();
   for (auto& e : engine_->take_events()) log(e.level, e.message);
-  if (auto cal = engine_->take_calibration_change()) {
-    const auto err = config::save_calibration(options_.config.calibration.path, *cal);
-    log(err ? Level::error : Level::info,
-        err ? *err : "calibration saved to " + options_.config.calibration.path);
-  }
   if (const double t = now_s(); t - summary_s_ >= 0.2) {  // for the screen: 5 Hz is plenty
     summary_s_ = t;
     const auto& c = engine_->commanded_dps();
@@ -419,21 +426,8 @@ std::string App::summary_line() const {
 }
 
 nlohmann::json App::handle_request(const nlohmann::json& req) {
-  const ParsedRequest parsed = parse_request(req);
-  nlohmann::json reply;
-  if (!parsed.request) {
-    reply = refusal(parsed.error);
-  } else if (std::holds_alternative<ReloadRequest>(*parsed.request)) {
-    reply = reload();
-  } else if (const auto& cmd = std::get<engine::Command>(*parsed.request);
-             std::holds_alternative<engine::StatusQuery>(cmd)) {
-    // The shell's whole status (config generation, lines, uptime: docs/daemon.md), not only
-    // the engine's part of it.
-    reply = status();
-    reply["ok"] = true;
-  } else {
-    reply = to_json(engine_->command(cmd, now_s()));
-  }
+  const nlohmann::json reply = answer_request(req, *engine_, now_s(),
+                                              {[this] { return reload(); }, [this] { return status(); }});
   flush();
   return reply;
 }

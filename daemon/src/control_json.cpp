@@ -103,13 +103,35 @@ ParsedRequest parse_request(const json& req) {
     const auto axis = engine::jog_axis_from_name(string_member(req, "axis"));
     if (!axis) return refused("jog: axis must be tilt, left or right");
     const auto deg = req.find("deg");
-    if (deg == req.end() || !deg->is_number() || !std::isfinite(deg->get<double>()))
-      return refused(std::string(engine::kBadJogDeg));
-    return accepted(engine::Command{engine::Jog{*axis, deg->get<double>()}});
+    const auto to = req.find("to_deg");
+    if ((deg == req.end()) == (to == req.end()))
+      return refused("jog: give deg (a move) or to_deg (an angle), one of them");
+    const auto& v = deg != req.end() ? *deg : *to;
+    if (!v.is_number() || !std::isfinite(v.get<double>()))
+      return refused(deg != req.end() ? std::string(engine::kBadJogDeg)
+                                      : std::string("jog: to_deg must be a finite number"));
+    return accepted(engine::Command{engine::Jog{*axis, v.get<double>(), to != req.end()}});
   }
+  if (cmd == "parallel") return accepted(engine::Command{engine::Parallel{}});
   if (cmd == "zero") return accepted(engine::Command{engine::Zero{}});
   return refused("unknown command \"" + cmd +
-                 "\" (status, watch, target, mode, hold, resume, reload, jog, zero)");
+                 "\" (status, watch, target, mode, hold, resume, reload, jog, parallel, zero)");
+}
+
+json answer_request(const json& req, engine::Engine& engine, double t_s,
+                    const ShellAnswers& shell) {
+  const ParsedRequest parsed = parse_request(req);
+  if (!parsed.request) return refusal(parsed.error);
+  if (std::holds_alternative<ReloadRequest>(*parsed.request)) return shell.reload();
+  const auto& cmd = std::get<engine::Command>(*parsed.request);
+  if (std::holds_alternative<engine::StatusQuery>(cmd)) {
+    // The shell's whole status (config generation, lines, uptime: docs/daemon.md), not only
+    // the engine's part of it.
+    json s = shell.status();
+    s["ok"] = true;
+    return s;
+  }
+  return to_json(engine.command(cmd, t_s));
 }
 
 json refusal(const std::string& why) { return json{{"ok", false}, {"error", why}}; }
@@ -124,9 +146,21 @@ json to_json(const engine::Reply& r) {
   if (r.aim) {
     j["reachable"] = r.aim->reachable;
     j["dry_run"] = r.aim->dry_run;
-    j["angles_deg"] = axes_json(r.aim->angles_deg);
+    j["angles_deg"] = r.aim->angles_deg ? axes_json(*r.aim->angles_deg) : json(nullptr);
+    const auto& in = r.aim->in_range;
+    j["in_range"] = {{"tilt", in[0]}, {"pan_left", in[1]}, {"pan_right", in[2]}};
     if (!r.aim->reachable) j["reason"] = kin::to_string(r.aim->status);
   }
+  if (!r.slews.empty()) {
+    json slews = json::array();
+    for (const engine::Slew& s : r.slews)
+      slews.push_back({{"axis", engine::jog_axis_name(s.axis)},
+                       {"requested_deg", s.requested_deg},
+                       {"to_deg", s.to_deg},
+                       {"clamped", s.clamped}});
+    j["slews"] = slews;
+  }
+  if (r.calibration_deg) j["calibration_offsets_deg"] = axes_json(*r.calibration_deg);
   if (!r.ok || !r.error.empty()) j["error"] = r.error;
   if (!r.message.empty()) j["message"] = r.message;
   return j;

@@ -120,17 +120,34 @@ MotorRequest MotorLink::request_motion(Axis axis, MotorCommand::Kind kind, doubl
     events_.add(MotorLinkEvent::refused_non_finite);
     return MotorRequest::refused;
   }
-  const bool velocity = kind == MotorCommand::Kind::velocity;
-  const std::int64_t limit = velocity ? velocity_limit_thousandths_ : angle_limit_thousandths_[axis_index(axis)];
-  std::int64_t t = 0;
-  if (std::fabs(value) * 1000.0 > static_cast<double>(limit)) {
-    events_.add(velocity ? MotorLinkEvent::velocity_clamped : MotorLinkEvent::angle_clamped);
-    t = value > 0 ? limit : -limit;
-  } else {
-    t = std::llround(value * 1000.0);  // the rounding rule of to_thousandths
-    if (t > limit || t < -limit) t = t > 0 ? limit : -limit;
-  }
+  bool clamped = false;
+  const std::int64_t t = limited_thousandths(axis, kind, value, clamped);
+  if (clamped)
+    events_.add(kind == MotorCommand::Kind::velocity ? MotorLinkEvent::velocity_clamped
+                                                     : MotorLinkEvent::angle_clamped);
   return queue_motion(axis, kind, t);
+}
+
+std::int64_t MotorLink::limited_thousandths(Axis axis, MotorCommand::Kind kind, double value,
+                                            bool& clamped) const {
+  const std::int64_t limit = kind == MotorCommand::Kind::velocity
+                                 ? velocity_limit_thousandths_
+                                 : angle_limit_thousandths_[axis_index(axis)];
+  clamped = std::fabs(value) * 1000.0 > static_cast<double>(limit);
+  if (clamped) return value > 0 ? limit : -limit;
+  const std::int64_t t = std::llround(value * 1000.0);  // the rounding rule of to_thousandths
+  return std::clamp(t, -limit, limit);
+}
+
+double MotorLink::slew_destination_deg(Axis axis, double angle_deg, bool* clamped) const {
+  bool cut = false;
+  const double to = std::isfinite(angle_deg)
+                        ? static_cast<double>(limited_thousandths(axis, MotorCommand::Kind::slew,
+                                                                  angle_deg, cut)) /
+                              1000.0
+                        : std::numeric_limits<double>::quiet_NaN();
+  if (clamped) *clamped = cut;
+  return to;
 }
 
 MotorRequest MotorLink::queue_motion(Axis axis, MotorCommand::Kind kind, std::int64_t thousandths) {

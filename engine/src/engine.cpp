@@ -26,7 +26,8 @@ Engine::Engine(const EngineSetup& setup, double t_s)
              motor_link_config(setup.config)),
       ingest_(setup.config),
       supervisor_(Supervisor::Parts{config_, head_, gate_, stabilizer_, links_, log_},
-                  setup.calibration_offsets_deg) {
+                  setup.calibration_offsets_deg),
+      save_calibration_(setup.save_calibration) {
   stabilizer_.set_target(target_lab_mm(config_.stabilization),
                          target_velocity_lab_mm_s(config_.stabilization), t_s);
   if (const auto& e = stabilizer_.config_error(); !e.ok())

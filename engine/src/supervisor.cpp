@@ -72,6 +72,7 @@ void Supervisor::enter(Phase p, const std::string& reason) {
                          : LogEvent::Level::info;
   parts_.log.log(level, std::string("state ") + to_string(phase_) + " -> " + to_string(p) +
                             (reason.empty() ? "" : ": " + reason));
+  if (p != Phase::holding) jog_goal_deg_ = {};
   phase_ = p;
   phase_reason_ = reason;
 }
@@ -203,6 +204,7 @@ void Supervisor::after_motor_bytes(double t_s) {
 
 void Supervisor::stop_motors(double t_s) {
   if (motors_up()) parts_.links.stop();
+  jog_goal_deg_ = {};
   parts_.stabilizer.on_motors_stopped(t_s);
   commanded_dps_ = {};
 }
@@ -408,29 +410,50 @@ void Supervisor::retarget(double t_s, bool releases_hold) {
     begin_aim(t_s, false);
 }
 
-std::optional<double> Supervisor::jog(kin::Axis axis, double deg, double t_s) {
-  const double present = present_motor_deg(t_s)[kin::axis_index(axis)];
-  if (!std::isfinite(present)) return std::nullopt;
+void Supervisor::hold_for_slews(double t_s, const std::string& why) {
+  if (phase_ == Phase::holding) return;  // no S: it would stop a slew still under way
   parts_.stabilizer.hold();
   stop_motors(t_s);
-  enter(Phase::holding, "calibrating (jog)");
-  const double to = present + deg;
-  parts_.links.slew_to(axis, to);
-  return to;
+  enter(Phase::holding, why);
 }
 
-std::optional<std::array<double, 3>> Supervisor::zero(double t_s) {
+Slew Supervisor::slew_axis(kin::Axis axis, double requested_deg) {
+  Slew s{axis, requested_deg, 0, false};
+  s.to_deg = parts_.links.slew_destination_deg(axis, requested_deg, &s.clamped);
+  parts_.links.slew_to(axis, s.to_deg);
+  jog_goal_deg_[kin::axis_index(axis)] = s.to_deg;
+  return s;
+}
+
+std::optional<Slew> Supervisor::jog(kin::Axis axis, double deg, bool absolute, double t_s) {
+  const std::size_t i = kin::axis_index(axis);
+  double from = 0;
+  if (!absolute) {
+    const bool going = phase_ == Phase::holding && jog_goal_deg_[i];
+    from = going ? *jog_goal_deg_[i] : present_motor_deg(t_s)[i];
+    if (!std::isfinite(from)) return std::nullopt;
+  }
+  hold_for_slews(t_s, "calibrating (jog)");
+  return slew_axis(axis, from + deg);
+}
+
+std::vector<Slew> Supervisor::parallel(double t_s) {
+  hold_for_slews(t_s, "calibrating (parallel: pans parallel, tilt level)");
+  std::vector<Slew> out;
+  for (kin::Axis a : kin::kAxes) out.push_back(slew_axis(a, offsets_deg_[kin::axis_index(a)]));
+  return out;
+}
+
+std::optional<std::array<double, 3>> Supervisor::zero_offsets(double t_s) const {
   const auto present = present_motor_deg(t_s);
   for (double a : present)
     if (!std::isfinite(a)) return std::nullopt;
-  offsets_deg_ = present;
-  calibration_change_ = offsets_deg_;
-  parts_.log.info("calibration: present angles are now straight ahead and parallel");
   return present;
 }
 
-std::optional<std::array<double, 3>> Supervisor::take_calibration_change() {
-  return std::exchange(calibration_change_, std::nullopt);
+void Supervisor::set_calibration(const std::array<double, 3>& offsets_deg) {
+  offsets_deg_ = offsets_deg;
+  parts_.log.info("calibration: present angles are now straight ahead and parallel");
 }
 
 std::array<double, 3> Supervisor::present_motor_deg(double t_s) const {

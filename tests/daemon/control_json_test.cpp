@@ -52,17 +52,23 @@ TEST(ControlJson, ABadRequestIsRefusedNamingWhatWasWrong) {
             "target: dry_run must be true or false");
   EXPECT_EQ(refusal_of({{"cmd", "jog"}, {"axis", "pan"}, {"deg", 1}}),
             "jog: axis must be tilt, left or right");
-  EXPECT_EQ(refusal_of({{"cmd", "jog"}, {"axis", "left"}}), "jog: deg must be a finite number");
+  EXPECT_EQ(refusal_of({{"cmd", "jog"}, {"axis", "left"}}),
+            "jog: give deg (a move) or to_deg (an angle), one of them");
+  EXPECT_EQ(refusal_of({{"cmd", "jog"}, {"axis", "left"}, {"deg", 1}, {"to_deg", 2}}),
+            "jog: give deg (a move) or to_deg (an angle), one of them");
+  EXPECT_EQ(refusal_of({{"cmd", "jog"}, {"axis", "left"}, {"to_deg", nullptr}}),
+            "jog: to_deg must be a finite number");
   EXPECT_EQ(refusal_of({{"cmd", "jog"}, {"axis", "left"}, {"deg", "1"}}),
             "jog: deg must be a finite number");
   EXPECT_EQ(
       refusal_of({{"cmd", "fly"}}),
-      "unknown command \"fly\" (status, watch, target, mode, hold, resume, reload, jog, zero)");
+      "unknown command \"fly\" (status, watch, target, mode, hold, resume, reload, jog, "
+      "parallel, zero)");
   EXPECT_EQ(refusal(refusal_of({{"cmd", "fly"}})),
             json({{"ok", false},
                   {"error",
                    "unknown command \"fly\" (status, watch, target, mode, hold, resume, "
-                   "reload, jog, zero)"}}));
+                   "reload, jog, parallel, zero)"}}));
 }
 
 TEST(ControlJson, RequestsBecomeTheirTypedCommands) {
@@ -77,6 +83,12 @@ TEST(ControlJson, RequestsBecomeTheirTypedCommands) {
   ASSERT_TRUE(std::holds_alternative<engine::Jog>(jog));
   EXPECT_EQ(std::get<engine::Jog>(jog).axis, kin::Axis::right);
   EXPECT_EQ(std::get<engine::Jog>(jog).deg, -0.25);
+  EXPECT_FALSE(std::get<engine::Jog>(jog).absolute);
+  const auto jog_to = command_of({{"cmd", "jog"}, {"axis", "tilt"}, {"to_deg", 3.5}});
+  ASSERT_TRUE(std::holds_alternative<engine::Jog>(jog_to));
+  EXPECT_EQ(std::get<engine::Jog>(jog_to).deg, 3.5);
+  EXPECT_TRUE(std::get<engine::Jog>(jog_to).absolute);
+  EXPECT_TRUE(std::holds_alternative<engine::Parallel>(command_of({{"cmd", "parallel"}})));
   const auto mode = command_of({{"cmd", "mode"}, {"mode", "jacobian"}});
   ASSERT_TRUE(std::holds_alternative<engine::SetMode>(mode));
   EXPECT_EQ(std::get<engine::SetMode>(mode).method, control::Method::jacobian);
@@ -176,7 +188,9 @@ TEST(ControlJson, RepliesCarryOkAndMessageOrErrorAndATargetsJudgement) {
   ahead.lab_mm = kin::Vec3(2140, -170, 805);
   ahead.dry_run = true;
   const json judged = to_json(fed.e.command(ahead, 0.2));
-  EXPECT_EQ(keys(judged), (std::set<std::string>{"ok", "reachable", "dry_run", "angles_deg"}));
+  EXPECT_EQ(keys(judged),
+            (std::set<std::string>{"ok", "reachable", "dry_run", "angles_deg", "in_range"}));
+  EXPECT_EQ(judged["in_range"], json({{"tilt", true}, {"pan_left", true}, {"pan_right", true}}));
   EXPECT_TRUE(judged["ok"]);
   EXPECT_TRUE(judged["reachable"]);
   EXPECT_EQ(keys(judged["angles_deg"]), (std::set<std::string>{"tilt", "pan_left", "pan_right"}));
@@ -185,8 +199,10 @@ TEST(ControlJson, RepliesCarryOkAndMessageOrErrorAndATargetsJudgement) {
   behind.lab_mm = kin::Vec3(0, 0, 0);
   const json refused = to_json(fed.e.command(behind, 0.2));
   EXPECT_EQ(keys(refused),
-            (std::set<std::string>{"ok", "reachable", "dry_run", "angles_deg", "reason", "error"}));
+            (std::set<std::string>{"ok", "reachable", "dry_run", "angles_deg", "in_range", "reason",
+                                   "error"}));
   EXPECT_FALSE(refused["ok"]);
+  EXPECT_TRUE(refused["angles_deg"].is_null()) << "no angles aim behind the head";
   EXPECT_EQ(refused["error"], "target refused: " + refused["reason"].get<std::string>());
   // A status reply is the status object with ok.
   const json status = to_json(fed.e.command(engine::StatusQuery{}, 0.2));

@@ -130,14 +130,14 @@ TEST(EngineCommands, JogAndZeroWaitForTheAxisAnglesAndBadValuesAreRefused) {
   EXPECT_FALSE(jog.ok);
   EXPECT_EQ(jog.error, "jog: the axis angle is not known yet");
   EXPECT_EQ(e.command(Jog{kin::Axis::left, NAN}, 0.1).error, kBadJogDeg);
-  EXPECT_EQ(e.command(Zero{}, 0.1).error, "zero: the axis angles are not known yet");
+  EXPECT_EQ(e.command(Zero{}, 0.1).error,
+            "zero: only while holding (hold, jog or parallel first); the state is starting");
   SetTarget t;
   t.lab_mm = kin::Vec3(INFINITY, 0, 0);
   EXPECT_EQ(e.command(t, 0.1).error, kBadTargetPosition);
   t.lab_mm = kin::Vec3(2140, -170, 805);
   EXPECT_EQ(e.command(t, 0.1).error, "target: no VAL sample yet, so reachability cannot be judged");
   EXPECT_TRUE(e.take_writes().size() >= 1u) << "the fresh motor line's S";
-  EXPECT_FALSE(e.take_calibration_change().has_value());
 }
 
 TEST(EngineCommands, JogNamesAreTheSocketsAxisWords) {

@@ -78,7 +78,9 @@ ClosedLoop::ClosedLoop(const LoopOptions& o)
   std::stable_sort(actions_.begin(), actions_.end(),
                    [](const Action& a, const Action& b) { return a.t_s < b.t_s; });
   engine_ = std::make_unique<engine::Engine>(
-      engine::EngineSetup{config, options_.world.geometry, {}}, 0.0);
+      engine::EngineSetup{config, options_.world.geometry, options_.calibration_offsets_deg,
+                          options_.save_calibration},
+      0.0);
   world_->set_truth_observer([this](const TruthSample& s) { on_truth(s); });
   for (engine::Port p = 0; p <= engine_->motor_ports(); ++p) engine_->on_line_up(p, 0.0);
   flush(0.0);

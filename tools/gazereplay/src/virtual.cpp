@@ -51,7 +51,6 @@ std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config&
       engine.on_written(w.port, t);
     }
     engine.take_events();
-    (void)engine.take_calibration_change();
   };
   // The live shell ticked when its timer fired: at the deadline plus its latency, which on a
   // loaded machine reaches 10 ms and more (docs/replay.md "Replaying"). A tick that wrote

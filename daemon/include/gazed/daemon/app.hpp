@@ -41,6 +41,13 @@ struct AppOptions {
   std::optional<std::array<std::string, 3>> motor_devices;  ///< [0] for a shared line
 };
 
+/// The engine's setup as gazed starts it: the calibration file (calibration.path) read, a
+/// refused one named in `warning` (offsets 0; the file is left as it is), and `zero`'s saver
+/// writing the file (config::save_calibration: atomic; a failure leaves the old file and
+/// offsets).
+EngineSetup engine_setup(const config::Config& config, const kin::HeadGeometry& geometry,
+                         std::string& warning);
+
 /// A callback the shell invokes with every log event (the engine's and its own).
 using LogSink = std::function<void(LogEvent::Level, const std::string&)>;
 

@@ -4,11 +4,13 @@
 // knows no JSON; this adapter is the only place the socket's keys are written.
 
 #include "gazed/engine/commands.hpp"
+#include "gazed/engine/engine.hpp"
 #include "gazed/engine/latency.hpp"
 #include "gazed/engine/status.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <variant>
@@ -29,10 +31,23 @@ struct ParsedRequest {
 };
 ParsedRequest parse_request(const nlohmann::json& request);
 
+/// What the shell answers itself: `reload` (it re-reads its file) and `status` (the engine's
+/// status with the shell's own figures).
+struct ShellAnswers {
+  std::function<nlohmann::json()> reload;
+  std::function<nlohmann::json()> status;
+};
+/// One request of the socket answered: refused with parse_request's reason, or carried out by
+/// the shell or by the engine at t_s (the daemon's handler; the tests' socket rig uses it too).
+nlohmann::json answer_request(const nlohmann::json& request, engine::Engine& engine, double t_s,
+                              const ShellAnswers& shell);
+
 /// {"ok": false, "error": why}
 nlohmann::json refusal(const std::string& why);
 /// A command's reply: {"ok", "message" | "error"}, the target's judgement (reachable,
-/// dry_run, angles_deg, reason), or the status object with "ok".
+/// dry_run, angles_deg, in_range, reason), the slews of jog and parallel ([{axis,
+/// requested_deg, to_deg, clamped}]), zero's calibration_offsets_deg, or the status object with
+/// "ok".
 nlohmann::json to_json(const engine::Reply& reply);
 /// The engine's status object: state, state_reason, mode, target_lab_mm, ..., counters,
 /// latency_us, motor_wait_us (docs/daemon.md lists the keys).

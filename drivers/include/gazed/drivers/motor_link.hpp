@@ -149,6 +149,10 @@ class MotorLink {
 
   MotorRequest set_velocity(Axis axis, double velocity_dps);
   MotorRequest slew_to(Axis axis, double angle_deg);
+  /// The angle (deg) a slew_to(axis, angle_deg) would send: clamped to the axis limit and
+  /// rounded to the wire's 0.001 deg (NaN for a non-finite angle). `clamped`: set when the
+  /// limit applied.
+  double slew_destination_deg(Axis axis, double angle_deg, bool* clamped = nullptr) const;
   /// Discards everything queued and sends S when a slot is free (while unresponsive: once
   /// the controller answers again): stops all axes, clears a fault. The state is `stopping`
   /// from when S is written until its K.
@@ -233,6 +237,9 @@ class MotorLink {
   void pop_oldest();
   void clear_in_flight();
   MotorRequest request_motion(Axis axis, MotorCommand::Kind kind, double value);
+  /// A finite value on the wire's grid within the kind's limit for the axis; `clamped` when cut.
+  std::int64_t limited_thousandths(Axis axis, MotorCommand::Kind kind, double value,
+                                   bool& clamped) const;
   MotorRequest queue_motion(Axis axis, MotorCommand::Kind kind, std::int64_t thousandths);
 
   MotorLinkConfig config_;
@@ -286,6 +293,9 @@ class MotorLinks {
   }
   MotorRequest slew_to(Axis axis, double angle_deg) {
     return link_for(axis).slew_to(axis, angle_deg);
+  }
+  double slew_destination_deg(Axis axis, double angle_deg, bool* clamped = nullptr) const {
+    return links_[line_of(axis)].slew_destination_deg(axis, angle_deg, clamped);
   }
   /// S on every line.
   void stop();

@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 #include <variant>
+#include <vector>
 
 namespace gazed::engine {
 
@@ -34,21 +35,33 @@ struct SetMode {
 struct Hold {};
 /// `resume`: re-aim at the target and stabilize (only while holding).
 struct Resume {};
-/// `jog`: hold, then move one axis by `deg` from its present angle (TR394 6.2's eyejoy).
+/// `jog`: hold, then slew one axis (TR394 6.2's eyejoy). By `deg` from where the axis is
+/// going (the destination of the jog or parallel before, while holding; else its present
+/// angle), or to `deg` (the motor's angle, as jog and parallel replies give it) when
+/// `absolute`.
 struct Jog {
   kin::Axis axis = kin::Axis::tilt;
   double deg = 0;
+  bool absolute = false;
 };
-/// `zero`: the present angles become straight ahead and parallel (the calibration).
+/// `parallel`: hold, then slew both pans to parallel and the tilt level, every axis to its
+/// kinematic zero under the calibration (TR394 6.2's "ex parallel": the two-dots check).
+struct Parallel {};
+/// `zero`: while holding, the present angles become straight ahead and parallel (the
+/// calibration), saved before they apply (EngineSetup::save_calibration).
 struct Zero {};
 
-using Command = std::variant<StatusQuery, SetTarget, SetMode, Hold, Resume, Jog, Zero>;
+using Command =
+    std::variant<StatusQuery, SetTarget, SetMode, Hold, Resume, Jog, Parallel, Zero>;
 
 /// How a target command was judged.
 struct TargetAim {
   bool reachable = false;
   bool dry_run = false;
-  std::array<double, 3> angles_deg{};  ///< the kinematic aim: tilt, left, right
+  /// The kinematic aim: tilt, left, right (reachable, or an angle out of range); none when
+  /// the target cannot be aimed at at all (behind the head, inside the tilt circle, ...).
+  std::optional<std::array<double, 3>> angles_deg;
+  std::array<bool, 3> in_range{};  ///< each angle within head.tilt_range_deg / pan_range_deg
   kin::AimStatus status = kin::AimStatus::ok;
 };
 
@@ -59,6 +72,9 @@ struct Reply {
   std::string error;             ///< why not, when !ok
   std::optional<TargetAim> aim;  ///< SetTarget once judged
   std::optional<Status> status;  ///< StatusQuery
+  std::vector<Slew> slews;       ///< Jog (one), Parallel (three)
+  /// Zero: the offsets now in effect (tilt, left, right, deg).
+  std::optional<std::array<double, 3>> calibration_deg;
 };
 
 /// The refusals of a command's values, the same whether it came as JSON or typed.

@@ -26,6 +26,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -33,12 +34,19 @@
 
 namespace gazed::engine {
 
+/// Keeps the offsets `zero` measured (the shell: config::save_calibration to
+/// calibration.path): nullopt once kept, else why not (the offsets then do not apply).
+using CalibrationSaver =
+    std::function<std::optional<std::string>(const std::array<double, 3>& offsets_deg)>;
+
 /// Everything the engine is built from; the shell resolves files (head profile, calibration).
 struct EngineSetup {
   config::Config config;
   kin::HeadGeometry geometry;
   /// Motor angle minus kinematic angle, per axis (tilt, left, right), deg (`gazectl zero`).
   std::array<double, 3> calibration_offsets_deg{};
+  /// Called by `zero` before the new offsets apply; empty: they apply unsaved (a replay).
+  CalibrationSaver save_calibration = {};
 };
 
 class Engine {
@@ -85,10 +93,6 @@ class Engine {
   bool ready() const { return supervisor_.ready(); }
   bool finished() const { return supervisor_.finished(); }
   const std::string& fatal_error() const { return supervisor_.fatal_error(); }
-  /// Calibration changed by `zero` since the last call (the shell saves it).
-  std::optional<std::array<double, 3>> take_calibration_change() {
-    return supervisor_.take_calibration_change();
-  }
 
   Status status(double t_s) const;
   std::size_t motor_ports() const { return links_.line_count(); }
@@ -112,6 +116,7 @@ class Engine {
   Reply run(const Hold&, double t_s);
   Reply run(const Resume&, double t_s);
   Reply run(const Jog& c, double t_s);
+  Reply run(const Parallel&, double t_s);
   Reply run(const Zero&, double t_s);
 
   config::Config config_;
@@ -122,6 +127,7 @@ class Engine {
   control::SampleGate gate_;
   EventLog log_;
   Supervisor supervisor_;  ///< after the parts it acts on
+  CalibrationSaver save_calibration_;
 
   drivers::ValSample::Kind last_kind_ = drivers::ValSample::Kind::compound;
   std::uint64_t samples_ignored_ = 0;

@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace gazed::engine {
 
@@ -35,6 +36,15 @@ enum class Phase : std::uint8_t {
   failed,       ///< cannot start (the start-up target is unreachable): the process exits 1
 };
 const char* to_string(Phase p);
+
+/// One axis's slew of a jog or parallel: where it was asked to go, and where it stops (the
+/// link's limit and the wire's 0.001 deg applied).
+struct Slew {
+  kin::Axis axis = kin::Axis::tilt;
+  double requested_deg = 0;
+  double to_deg = 0;
+  bool clamped = false;  ///< requested_deg was beyond the axis limit: to_deg is the limit
+};
 
 /// "val", "motor" (shared line) or "motor-T", "motor-L", "motor-R" (a line per axis).
 std::string port_name(const drivers::MotorLinks& links, Port port);
@@ -93,14 +103,19 @@ class Supervisor {
   /// A new target: re-aims when stabilizing or unreachable, and when holding if
   /// `releases_hold` (the operator's target command does; a reloaded target does not).
   void retarget(double t_s, bool releases_hold);
-  /// Holds and slews one axis by `deg` from its present angle; the angle it slews to, or
-  /// nullopt (nothing done) while the axis angle is not known.
-  std::optional<double> jog(kin::Axis axis, double deg, double t_s);
-  /// The present angles become the calibration offsets; the new offsets, or nullopt (nothing
-  /// done) while an axis angle is not known.
-  std::optional<std::array<double, 3>> zero(double t_s);
-  /// Calibration changed by zero() since the last call (the shell saves it).
-  std::optional<std::array<double, 3>> take_calibration_change();
+  /// Holds (stopping the motors unless already holding) and slews one axis: by `deg` from
+  /// where it is going (the last jog's destination while holding, else its present angle), or
+  /// to `deg` when `absolute`. The slew, or nullopt (nothing done) for a relative jog while the
+  /// axis angle is not known.
+  std::optional<Slew> jog(kin::Axis axis, double deg, bool absolute, double t_s);
+  /// Holds as jog() does and slews every axis to its kinematic zero (the calibration
+  /// offsets): the pans parallel, the tilt level (TR394 6.2's "ex parallel").
+  std::vector<Slew> parallel(double t_s);
+  /// What zero would make the calibration offsets: the present motor angles, or nullopt while
+  /// an axis angle is not known.
+  std::optional<std::array<double, 3>> zero_offsets(double t_s) const;
+  /// New calibration offsets (zero's, once saved) from now on.
+  void set_calibration(const std::array<double, 3>& offsets_deg);
 
   // --- The motors as the engine knows them ----------------------------------------------------
   /// The motor angles (read back, else the dead-reckoned model), deg; NaN while unknown.
@@ -141,8 +156,14 @@ class Supervisor {
   double stop_deadline_s_ = 0;
   bool resume_after_stop_ = false;
 
+  /// Holds for jog() and parallel(): S and the holding phase unless already holding.
+  void hold_for_slews(double t_s, const std::string& why);
+  Slew slew_axis(kin::Axis axis, double requested_deg);
+
   std::array<double, 3> offsets_deg_{};
-  std::optional<std::array<double, 3>> calibration_change_;
+  /// Where each axis was last slewed by jog() or parallel() while holding (a relative jog
+  /// goes on from there); cleared by S and on leaving the holding phase.
+  std::array<std::optional<double>, 3> jog_goal_deg_{};
   std::array<double, 3> readback_deg_{};
   std::array<double, 3> readback_s_{-1, -1, -1};
   double first_sample_s_ = -1;  ///< the first sample while starting (the read-back wait)

@@ -50,6 +50,9 @@ struct LoopOptions {
   double read_jitter_s = 0;
   /// Keep every byte the engine writes to the motor line (motor_tx()); off for long runs.
   bool keep_motor_tx = true;
+  /// The engine's calibration (EngineSetup): its offsets at the start and `zero`'s saver.
+  std::array<double, 3> calibration_offsets_deg{};
+  engine::CalibrationSaver save_calibration;
 };
 
 /// Why the options cannot run (a world the simulator does not have); empty when they can.
