@@ -426,8 +426,8 @@ std::string App::summary_line() const {
 }
 
 nlohmann::json App::handle_request(const nlohmann::json& req) {
-  const nlohmann::json reply = answer_request(req, *engine_, now_s(),
-                                              {[this] { return reload(); }, [this] { return status(); }});
+  const nlohmann::json reply = answer_request(
+      req, *engine_, now_s(), {[this] { return reload(); }, [this] { return status(); }});
   flush();
   return reply;
 }

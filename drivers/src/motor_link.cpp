@@ -142,8 +142,8 @@ std::int64_t MotorLink::limited_thousandths(Axis axis, MotorCommand::Kind kind, 
 double MotorLink::slew_destination_deg(Axis axis, double angle_deg, bool* clamped) const {
   bool cut = false;
   const double to = std::isfinite(angle_deg)
-                        ? static_cast<double>(limited_thousandths(axis, MotorCommand::Kind::slew,
-                                                                  angle_deg, cut)) /
+                        ? static_cast<double>(
+                              limited_thousandths(axis, MotorCommand::Kind::slew, angle_deg, cut)) /
                               1000.0
                         : std::numeric_limits<double>::quiet_NaN();
   if (clamped) *clamped = cut;

@@ -116,11 +116,11 @@ Reply Engine::run(const Jog& c, double t_s) {
   const std::optional<Slew> slew = supervisor_.jog(c.axis, c.deg, c.absolute, t_s);
   if (!slew) return refuse("jog: the axis angle is not known yet");
   pump(t_s);
-  Reply r = done(std::string(jog_axis_name(c.axis)) + " slewing to " + deg_text(slew->to_deg) +
-                 (slew->clamped ? " (the axis limit: " + deg_text(slew->requested_deg) +
-                                      " asked is beyond it)"
-                                : std::string()) +
-                 ", holding");
+  Reply r = done(
+      std::string(jog_axis_name(c.axis)) + " slewing to " + deg_text(slew->to_deg) +
+      (slew->clamped ? " (the axis limit: " + deg_text(slew->requested_deg) + " asked is beyond it)"
+                     : std::string()) +
+      ", holding");
   r.slews.push_back(*slew);
   return r;
 }

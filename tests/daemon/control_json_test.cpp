@@ -60,10 +60,9 @@ TEST(ControlJson, ABadRequestIsRefusedNamingWhatWasWrong) {
             "jog: to_deg must be a finite number");
   EXPECT_EQ(refusal_of({{"cmd", "jog"}, {"axis", "left"}, {"deg", "1"}}),
             "jog: deg must be a finite number");
-  EXPECT_EQ(
-      refusal_of({{"cmd", "fly"}}),
-      "unknown command \"fly\" (status, watch, target, mode, hold, resume, reload, jog, "
-      "parallel, zero)");
+  EXPECT_EQ(refusal_of({{"cmd", "fly"}}),
+            "unknown command \"fly\" (status, watch, target, mode, hold, resume, reload, jog, "
+            "parallel, zero)");
   EXPECT_EQ(refusal(refusal_of({{"cmd", "fly"}})),
             json({{"ok", false},
                   {"error",
@@ -198,9 +197,8 @@ TEST(ControlJson, RepliesCarryOkAndMessageOrErrorAndATargetsJudgement) {
   engine::SetTarget behind;
   behind.lab_mm = kin::Vec3(0, 0, 0);
   const json refused = to_json(fed.e.command(behind, 0.2));
-  EXPECT_EQ(keys(refused),
-            (std::set<std::string>{"ok", "reachable", "dry_run", "angles_deg", "in_range", "reason",
-                                   "error"}));
+  EXPECT_EQ(keys(refused), (std::set<std::string>{"ok", "reachable", "dry_run", "angles_deg",
+                                                  "in_range", "reason", "error"}));
   EXPECT_FALSE(refused["ok"]);
   EXPECT_TRUE(refused["angles_deg"].is_null()) << "no angles aim behind the head";
   EXPECT_EQ(refused["error"], "target refused: " + refused["reason"].get<std::string>());

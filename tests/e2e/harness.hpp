@@ -7,6 +7,8 @@
 // a timeout; a child still running when its Process is destroyed is killed (SIGKILL), so a
 // failing test leaves nothing behind.
 
+#include "../common/process.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -29,8 +31,6 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
-
 namespace gazed::e2e {
 
 using Clock = std::chrono::steady_clock;
@@ -38,12 +38,7 @@ using nlohmann::json;
 
 inline void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
 
-inline std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test_support::read_text;
 
 /// A folder under /tmp for one test: devices, config, socket, outputs. Kept when the test
 /// failed (its path is printed), removed otherwise.
@@ -69,60 +64,7 @@ class TempDir {
   std::string path_;
 };
 
-/// A child process with stdout and stderr sent to files.
-class Process {
- public:
-  Process(std::vector<std::string> argv, const std::string& out_path, const std::string& err_path)
-      : out_path_(out_path), err_path_(err_path) {
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    std::vector<char*> args;
-    for (auto& a : argv) args.push_back(a.data());
-    args.push_back(nullptr);
-    const int rc = ::posix_spawn(&pid_, args[0], &fa, nullptr, args.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) throw std::runtime_error("cannot spawn " + argv[0] + ": " + std::strerror(rc));
-  }
-  ~Process() {
-    if (pid_ > 0 && !status_) {
-      ::kill(pid_, SIGKILL);
-      int st = 0;
-      ::waitpid(pid_, &st, 0);
-    }
-  }
-  Process(const Process&) = delete;
-  Process& operator=(const Process&) = delete;
-
-  pid_t pid() const { return pid_; }
-  void signal(int sig) const {
-    if (!status_) ::kill(pid_, sig);
-  }
-  /// Still running (reaps it if it ended).
-  bool running() {
-    if (status_) return false;
-    int st = 0;
-    if (::waitpid(pid_, &st, WNOHANG) == pid_) status_ = st;
-    return !status_;
-  }
-  /// Waits up to timeout_s; the exit code, or nullopt if still running (or killed by a signal:
-  /// then -signal).
-  std::optional<int> wait(double timeout_s) {
-    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-    while (running() && Clock::now() < end) sleep_s(0.005);
-    if (!status_) return std::nullopt;
-    return WIFEXITED(*status_) ? WEXITSTATUS(*status_) : -WTERMSIG(*status_);
-  }
-  std::string out() const { return read_text(out_path_); }
-  std::string err() const { return read_text(err_path_); }
-
- private:
-  pid_t pid_ = -1;
-  std::optional<int> status_;
-  std::string out_path_, err_path_;
-};
+using test_support::Process;
 
 /// Polls `cond` every 5 ms until it holds or timeout_s passes.
 inline bool eventually(double timeout_s, const std::function<bool()>& cond) {

@@ -1,6 +1,8 @@
 // gazectl: talks to a running gazed over its control socket (one JSON object per line).
 // Human-readable by default, --json for the raw replies. See docs/daemon.md "Control socket".
 
+#include "interactive.hpp"
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -177,7 +179,13 @@ void print_reply(const json& reply, bool as_json) {
   if (reply.contains("state")) return print_status(reply);
   if (reply.contains("angles_deg")) {
     const auto& a = reply["angles_deg"];
-    std::cout << "  angles       " << axes(a, 3, "°") << "\n";
+    std::cout << "  angles       " << (a.is_object() ? axes(a, 3, "°") : "none: no aim exists")
+              << "\n";
+    if (const auto& in = reply.value("in_range", json()); in.is_object() && a.is_object()) {
+      auto yes = [&](const char* k) { return in.value(k, false) ? "yes" : "no"; };
+      std::cout << "  in range     tilt " << yes("tilt") << "  left " << yes("pan_left")
+                << "  right " << yes("pan_right") << "\n";
+    }
     std::cout << "  reachable    " << (reply.value("reachable", false) ? "yes" : "no") << "\n";
     if (reply.contains("reason")) std::cout << "  reason       " << reply["reason"].get<std::string>() << "\n";
     if (reply.value("dry_run", false)) std::cout << "  (dry run: nothing moved)\n";
@@ -217,12 +225,22 @@ int main(int argc, char** argv) {
   auto* reload = app.add_subcommand("reload", "re-read the config file (as SIGHUP)");
   std::string jog_axis;
   double jog_deg = 0;
+  bool jog_interactive = false;
   auto* jog = app.add_subcommand("jog", "move one axis by DEG degrees (calibration, TR394 6.2)");
-  jog->add_option("axis", jog_axis, "tilt | left | right")->required()->check(CLI::IsMember({"tilt", "left", "right"}));
-  jog->add_option("deg", jog_deg, "relative move, degrees")->required();
+  auto* jog_axis_opt = jog->add_option("axis", jog_axis, "tilt | left | right")
+                           ->check(CLI::IsMember({"tilt", "left", "right"}));
+  auto* jog_deg_opt = jog->add_option("deg", jog_deg, "relative move, degrees");
+  jog->add_flag("--interactive,-i", jog_interactive,
+                "move the axes with keys, Enter stores the calibration, Esc puts everything back")
+      ->excludes(jog_axis_opt)
+      ->excludes(jog_deg_opt);
+  auto* parallel = app.add_subcommand(
+      "parallel", "slew both pans parallel and the tilt level, for the two-dots check (TR394 6.2)");
   auto* zero = app.add_subcommand("zero", "make the present angles the straight-ahead, parallel reference");
 
   CLI11_PARSE(app, argc, argv);
+  if (*jog && !jog_interactive && (!*jog_axis_opt || !*jog_deg_opt))
+    return app.exit(CLI::RequiredError("AXIS and DEG (or --interactive)"));
 
   json request;
   if (*status) request = {{"cmd", "status"}};
@@ -236,10 +254,18 @@ int main(int argc, char** argv) {
   if (*resume) request = {{"cmd", "resume"}};
   if (*reload) request = {{"cmd", "reload"}};
   if (*jog) request = {{"cmd", "jog"}, {"axis", jog_axis}, {"deg", jog_deg}};
+  if (*parallel) request = {{"cmd", "parallel"}};
   if (*zero) request = {{"cmd", "zero"}};
 
   try {
     Client client(socket_path);
+    if (*jog && jog_interactive)
+      return gazectl::interactive_jog(
+          [&](const json& req) {
+            client.send(req);
+            return client.receive();
+          },
+          STDIN_FILENO, std::cout);
     client.send(request);
     if (*watch) {
       const bool tty = ::isatty(STDOUT_FILENO) != 0 && !as_json;

@@ -51,8 +51,7 @@ struct Parallel {};
 /// calibration), saved before they apply (EngineSetup::save_calibration).
 struct Zero {};
 
-using Command =
-    std::variant<StatusQuery, SetTarget, SetMode, Hold, Resume, Jog, Parallel, Zero>;
+using Command = std::variant<StatusQuery, SetTarget, SetMode, Hold, Resume, Jog, Parallel, Zero>;
 
 /// How a target command was judged.
 struct TargetAim {

@@ -1,0 +1,112 @@
+#pragma once
+// A child process for the tests that run the built programs (e2e, the gazectl suite): spawned
+// with its stdin and outputs given as files or as descriptors (a pty), waited for with a
+// timeout, killed (SIGKILL) if still running when destroyed, so a failing test leaves nothing
+// behind.
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace gazed::test_support {
+
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Where a child's stdin, stdout and stderr go: a descriptor (>= 0, e.g. a pty's slave) or,
+/// when it is -1, the path (stdin /dev/null when the path is empty too).
+struct Stdio {
+  std::string in_path, out_path, err_path;
+  int in_fd = -1, out_fd = -1, err_fd = -1;
+};
+
+class Process {
+ public:
+  Process(std::vector<std::string> argv, const std::string& out_path, const std::string& err_path)
+      : Process(std::move(argv), Stdio{{}, out_path, err_path}) {}
+  Process(std::vector<std::string> argv, const Stdio& io)
+      : out_path_(io.out_path), err_path_(io.err_path) {
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    auto route = [&](int fd, int target, const std::string& path, int flags) {
+      if (fd >= 0)
+        posix_spawn_file_actions_adddup2(&fa, fd, target);
+      else
+        posix_spawn_file_actions_addopen(&fa, target, path.empty() ? "/dev/null" : path.c_str(),
+                                         flags, 0644);
+    };
+    route(io.in_fd, STDIN_FILENO, io.in_path, O_RDONLY);
+    route(io.out_fd, STDOUT_FILENO, io.out_path, O_WRONLY | O_CREAT | O_TRUNC);
+    route(io.err_fd, STDERR_FILENO, io.err_path, O_WRONLY | O_CREAT | O_TRUNC);
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    if (io.in_fd >= 0) posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSID);  // the pty's session
+    std::vector<char*> args;
+    for (auto& a : argv) args.push_back(a.data());
+    args.push_back(nullptr);
+    const int rc = ::posix_spawn(&pid_, args[0], &fa, &attr, args.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    posix_spawnattr_destroy(&attr);
+    if (rc != 0) throw std::runtime_error("cannot spawn " + argv[0] + ": " + std::strerror(rc));
+  }
+  ~Process() {
+    if (pid_ > 0 && !status_) {
+      ::kill(pid_, SIGKILL);
+      int st = 0;
+      ::waitpid(pid_, &st, 0);
+    }
+  }
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+
+  pid_t pid() const { return pid_; }
+  void signal(int sig) const {
+    if (!status_) ::kill(pid_, sig);
+  }
+  /// Still running (reaps it if it ended).
+  bool running() {
+    if (status_) return false;
+    int st = 0;
+    if (::waitpid(pid_, &st, WNOHANG) == pid_) status_ = st;
+    return !status_;
+  }
+  /// The exit code once ended (-signal when killed by one), nullopt while running.
+  std::optional<int> exit_code() {
+    if (running()) return std::nullopt;
+    return WIFEXITED(*status_) ? WEXITSTATUS(*status_) : -WTERMSIG(*status_);
+  }
+  /// Waits up to timeout_s; the exit code, or nullopt if still running.
+  std::optional<int> wait(double timeout_s) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (running() && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return exit_code();
+  }
+  std::string out() const { return read_text(out_path_); }
+  std::string err() const { return read_text(err_path_); }
+
+ private:
+  pid_t pid_ = -1;
+  std::optional<int> status_;
+  std::string out_path_, err_path_;
+};
+
+}  // namespace gazed::test_support
