@@ -377,7 +377,9 @@ double Supervisor::next_deadline_s() const {
 void Supervisor::hold(double t_s) {
   parts_.stabilizer.hold();
   stop_motors(t_s);
-  if (phase_ == Phase::stabilizing || phase_ == Phase::unreachable || phase_ == Phase::no_data)
+  // Also while aiming: the S above ended the slew, which must not be taken as done.
+  if (phase_ == Phase::stabilizing || phase_ == Phase::unreachable || phase_ == Phase::no_data ||
+      phase_ == Phase::aiming)
     enter(Phase::holding, "hold requested");
 }
 

@@ -215,6 +215,22 @@ TEST(OperatorHold, HoldStopsTheHeadAndResumeReaimsIt) {
   EXPECT_EQ(s.rig.request({{"cmd", "resume"}})["error"], "resume: not holding (state stabilizing)");
 }
 
+TEST(OperatorHold, HoldDuringASlewHoldsInsteadOfTakingTheStoppedSlewAsDone) {
+  Stabilizing s;
+  ASSERT_TRUE(s.rig.request(target_request(kFarTarget))["ok"]);
+  s.rig.run_until(10.3);
+  ASSERT_EQ(s.rig.engine().phase(), engine::Phase::aiming);
+  EXPECT_TRUE(s.rig.request({{"cmd", "hold"}})["ok"]);
+  s.rig.run_until(10.6);
+  const auto stopped = s.rig.motor_deg();
+  s.rig.run_until(13.0);  // past the slew's deadline
+  EXPECT_EQ(s.rig.engine().phase(), engine::Phase::holding);
+  expect_near3(s.rig.motor_deg(), stopped, 1e-3, "still, part way");
+  EXPECT_TRUE(s.rig.request({{"cmd", "resume"}})["ok"]);
+  s.rig.run_until(17.0);
+  expect_near3(s.rig.motor_deg(), aim_now(s.rig, kFarTarget), kTrackDeg, "on the new target");
+}
+
 TEST(OperatorJog, TheReplySaysWhereTheAxisStopsAndTheControllerStopsThere) {
   Stabilizing s;
   const json first = s.rig.request({{"cmd", "jog"}, {"axis", "tilt"}, {"deg", 2.0}});
