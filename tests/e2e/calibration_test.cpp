@@ -1,7 +1,7 @@
 // gazed's calibration file end to end: a corrupt file at start is logged with its file, line and
 // key and ignored (gazed runs with offsets 0; until the file moved to config/, the warning's
-// call crashed gazed at start), and `gazectl zero` writes a file that loads to the offsets
-// gazed then reports.
+// call crashed gazed at start), `gazectl zero` (while holding) writes a file that loads to the
+// offsets gazed then reports, and gazed started again applies it.
 #include "gazed/config/calibration.hpp"
 #include "harness.hpp"
 
@@ -25,17 +25,27 @@ TEST(E2ECalibration, ACorruptFileIsIgnoredWithItsLineAndZeroWritesOneThatLoads) 
   for (const char* axis : kAxes) EXPECT_EQ(before["calibration_offsets_deg"][axis], 0.0) << axis;
 
   sim.wait_until(5.0);  // the axes' angles are known (read back) well before
+  ASSERT_TRUE(gazed.ctl({"hold"}).has_value());
   const std::optional<json> zero = gazed.ctl({"zero"});
   ASSERT_TRUE(zero.has_value());
   EXPECT_TRUE(zero->value("ok", false)) << zero->dump();
+  EXPECT_EQ(zero->value("calibration_offsets_deg", json()),
+            gazed.status()["calibration_offsets_deg"]);
   const json after = gazed.status();
   EXPECT_EQ(gazed.terminate(5.0), std::optional<int>(0)) << gazed.process().err();
+  const std::string first_err = gazed.process().err();  // the restart writes the same files
+  // Started again on the same file: its offsets apply.
+  Gazed again(dir, dir / "gazed.yaml", sim);
+  ASSERT_TRUE(again.wait_socket()) << again.process().err();
+  EXPECT_EQ(again.status()["calibration_offsets_deg"], after["calibration_offsets_deg"]);
+  EXPECT_EQ(again.terminate(5.0), std::optional<int>(0)) << again.process().err();
   sim.finish();
 
-  EXPECT_THAT(gazed.process().err(),
+  EXPECT_THAT(first_err,
               ::testing::HasSubstr(cal + ":2: offsets_deg.tilt: expected a number, got 'x' "
                                          "(calibration ignored: offsets 0)"));
-  EXPECT_THAT(gazed.process().err(), ::testing::HasSubstr("calibration saved to " + cal));
+  EXPECT_THAT(first_err, ::testing::HasSubstr(
+                             "calibration: present angles are now straight ahead and parallel"));
   const config::CalibrationLoad back = config::load_calibration(cal);
   ASSERT_TRUE(back.ok()) << back.error_message();
   for (std::size_t i = 0; i < 3; ++i) {
