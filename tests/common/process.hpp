@@ -1,8 +1,10 @@
 #pragma once
-// A child process for the tests that run the built programs (e2e, the gazectl suite): spawned
-// with its stdin and outputs given as files or as descriptors (a pty), waited for with a
-// timeout, killed (SIGKILL) if still running when destroyed, so a failing test leaves nothing
-// behind.
+// For the tests that run the built programs (e2e, the gazectl suite): a folder of the test's
+// own, kept when the test failed; a child process, spawned with its stdin and outputs given as
+// files or as descriptors (a pty), waited for with a timeout, killed (SIGKILL) if still running
+// when destroyed, so a failing test leaves nothing behind.
+
+#include <gtest/gtest.h>
 
 #include <fcntl.h>
 #include <signal.h>
@@ -11,7 +13,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -30,6 +34,32 @@ inline std::string read_text(const std::string& path) {
   ss << in.rdbuf();
   return ss.str();
 }
+
+/// A folder under the temporary directory, /tmp/<prefix>-XXXXXX. Kept when the test failed
+/// (its path is printed), removed otherwise.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& prefix) {
+    std::string tmpl = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    path_ = tmpl;
+  }
+  ~TempDir() {
+    if (::testing::Test::HasFailure()) {
+      std::fprintf(stderr, "outputs kept in %s\n", path_.c_str());
+      return;
+    }
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
 
 /// Where a child's stdin, stdout and stderr go: a descriptor (>= 0, e.g. a pty's slave) or,
 /// when it is -1, the path (stdin /dev/null when the path is empty too).

@@ -2,6 +2,8 @@
 // loop, sim/loop/).
 #include "gazed/sim/closed_loop.hpp"
 
+#include "circle_loop.hpp"
+
 #include "gazed/config/load.hpp"
 #include "gazed/drivers/motor_codec.hpp"
 
@@ -15,14 +17,7 @@ namespace {
 using sim::ClosedLoop;
 
 /// The defaults of a daemon run against the simulator: the circle of TR394 7.
-sim::LoopOptions circle_options() {
-  sim::LoopOptions o;
-  o.config.stabilization.target_lab_mm = {2140, -170, 805};
-  o.config.val.device = "sim";
-  o.config.motors.device = "sim";
-  o.world.scenario = "circle";
-  return o;
-}
+sim::LoopOptions circle_options() { return testing_loops::circle_loop(); }
 
 /// Every velocity written to the motors, parsed back with the controller-side codec.
 std::vector<drivers::MotorCommand> commands_in(const std::string& tx) {

@@ -10,6 +10,7 @@
 // standing still, unless the run is paced (`pace`: virtual seconds per real second).
 
 #include "../common/process.hpp"
+#include "circle_loop.hpp"
 #include "gazed/daemon/app.hpp"
 #include "gazed/daemon/control_json.hpp"
 #include "gazed/daemon/control_server.hpp"
@@ -34,43 +35,11 @@
 namespace gazed::daemon {
 
 using nlohmann::json;
+using testing_loops::circle_loop;
 
-/// The closed loop on the circle of TR394 7 (its target), as the daemon's tests run it.
-inline sim::LoopOptions circle_loop() {
-  sim::LoopOptions o;
-  o.config.stabilization.target_lab_mm = {2140, -170, 805};
-  o.config.val.device = "sim";
-  o.config.motors.device = "sim";
-  o.world.scenario = "circle";
-  return o;
-}
-
-/// A folder of its own for a test (socket, calibration, outputs), removed afterwards unless
-/// the test failed.
-class RigDir {
- public:
-  RigDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "gazed-rig-XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~RigDir() {
-    if (::testing::Test::HasFailure()) {
-      std::fprintf(stderr, "socket rig: outputs kept in %s\n", path_.c_str());
-      return;
-    }
-    std::error_code ec;
-    std::filesystem::permissions(path_, std::filesystem::perms::owner_all,
-                                 std::filesystem::perm_options::add, ec);
-    std::filesystem::remove_all(path_, ec);
-  }
-  RigDir(const RigDir&) = delete;
-  RigDir& operator=(const RigDir&) = delete;
-  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
+/// A folder of its own for a test (socket, calibration, outputs), kept when it failed.
+struct RigDir : test_support::TempDir {
+  RigDir() : test_support::TempDir("gazed-rig") {}
 };
 
 /// What a gazectl child did.

@@ -40,28 +40,9 @@ inline void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duratio
 
 using test_support::read_text;
 
-/// A folder under /tmp for one test: devices, config, socket, outputs. Kept when the test
-/// failed (its path is printed), removed otherwise.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = "/tmp/gazed-e2e-XXXXXX";
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    if (::testing::Test::HasFailure()) {
-      std::fprintf(stderr, "e2e: outputs kept in %s\n", path_.c_str());
-      return;
-    }
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  const std::string& path() const { return path_; }
-  std::string operator/(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
+/// A folder under /tmp for one test: devices, config, socket, outputs (kept when it failed).
+struct TempDir : test_support::TempDir {
+  TempDir() : test_support::TempDir("gazed-e2e") {}
 };
 
 using test_support::Process;
