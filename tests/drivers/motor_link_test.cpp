@@ -162,6 +162,23 @@ TEST(MotorLink, ValuesAreClampedToTheLimitsAndNonFiniteOnesRefused) {
   EXPECT_EQ(link.events()[MotorLinkEvent::angle_clamped], 2U);
 }
 
+TEST(MotorLink, ASlewsDestinationIsWhatTheWireCarriesAndSaysWhenClamped) {
+  MotorLink link(quiet_config());  // the default limits: tilt 40, pans 60 deg
+  bool clamped = true;
+  EXPECT_EQ(link.slew_destination_deg(Axis::tilt, 12.3456, &clamped), 12.346);
+  EXPECT_FALSE(clamped);
+  EXPECT_EQ(link.slew_destination_deg(Axis::tilt, 1e9, &clamped), 40.0);
+  EXPECT_TRUE(clamped);
+  EXPECT_EQ(link.slew_destination_deg(Axis::left, -60.0004, &clamped), -60.0);
+  EXPECT_TRUE(clamped);
+  EXPECT_TRUE(std::isnan(link.slew_destination_deg(Axis::right, std::nan(""), &clamped)));
+  EXPECT_EQ(link.events()[MotorLinkEvent::angle_clamped], 0U) << "a question, not a request";
+  // Each destination is the angle slew_to() puts on the wire.
+  link.slew_to(Axis::tilt, 12.3456);
+  link.slew_to(Axis::left, -60.0004);
+  EXPECT_EQ(drain(link, 0), (Lines{"AT 12.346\r", "AL -60.000\r"}));
+}
+
 TEST(MotorLink, AControllerPerAxisRefusesTheOtherAxes) {
   MotorLinkConfig c = quiet_config();
   c.axes = AxisSet::only(Axis::right);
