@@ -152,6 +152,7 @@ class SocketRig {
     return true;
   }
 
+#ifdef GAZED_GAZECTL  // the gazectl suite's build gives the program's path
   /// `gazectl --socket S <args>` run to its end (stdin /dev/null), serving the socket.
   CtlRun gazectl(const std::vector<std::string>& args, double pace = 0) {
     return gazectl_at(socket_, args, pace);
@@ -169,6 +170,7 @@ class SocketRig {
     r.err = p.err();
     return r;
   }
+#endif
 
  private:
   const RigDir& dir_;
