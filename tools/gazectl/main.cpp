@@ -257,7 +257,9 @@ int main(int argc, char** argv) {
   if (const int rc = gazed::cli::parse(app, argc, argv); rc >= 0) return rc;
   if (*jog && !jog_interactive && (!*jog_axis_opt || !*jog_deg_opt))
     return gazed::cli::usage_error(gazed::cli::program_name(argv[0]),
-                                   "jog: AXIS and DEG are required (or --interactive)");
+                                   std::string("jog: ") +
+                                       (*jog_axis_opt ? "deg is" : "axis and deg are") +
+                                       " required (or --interactive)");
 
   json request;
   if (*status) request = {{"cmd", "status"}};
