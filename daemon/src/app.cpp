@@ -26,16 +26,18 @@ namespace {
 // Whole microseconds, the resolution of a capture (gazecap 1 has six fraction digits), so that
 // a replay hands the engine the very times the live run did (docs/replay.md "Exactness").
 double seconds(serial::Clock::time_point t) {
-  return static_cast<double>(std::chrono::duration_cast<std::chrono::microseconds>(t.time_since_epoch()).count()) / 1e6;
+  return static_cast<double>(
+             std::chrono::duration_cast<std::chrono::microseconds>(t.time_since_epoch()).count()) /
+         1e6;
 }
 
 serial::SerialSettings serial_settings(const config::SerialSettings& s) {
   serial::SerialSettings out;
   out.baud = static_cast<unsigned>(s.baud);
   out.data_bits = s.data_bits;
-  out.parity = s.parity == config::Parity::none  ? serial::Parity::none
+  out.parity = s.parity == config::Parity::none   ? serial::Parity::none
                : s.parity == config::Parity::even ? serial::Parity::even
-                                                   : serial::Parity::odd;
+                                                  : serial::Parity::odd;
   out.stop_bits = s.stop_bits;
   out.flow_control = s.flow_control == config::FlowControl::none     ? serial::FlowControl::none
                      : s.flow_control == config::FlowControl::rtscts ? serial::FlowControl::rtscts
@@ -48,13 +50,15 @@ serial::SerialSettings serial_settings(const config::SerialSettings& s) {
 class Recorder final : public serial::ChunkRecorder {
  public:
   Recorder(std::ostream* out, double start_s, std::function<void(std::string_view, double)> on_tx)
-      : writer_(out ? std::make_unique<drivers::CaptureWriter>(*out) : nullptr), on_tx_(std::move(on_tx)),
+      : writer_(out ? std::make_unique<drivers::CaptureWriter>(*out) : nullptr),
+        on_tx_(std::move(on_tx)),
         start_s_(start_s) {
     if (writer_) {
       const std::vector<drivers::CaptureHeader> header{
           {"tool", "gazed"},
           {"note", "recorded by gazed record.path; t = seconds since gazed opened the capture"},
-          {"start_us", std::to_string(std::llround(start_s * 1e6))}};  // the engine's clock at t = 0
+          {"start_us",
+           std::to_string(std::llround(start_s * 1e6))}};  // the engine's clock at t = 0
       writer_->begin(header, start_s);
     }
   }
@@ -64,7 +68,8 @@ class Recorder final : public serial::ChunkRecorder {
     if (dir == serial::Direction::tx) on_tx_(port, ts);
     if (!writer_) return;
     const auto p = port == "val" ? drivers::CapturePort::val : drivers::CapturePort::motor;
-    const auto d = dir == serial::Direction::rx ? drivers::CaptureDirection::rx : drivers::CaptureDirection::tx;
+    const auto d = dir == serial::Direction::rx ? drivers::CaptureDirection::rx
+                                                : drivers::CaptureDirection::tx;
     if (auto err = writer_->record(ts, p, d, bytes); err && !failed_) {
       failed_ = true;
       std::fprintf(stderr, "gazed: capture stopped: %s\n", err->c_str());
@@ -85,6 +90,26 @@ class Recorder final : public serial::ChunkRecorder {
   bool failed_ = false;
 };
 
+/// STATUS= for a phase (docs/daemon.md "Under systemd"): what an operator reads in
+/// `systemctl status` and `gazectl status`.
+std::string phase_status(Phase p, const char* mode, const std::string& fatal) {
+  switch (p) {
+    case Phase::starting: return "starting: waiting for VAL samples and the motor controller";
+    case Phase::aiming: return "aiming: slewing the cameras onto the target";
+    case Phase::stabilizing: return std::string("stabilizing (") + mode + ")";
+    case Phase::holding: return "holding: motors stopped until resume";
+    case Phase::no_data: return "waiting for VAL: no valid sample, motors stopped";
+    case Phase::unreachable:
+      return "unreachable: the target cannot be aimed at from here, motors stopped";
+    case Phase::motor_fault:
+      return "faulted: motor controller fault or line lost, stopping and re-aiming";
+    case Phase::stopping: return "stopping: S to the motors";
+    case Phase::stopped: return "stopped";
+    case Phase::failed: return "failed: " + fatal;
+  }
+  return "unknown";
+}
+
 }  // namespace
 
 // --- App -------------------------------------------------------------------------------------
@@ -102,7 +127,8 @@ App::App(asio::io_context& io, AppOptions options, LogSink log)
   const config::CalibrationLoad cal = config::load_calibration(options_.config.calibration.path);
   // this->: the parameter `log`, moved from above, hides App::log here.
   if (!cal.ok()) this->log(Level::warn, cal.error_message() + " (calibration ignored: offsets 0)");
-  engine_ = std::make_unique<Engine>(EngineSetup{options_.config, options_.geometry, cal.offsets_deg}, start_s_);
+  engine_ = std::make_unique<Engine>(
+      EngineSetup{options_.config, options_.geometry, cal.offsets_deg}, start_s_);
 }
 
 App::~App() {
@@ -125,10 +151,12 @@ std::string App::start() {
       capture_file_.reset();
     }
   }
-  recorder_ = std::make_shared<Recorder>(capture_file_.get(), start_s_, [this](std::string_view port, double t) {
-    for (Port p = 0; p < lines_.size(); ++p)
-      if (lines_[p] && lines_[p]->name() == port) engine_->on_written(p, t);
-  });
+  recorder_ = std::make_shared<Recorder>(capture_file_.get(), start_s_,
+                                         [this](std::string_view port, double t) {
+                                           for (Port p = 0; p < lines_.size(); ++p)
+                                             if (lines_[p] && lines_[p]->name() == port)
+                                               engine_->on_written(p, t);
+                                         });
 
   // Port 0: VAL; ports 1..n: the motor line(s), named as the engine names them.
   std::vector<std::string> paths{options_.val_device.value_or(c.val.device)};
@@ -148,8 +176,9 @@ std::string App::start() {
     serial::SerialLineOptions o;
     o.name = engine_->port_name(p);
     o.path = paths[p];
-    const config::SerialSettings& s = p == kValPort ? static_cast<const config::SerialSettings&>(c.val)
-                                                    : static_cast<const config::SerialSettings&>(c.motors);
+    const config::SerialSettings& s = p == kValPort
+                                          ? static_cast<const config::SerialSettings&>(c.val)
+                                          : static_cast<const config::SerialSettings&>(c.motors);
     o.settings = serial_settings(s);
     o.reopen_initial = std::chrono::milliseconds(s.reopen_backoff_ms.min);
     o.reopen_max = std::chrono::milliseconds(s.reopen_backoff_ms.max);
@@ -181,8 +210,10 @@ std::string App::start() {
   control_ = std::make_unique<ControlServer>(
       io_, cs, [this](const nlohmann::json& req) { return handle_request(req); },
       [this] { return status(); });
-  if (auto ec = control_->start())
-    return "control.socket " + c.control.socket + ": " + ec.message();
+  if (control_->start()) return "control.socket " + control_->error();
+  if (control_->replaced_stale())
+    log(Level::info,
+        "control.socket " + c.control.socket + ": replaced a stale socket (nobody listened)");
 
   for (Port p = 0; p < lines_.size(); ++p)
     if (auto ec = lines_[p]->start())
@@ -190,19 +221,8 @@ std::string App::start() {
                            "): retrying in the background");
   watch_signals();
   if (auto wd = notifier_.watchdog_interval()) {
-    const auto half = *wd / 2;
-    watchdog_timer_.expires_after(half);
-    struct Kicker {
-      App* app;
-      std::chrono::microseconds half;
-      void operator()(const boost::system::error_code& ec) const {
-        if (ec || app->finishing_) return;
-        app->notifier_.watchdog();
-        app->watchdog_timer_.expires_at(app->watchdog_timer_.expiry() + half);
-        app->watchdog_timer_.async_wait(*this);
-      }
-    };
-    watchdog_timer_.async_wait(Kicker{this, half});
+    watchdog_timer_.expires_after(*wd / 2);
+    kick_watchdog(*wd / 2);
   }
   if (c.log.status_interval_s > 0) {
     struct Ticker {
@@ -215,13 +235,51 @@ std::string App::start() {
         app->status_timer_.async_wait(*this);
       }
     };
-    const auto period = std::chrono::nanoseconds(static_cast<long long>(c.log.status_interval_s * 1e9));
+    const auto period =
+        std::chrono::nanoseconds(static_cast<long long>(c.log.status_interval_s * 1e9));
     status_timer_.expires_after(period);
     status_timer_.async_wait(Ticker{this, period});
   }
-  notifier_.status("starting: waiting for VAL samples and the motor controller");
+  // READY=1 once the loop runs this: the configuration is loaded, the socket listens and the
+  // lines are open or being retried (sd_notify(3); the phases that follow go in STATUS=).
+  asio::post(io_, [this] {
+    if (!finishing_) notify_phase();
+  });
   flush();
   return {};
+}
+
+void App::notify_phase() {
+  const Phase p = engine_->phase();
+  const auto mode = engine_->stabilizer().method();
+  if (notified_phase_ && *notified_phase_ == p && notified_mode_ == mode)
+    return;  // per sample: cheap
+  const bool first = !notified_phase_;
+  notified_phase_ = p;
+  notified_mode_ = mode;
+  const std::string text = phase_status(p, control::to_string(mode), engine_->fatal_error());
+  if (first)
+    notifier_.ready(text);
+  else if (p != Phase::stopping && p != Phase::stopped && p != Phase::failed)
+    notifier_.status(text);  // stopping and failed are announced with STOPPING=1
+}
+
+void App::kick_watchdog(std::chrono::microseconds half) {
+  watchdog_timer_.async_wait([this, half](const boost::system::error_code& ec) {
+    if (ec || finishing_) return;
+    notifier_.watchdog();
+    // A wait that ran late means the loop was busy; catching up with a burst of pings would
+    // hide that, so the next one is half an interval from now.
+    const auto now = asio::steady_timer::clock_type::now();
+    if (const auto late = now - watchdog_timer_.expiry(); late > half)
+      log(Level::warn,
+          "event loop was blocked for " +
+              std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(late).count()) +
+              " ms (watchdog ping late)");
+    const auto next = watchdog_timer_.expiry() + half;
+    watchdog_timer_.expires_at(next < now ? now + half : next);
+    kick_watchdog(half);
+  });
 }
 
 void App::watch_signals() {
@@ -230,7 +288,8 @@ void App::watch_signals() {
     if (signo == SIGHUP) {
       reload();
     } else {
-      log(Level::info, std::string("signal ") + (signo == SIGTERM ? "SIGTERM" : "SIGINT") + ": stopping the motors");
+      log(Level::info, std::string("signal ") + (signo == SIGTERM ? "SIGTERM" : "SIGINT") +
+                           ": stopping the motors");
       shutdown();
     }
     flush();
@@ -239,7 +298,9 @@ void App::watch_signals() {
 }
 
 void App::shutdown() {
-  notifier_.stopping("stopping: S to the motors");
+  if (stopping_notified_) return;
+  stopping_notified_ = true;
+  notifier_.stopping(phase_status(Phase::stopping, "", ""));
   const double t = now_s();
   static_cast<Recorder&>(*recorder_).event({.t_s = t, .kind = drivers::CaptureEventKind::shutdown});
   engine_->request_shutdown(t);
@@ -309,20 +370,21 @@ void App::flush() {
     summary_s_ = t;
     const auto& c = engine_->commanded_dps();
     char buf[200];
-    std::snprintf(buf, sizeof buf, "%s (%s), %llu samples, commanded tilt %.3f left %.3f right %.3f °/s",
+    std::snprintf(buf, sizeof buf,
+                  "%s (%s), %llu samples, commanded tilt %.3f left %.3f right %.3f °/s",
                   to_string(engine_->phase()), control::to_string(engine_->stabilizer().method()),
                   static_cast<unsigned long long>(engine_->samples()), c[0], c[1], c[2]);
     std::lock_guard lock(summary_mutex_);
     summary_line_ = buf;
   }
-  if (engine_->ready() && !ready_notified_) {
-    ready_notified_ = true;
-    notifier_.ready(std::string("stabilizing (") + control::to_string(engine_->stabilizer().method()) + ")");
-  }
+  if (notified_phase_) notify_phase();
   if (engine_->finished() && !finishing_) {
     if (engine_->phase() == Phase::failed) {
       log(Level::error, "cannot start: " + engine_->fatal_error());
       exit_code_ = 1;
+      if (!stopping_notified_)
+        notifier_.stopping(phase_status(Phase::failed, "", engine_->fatal_error()));
+      stopping_notified_ = true;
     }
     // Let the last writes (S) reach the device before the lines close.
     exit_timer_.expires_after(std::chrono::milliseconds(50));
@@ -378,7 +440,8 @@ nlohmann::json App::reload() {
   notifier_.reloading();
   const double t = now_s();
   nlohmann::json reply;
-  const config::LoadResult loaded = config::load_config_file(options_.config_path);
+  const config::LoadResult loaded =
+      load_for_instance(options_.config_path, options_.instance ? &*options_.instance : nullptr);
   if (!loaded.ok()) {
     std::string all;
     for (const auto& m : loaded.messages()) {
@@ -404,11 +467,21 @@ nlohmann::json App::reload() {
       last_reload_ = "ok (" + std::to_string(d.changes.size()) + " changes)";
       log(Level::info, "reload: generation " + std::to_string(generation_) + ", " +
                            std::to_string(d.changes.size()) + " field(s) changed");
-      for (const auto& ch : d.changes) log(Level::info, "  " + ch.path + ": " + ch.old_value + " -> " + ch.new_value);
-      reply = {{"ok", true}, {"message", last_reload_}, {"generation", generation_}, {"applied", applied}};
+      for (const auto& ch : d.changes)
+        log(Level::info, "  " + ch.path + ": " + ch.old_value + " -> " + ch.new_value);
+      reply = {{"ok", true},
+               {"message", last_reload_},
+               {"generation", generation_},
+               {"applied", applied}};
     }
   }
-  notifier_.ready(std::string(to_string(engine_->phase())) + " (reloaded: " + last_reload_ + ")");
+  // RELOADING=1 is always ended by READY=1, the new file taken or refused (systemd.service(5)).
+  const Phase p = engine_->phase();
+  notifier_.ready(
+      phase_status(p, control::to_string(engine_->stabilizer().method()), engine_->fatal_error()) +
+      (reply.value("ok", false) ? " (reloaded)" : " (reload refused, old configuration kept)"));
+  notified_phase_ = p;
+  notified_mode_ = engine_->stabilizer().method();
   flush();
   return reply;
 }
@@ -454,14 +527,23 @@ nlohmann::json App::status() const {
   const double t = now_s();
   nlohmann::json s = to_json(engine_->status(t));
   s["compute_us"] = to_json(compute_, false);
-  s["config"] = {{"generation", generation_}, {"path", options_.config_path}, {"last_reload", last_reload_}};
+  s["config"] = {
+      {"generation", generation_}, {"path", options_.config_path}, {"last_reload", last_reload_}};
   s["uptime_s"] = t - start_s_;
+  // What the service manager was told (STATUS=), and whether one listens.
+  s["service"] = {{"status", notifier_.last_status()},
+                  {"ready", notifier_.is_ready()},
+                  {"notify", notifier_.active()},
+                  {"instance", options_.instance ? options_.instance->name : std::string()}};
   nlohmann::json lines;
   for (const auto& l : lines_) {
     const auto c = l->counters();
-    lines[l->name()] = {{"open", l->is_open()},        {"bytes_read", c.bytes_read},
-                        {"bytes_written", c.bytes_written}, {"device_losses", c.device_losses},
-                        {"opens", c.opens},            {"writes_refused", c.writes_refused_closed + c.writes_refused_full}};
+    lines[l->name()] = {{"open", l->is_open()},
+                        {"bytes_read", c.bytes_read},
+                        {"bytes_written", c.bytes_written},
+                        {"device_losses", c.device_losses},
+                        {"opens", c.opens},
+                        {"writes_refused", c.writes_refused_closed + c.writes_refused_full}};
   }
   s["lines"] = lines;
   return s;

@@ -1,10 +1,17 @@
 #include "gazed/daemon/control_server.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/un.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <deque>
+#include <fstream>
 
 namespace gazed::daemon {
 
@@ -134,15 +141,122 @@ class ControlServer::Session : public std::enable_shared_from_this<ControlServer
   bool closing_after_write_ = false;
 };
 
-ControlServer::ControlServer(asio::io_context& io, Settings settings, Handler handler, StatusFn status)
-    : io_(io), settings_(std::move(settings)), handler_(std::move(handler)),
-      status_(std::move(status)), acceptor_(io) {}
+ControlServer::ControlServer(asio::io_context& io, Settings settings, Handler handler,
+                             StatusFn status)
+    : io_(io),
+      settings_(std::move(settings)),
+      handler_(std::move(handler)),
+      status_(std::move(status)),
+      acceptor_(io) {}
 
 ControlServer::~ControlServer() { stop(); }
 
+namespace {
+
+/// "pid 1234, gazed" for the process at the other end of a connected Unix socket (SO_PEERCRED);
+/// "" when the kernel does not say.
+std::string peer_description(int fd) {
+  ucred cred{};
+  socklen_t len = sizeof cred;
+  if (::getsockopt(fd, SOL_SOCKET, SO_PEERCRED, &cred, &len) != 0 || cred.pid <= 0) return {};
+  std::string out = "pid " + std::to_string(cred.pid);
+  std::ifstream comm("/proc/" + std::to_string(cred.pid) + "/comm");
+  if (std::string name; std::getline(comm, name) && !name.empty()) out += ", " + name;
+  return out;
+}
+
+enum class Probe { listening, stale, error };
+
+/// Connects to the socket at `path` without blocking: accepted (or the backlog full: EAGAIN)
+/// means someone listens; ECONNREFUSED means a stale file. `who` gets the listener's pid.
+Probe probe(const std::string& path, std::string& who, int& err) {
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0) {
+    err = errno;
+    return Probe::error;
+  }
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::memcpy(addr.sun_path, path.c_str(), std::min(path.size(), sizeof addr.sun_path - 1));
+  Probe result = Probe::error;
+  if (::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) == 0 ||
+      errno == EAGAIN || errno == EINPROGRESS) {
+    who = peer_description(fd);
+    result = Probe::listening;
+  } else if (errno == ECONNREFUSED) {
+    result = Probe::stale;
+  } else {
+    err = errno;
+  }
+  ::close(fd);
+  return result;
+}
+
+}  // namespace
+
+std::error_code ControlServer::fail(int errnum, const std::string& why) {
+  error_ = settings_.path + ": " + why;
+  return {errnum, std::system_category()};
+}
+
+std::error_code ControlServer::claim_path() {
+  const std::string& path = settings_.path;
+  if (path.empty() || path.size() >= sizeof(sockaddr_un::sun_path))
+    return fail(ENAMETOOLONG, "a Unix socket path must be 1 to " +
+                                  std::to_string(sizeof(sockaddr_un::sun_path) - 1) + " bytes");
+  if (lock_fd_ < 0) {
+    const std::string lock_path = path + ".lock";
+    const int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0600);
+    if (fd < 0) return fail(errno, "cannot create " + lock_path + ": " + std::strerror(errno));
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int e = errno;
+      ::close(fd);
+      std::string who;
+      int ignored = 0;
+      probe(path, who, ignored);
+      return fail(e == EWOULDBLOCK ? EADDRINUSE : e, "another gazed is serving this socket" +
+                                                         (who.empty() ? "" : " (" + who + ")") +
+                                                         " and holds " + lock_path +
+                                                         ": not taken over; stop it, or give this "
+                                                         "instance its own control.socket");
+    }
+    lock_fd_ = fd;
+  }
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) return {};
+    return fail(errno, std::string("cannot examine: ") + std::strerror(errno));
+  }
+  if (!S_ISSOCK(st.st_mode))
+    return fail(EEXIST,
+                "exists and is not a socket: not replaced (remove it, or choose another "
+                "control.socket)");
+  std::string who;
+  int err = 0;
+  switch (probe(path, who, err)) {
+    case Probe::listening:
+      return fail(EADDRINUSE, "another process is listening on this socket" +
+                                  (who.empty() ? "" : " (" + who + ")") +
+                                  ": not taken over; stop it, or give this instance its own "
+                                  "control.socket");
+    case Probe::stale:
+      if (::unlink(path.c_str()) != 0 && errno != ENOENT)
+        return fail(errno, std::string("cannot remove the stale socket: ") + std::strerror(errno));
+      replaced_stale_ = true;
+      return {};
+    case Probe::error: break;
+  }
+  return fail(err, std::string("cannot tell whether the socket is in use: ") + std::strerror(err));
+}
+
 std::error_code ControlServer::start() {
+  error_.clear();
+  replaced_stale_ = false;
+  if (auto e = claim_path()) {
+    stop();
+    return e;
+  }
   boost::system::error_code ec;
-  ::unlink(settings_.path.c_str());  // a stale socket from an earlier run
   const local::endpoint endpoint(settings_.path);
   acceptor_.open(endpoint.protocol(), ec);
   if (!ec) acceptor_.bind(endpoint, ec);
@@ -152,7 +266,8 @@ std::error_code ControlServer::start() {
   if (ec) {
     boost::system::error_code ignored;
     acceptor_.close(ignored);
-    return std::error_code(ec.value(), std::system_category());
+    stop();  // releases the lock
+    return fail(ec.value(), ec.message());
   }
   stopped_ = false;
   accept();
@@ -176,13 +291,18 @@ void ControlServer::accept() {
 }
 
 void ControlServer::stop() {
-  if (stopped_) return;
-  stopped_ = true;
-  boost::system::error_code ignored;
-  acceptor_.close(ignored);
-  for (const auto& s : std::set<std::shared_ptr<Session>>(sessions_)) s->close();
-  sessions_.clear();
-  ::unlink(settings_.path.c_str());
+  if (!stopped_) {
+    stopped_ = true;
+    boost::system::error_code ignored;
+    acceptor_.close(ignored);
+    for (const auto& s : std::set<std::shared_ptr<Session>>(sessions_)) s->close();
+    sessions_.clear();
+    ::unlink(settings_.path.c_str());
+  }
+  // The lock goes with the descriptor; its file stays (unlinking it would let a server that
+  // opened it just before lock a file nobody else sees).
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+  lock_fd_ = -1;
 }
 
 }  // namespace gazed::daemon

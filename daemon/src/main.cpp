@@ -43,13 +43,16 @@ std::string app_status_line(const gazed::daemon::App& app) { return app.summary_
 int main(int argc, char** argv) {
   CLI::App cli{
       "gazed: keeps the robot head's cameras fixed on a LAB point while the Puma arm moves"};
-  std::string config_path, check_path, val_device, motor_device;
+  std::string config_path, check_path, val_device, motor_device, instance_name;
   double duration_s = 0;
   cli.add_option("--config", config_path, "configuration file (YAML)");
   cli.add_option("--check-config", check_path, "validate a configuration file and exit (0: valid)");
   cli.add_option("--val-device", val_device, "VAL line device, instead of val.device");
   cli.add_option("--motor-device", motor_device,
                  "motor line device (shared line), instead of motors.device");
+  cli.add_option("--instance", instance_name,
+                 "run as instance NAME (gazed@NAME.service): socket, calibration and captures in "
+                 "the instance's own folders");
   cli.add_option("--duration", duration_s,
                  "stop (as on SIGTERM) after this many seconds; 0: run until stopped")
       ->check(CLI::NonNegativeNumber);
@@ -64,7 +67,16 @@ int main(int argc, char** argv) {
     std::cerr << "gazed: --config FILE is required (or --check-config FILE)\n";
     return 2;
   }
-  const auto loaded = gazed::config::load_config_file(config_path);
+  std::optional<gazed::daemon::Instance> instance;
+  if (!instance_name.empty()) {
+    if (const auto bad = gazed::daemon::check_instance_name(instance_name)) {
+      std::cerr << "gazed: --instance: " << *bad << "\n";
+      return 2;
+    }
+    instance = gazed::daemon::instance_for(instance_name);
+  }
+  const auto loaded =
+      gazed::daemon::load_for_instance(config_path, instance ? &*instance : nullptr);
   if (!loaded.ok()) {
     for (const auto& m : loaded.messages()) std::cerr << m << "\n";
     std::cerr << "gazed: " << config_path << ": " << loaded.errors.size()
@@ -88,6 +100,7 @@ int main(int argc, char** argv) {
   gazed::daemon::AppOptions options;
   options.config_path = config_path;
   options.config = config;
+  options.instance = instance;
   options.geometry = *geometry.geometry;
   if (!val_device.empty()) options.val_device = val_device;
   if (!motor_device.empty())

@@ -4,6 +4,7 @@
 
 #include "gazed/config/config.hpp"
 #include "gazed/daemon/control_server.hpp"
+#include "gazed/daemon/instance.hpp"
 #include "gazed/daemon/notify.hpp"
 #include "gazed/engine/engine.hpp"
 #include "gazed/engine/latency.hpp"
@@ -39,6 +40,8 @@ struct AppOptions {
   /// Device paths to use instead of the config's (the embedded simulator's ptys).
   std::optional<std::string> val_device;
   std::optional<std::array<std::string, 3>> motor_devices;  ///< [0] for a shared line
+  /// `--instance NAME`: its paths replace the plain defaults, on start and on every reload.
+  std::optional<Instance> instance;
 };
 
 /// A callback the shell invokes with every log event (the engine's and its own).
@@ -51,7 +54,8 @@ class App {
   App(const App&) = delete;
   App& operator=(const App&) = delete;
 
-  /// Opens the lines and the control socket; returns an error message if the socket failed.
+  /// Opens the lines (a missing one is retried with backoff) and the control socket; returns an
+  /// error message if the socket failed. READY=1 follows as soon as the loop runs.
   std::string start();
   /// The exit status once the loop has ended: 0 after a clean stop, 1 when the engine failed.
   int exit_code() const { return exit_code_; }
@@ -79,6 +83,10 @@ class App {
   void watch_signals();
   void log(LogEvent::Level level, const std::string& message) const;
   void finish();
+  /// STATUS= for the engine's phase when it changed (READY=1 with it the first time).
+  void notify_phase();
+  /// WATCHDOG=1 every half $WATCHDOG_USEC, from the loop (a wedged loop sends none).
+  void kick_watchdog(std::chrono::microseconds half);
 
   boost::asio::io_context& io_;
   AppOptions options_;
@@ -99,7 +107,10 @@ class App {
   boost::asio::signal_set signals_;
   std::shared_ptr<serial::ChunkRecorder> recorder_;
   std::unique_ptr<std::ofstream> capture_file_;
-  bool ready_notified_ = false;
+  /// The phase STATUS= last described; nullopt before READY.
+  std::optional<Phase> notified_phase_;
+  control::Method notified_mode_{};
+  bool stopping_notified_ = false;
   bool finishing_ = false;
   int exit_code_ = 0;
   std::uint64_t generation_ = 1;

@@ -34,15 +34,26 @@ class ControlServer {
   ControlServer(const ControlServer&) = delete;
   ControlServer& operator=(const ControlServer&) = delete;
 
-  /// Binds (replacing a stale socket file), sets the mode and starts accepting.
+  /// Takes the socket path (see claim_path), binds, sets the mode and starts accepting. On
+  /// failure error() says why, naming the path (and the process serving it, if one is).
   std::error_code start();
   /// Closes the listener and every connection and removes the socket file.
   void stop();
+  /// Why start() failed ("" after a successful start).
+  const std::string& error() const { return error_; }
+  /// A stale socket file (nobody listening) was found at the path and replaced by start().
+  bool replaced_stale() const { return replaced_stale_; }
 
   class Session;
 
  private:
   void accept();
+  /// Ownership of the path before binding: PATH.lock held with flock(2) for the server's life
+  /// (two servers starting at once cannot both pass), then whatever is at PATH: nothing, or a
+  /// socket nobody accepts on (stale, unlinked), is taken; a socket someone listens on, or a
+  /// file that is not a socket, is refused, never unlinked.
+  std::error_code claim_path();
+  std::error_code fail(int errnum, const std::string& why);
   friend class Session;
   boost::asio::io_context& io_;
   Settings settings_;
@@ -51,6 +62,9 @@ class ControlServer {
   boost::asio::local::stream_protocol::acceptor acceptor_;
   std::set<std::shared_ptr<Session>> sessions_;
   bool stopped_ = true;
+  bool replaced_stale_ = false;
+  int lock_fd_ = -1;
+  std::string error_;
 };
 
 }  // namespace gazed::daemon
