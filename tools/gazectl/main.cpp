@@ -132,6 +132,13 @@ void print_status(const json& s) {
   };
   row("state", s.value("state", "?") + " (" + s.value("mode", "?") + ")" +
                    (s.contains("state_reason") ? " - " + s["state_reason"].get<std::string>() : ""));
+  // The phase as the service manager has it (STATUS=, `systemctl status`).
+  if (const auto& sv = s.value("service", json()); sv.is_object()) {
+    const std::string name = sv.value("instance", std::string());
+    row("service", (name.empty() ? std::string() : "instance " + name + ", ") +
+                       (sv.value("ready", false) ? "ready" : "not ready") + ": " +
+                       sv.value("status", std::string("-")));
+  }
   row("target", triple(s.value("target_lab_mm", json()), 1, "mm (LAB)"));
   if (const auto& ls = s.value("last_sample", json()); ls.is_object())
     row("last sample", triple(json::array({ls["loc"][0], ls["loc"][1], ls["loc"][2]}), 1, "mm") +
@@ -193,7 +200,14 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string socket_path = default_socket();
   bool as_json = false;
-  app.add_option("--socket", socket_path, "control socket of gazed (default $GAZED_SOCKET or /run/gazed/gazed.sock)");
+  std::string instance;
+  auto* socket_opt =
+      app.add_option("--socket", socket_path,
+                     "control socket of gazed (default $GAZED_SOCKET or /run/gazed/gazed.sock)");
+  // gazed@NAME.service listens on its RuntimeDirectory's socket (gazed(8) INSTANCES).
+  app.add_option("--instance", instance,
+                 "talk to gazed@NAME: its socket /run/gazed/NAME/gazed.sock")
+      ->excludes(socket_opt);
   app.add_flag("--json", as_json, "print gazed's JSON replies as they are");
 
   auto* status = app.add_subcommand("status", "show state, mode, target, last sample, angles, counters");
@@ -223,6 +237,7 @@ int main(int argc, char** argv) {
   auto* zero = app.add_subcommand("zero", "make the present angles the straight-ahead, parallel reference");
 
   CLI11_PARSE(app, argc, argv);
+  if (!instance.empty()) socket_path = "/run/gazed/" + instance + "/gazed.sock";
 
   json request;
   if (*status) request = {{"cmd", "status"}};
