@@ -12,6 +12,8 @@ install(FILES
   DESTINATION lib/systemd/system)
 install(FILES ${PROJECT_SOURCE_DIR}/systemd/gazed.sysusers.conf
   DESTINATION lib/sysusers.d RENAME gazed.conf)
+install(FILES ${PROJECT_SOURCE_DIR}/systemd/gazed.tmpfiles.conf
+  DESTINATION lib/tmpfiles.d RENAME gazed.conf)
 
 file(GLOB gazed_doc_pages CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${gazed_doc_pages}

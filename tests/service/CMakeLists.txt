@@ -20,3 +20,24 @@ target_compile_definitions(service_instances_tests PRIVATE
 add_dependencies(service_instances_tests gazed gazesim-serve gazectl)
 gtest_discover_tests(service_instances_tests PROPERTIES LABELS "service;e2e" RUN_SERIAL TRUE TIMEOUT 120
   DISCOVERY_TIMEOUT 60)
+
+# The man pages of the build against the programs' --help and docs/config.md (quick), and the
+# Debian package: built with cpack, lintian, installed into a scratch root and checked there
+# (tests/service/package_check.sh; needs every installed program built: ctest after a full build).
+find_program(GAZED_BASH bash REQUIRED)
+add_test(NAME ServiceManPages
+  COMMAND ${GAZED_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/man_pages.sh ${CMAKE_BINARY_DIR}/man
+          ${CMAKE_CURRENT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR}/docs)
+set_tests_properties(ServiceManPages PROPERTIES LABELS "service" TIMEOUT 60)
+# The programs under their own names, as man_pages.sh looks for them.
+set(service_links)
+foreach(program gazed gazectl gazesim gazereplay gazekin)
+  list(APPEND service_links COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:${program}>
+       ${CMAKE_CURRENT_BINARY_DIR}/bin/${program})
+endforeach()
+add_custom_target(service_man_bin ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/bin ${service_links}
+  DEPENDS man VERBATIM)
+add_test(NAME ServicePackage
+  COMMAND ${GAZED_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/package_check.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(ServicePackage PROPERTIES LABELS "service;systemd" TIMEOUT 300 RUN_SERIAL TRUE)
