@@ -107,12 +107,7 @@ else
   cat "$work/tmpfiles.log"
   fail "systemd-tmpfiles --create gazed.conf failed on the scratch root"
 fi
-if "$root/usr/bin/gazed" --check-config "$root/etc/gazed/gazed.yaml" >"$work/check.log" 2>&1; then
-  ok "the packaged gazed accepts the packaged gazed.yaml (ExecStartPre)"
-else
-  cat "$work/check.log"
-  fail "gazed --check-config rejects the packaged configuration"
-fi
+config_accepted "$root"
 prepare_root "$root"
 verify_units "$root" gazed.service gazed@arm.service
 security_units "$root" 2.0 gazed.service gazed@arm.service

@@ -72,13 +72,7 @@ for page in "$source_dir"/docs/*.md; do
 done
 if [[ -e $stage/usr/etc ]]; then fail "/usr/etc exists: the configuration must go to /etc for prefix /usr"; fi
 
-echo "== $stage/usr/bin/gazed --check-config $stage/etc/gazed/gazed.yaml"
-if "$stage/usr/bin/gazed" --check-config "$stage/etc/gazed/gazed.yaml" >"$work/check.log" 2>&1; then
-  ok "the installed default configuration passes the unit's ExecStartPre check"
-else
-  cat "$work/check.log"
-  fail "gazed --check-config rejects the installed default configuration"
-fi
+config_accepted "$stage"
 
 echo "== systemd-sysusers --root=<scratch> $stage/usr/lib/sysusers.d/gazed.conf"
 sysusers_creates_gazed "$stage/usr/lib/sysusers.d/gazed.conf"

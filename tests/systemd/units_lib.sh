@@ -90,3 +90,16 @@ sysusers_creates_gazed() {
     fail "systemd-sysusers did not create user gazed in group dialout from $conf"
   fi
 }
+
+# config_accepted ROOT: the gazed in ROOT accepts ROOT's /etc/gazed/gazed.yaml, as the units'
+# ExecStartPre=gazed --check-config checks it before every start.
+config_accepted() {
+  local root=$1
+  echo "== $root/usr/bin/gazed --check-config $root/etc/gazed/gazed.yaml"
+  if "$root/usr/bin/gazed" --check-config "$root/etc/gazed/gazed.yaml" >"$work/check.log" 2>&1; then
+    ok "the installed default configuration passes the unit's ExecStartPre check"
+  else
+    cat "$work/check.log"
+    fail "gazed --check-config rejects the installed default configuration"
+  fi
+}
