@@ -72,7 +72,9 @@ TEST(OperatorZero, RefusedUnlessHoldingAndItsOffsetsAreTheAnglesAtTheController)
   const config::CalibrationLoad back = config::load_calibration(cal);
   ASSERT_TRUE(back.ok()) << back.error_message();
   EXPECT_EQ(back.offsets_deg, measured) << "the file holds what the reply says";
-  EXPECT_EQ(files_in(s.dir.path()), (std::vector<std::string>{"calibration.yaml", "control.sock"}))
+  // The socket's lock (ControlServer's ownership of its path) beside it; no temporary file.
+  EXPECT_EQ(files_in(s.dir.path()),
+            (std::vector<std::string>{"calibration.yaml", "control.sock", "control.sock.lock"}))
       << "no temporary file left";
   EXPECT_EQ(offsets_of(s.rig.request({{"cmd", "status"}})["calibration_offsets_deg"]), measured);
 }
