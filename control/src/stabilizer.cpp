@@ -34,25 +34,33 @@ ConfigError check_config(const StabilizerConfig& c) {
   if (c.predictive.send_every < 1) return {"predictive.send_every", "must be at least 1"};
   if (!valid_pid(c.tilt_pid)) return {"tilt_pid", "gains must be finite with 0 <= c < 1"};
   if (!valid_pid(c.pan_pid)) return {"pan_pid", "gains must be finite with 0 <= c < 1"};
-  if (!c.predictive.position.valid()) return {"predictive.position", "alpha-beta-gamma gains are not a stable filter"};
-  if (!c.predictive.rotation.valid()) return {"predictive.rotation", "alpha-beta-gamma gains are not a stable filter"};
+  if (!c.predictive.position.valid())
+    return {"predictive.position", "alpha-beta-gamma gains are not a stable filter"};
+  if (!c.predictive.rotation.valid())
+    return {"predictive.rotation", "alpha-beta-gamma gains are not a stable filter"};
   if (!(std::isfinite(c.predictive.feedback_gain_per_s) && c.predictive.feedback_gain_per_s >= 0))
     return {"predictive.feedback_gain_per_s", "must be finite and >= 0"};
   if (!(std::isfinite(c.predictive.readback_gain) && c.predictive.readback_gain >= 0 &&
         c.predictive.readback_gain <= 1))
     return {"predictive.readback_gain", "must be within [0, 1]"};
-  if (!(std::isfinite(c.range_margin_rad) && c.range_margin_rad >= 0)) return {"range_margin_rad", "must be finite and >= 0"};
-  if (!c.tilt_limits.valid()) return {"tilt_limits", "need min < max and positive finite velocity and acceleration bounds"};
-  if (!c.pan_limits.valid()) return {"pan_limits", "need min < max and positive finite velocity and acceleration bounds"};
+  if (!(std::isfinite(c.range_margin_rad) && c.range_margin_rad >= 0))
+    return {"range_margin_rad", "must be finite and >= 0"};
+  if (!c.tilt_limits.valid())
+    return {"tilt_limits", "need min < max and positive finite velocity and acceleration bounds"};
+  if (!c.pan_limits.valid())
+    return {"pan_limits", "need min < max and positive finite velocity and acceleration bounds"};
   if (!(c.controller_tilt_range.min < c.controller_tilt_range.max))
     return {"controller_tilt_range", "needs min < max"};
   if (!(c.controller_pan_range.min < c.controller_pan_range.max))
     return {"controller_pan_range", "needs min < max"};
-  if (!(std::isfinite(c.motor_delay_s) && c.motor_delay_s >= 0)) return {"motor_delay_s", "must be finite and >= 0"};
-  if (!(std::isfinite(c.motor_lag_s) && c.motor_lag_s >= 0)) return {"motor_lag_s", "must be finite and >= 0"};
+  if (!(std::isfinite(c.motor_delay_s) && c.motor_delay_s >= 0))
+    return {"motor_delay_s", "must be finite and >= 0"};
+  if (!(std::isfinite(c.motor_lag_s) && c.motor_lag_s >= 0))
+    return {"motor_lag_s", "must be finite and >= 0"};
   if (!finite_positive(c.stale_after_s)) return {"stale_after_s", "must be positive"};
   if (!finite_positive(c.restart_gap_s)) return {"restart_gap_s", "must be positive"};
-  if (!(std::isfinite(c.bumpless_tau_s) && c.bumpless_tau_s >= 0)) return {"bumpless_tau_s", "must be finite and >= 0"};
+  if (!(std::isfinite(c.bumpless_tau_s) && c.bumpless_tau_s >= 0))
+    return {"bumpless_tau_s", "must be finite and >= 0"};
   return {};
 }
 
@@ -63,9 +71,12 @@ Stabilizer::Stabilizer(const kin::HeadModel& head, const StabilizerConfig& confi
       history_(std::max(config.history_capacity, config.window + 1)),
       filter_(config.predictive.position, config.predictive.rotation),
       pids_{Pid(config.tilt_pid), Pid(config.pan_pid), Pid(config.pan_pid)},
-      models_{AxisModel(config.motor_lag_s, config.controller_tilt_range.min, config.controller_tilt_range.max),
-              AxisModel(config.motor_lag_s, config.controller_pan_range.min, config.controller_pan_range.max),
-              AxisModel(config.motor_lag_s, config.controller_pan_range.min, config.controller_pan_range.max)},
+      models_{AxisModel(config.motor_lag_s, config.controller_tilt_range.min,
+                        config.controller_tilt_range.max),
+              AxisModel(config.motor_lag_s, config.controller_pan_range.min,
+                        config.controller_pan_range.max),
+              AxisModel(config.motor_lag_s, config.controller_pan_range.min,
+                        config.controller_pan_range.max)},
       method_(config.method) {
   result_.method = method_;
   result_.status = config_error_.ok() ? Status::no_data : Status::invalid_config;
@@ -197,8 +208,9 @@ bool Stabilizer::predictive(const Timing& tm, AxisArray& desired) {
   const double h = tm.hold_s;
   const double t_b = t_a + h;
   const PoseEstimate e_a = filter_.predict(t_a);
-  const AimAndRate a = aim_and_rate_at_pose(head_, e_a.position_lab, e_a.lab_from_tool, e_a.velocity_lab,
-                                            e_a.angular_velocity_lab, target_at(t_a), target_velocity_);
+  const AimAndRate a =
+      aim_and_rate_at_pose(head_, e_a.position_lab, e_a.lab_from_tool, e_a.velocity_lab,
+                           e_a.angular_velocity_lab, target_at(t_a), target_velocity_);
   result_.aim_status = a.status;
   if (!aim_has_angles(a.status)) {
     result_.status = Status::target_unreachable;
@@ -227,13 +239,15 @@ bool Stabilizer::predictive(const Timing& tm, AxisArray& desired) {
     // effect times differ by a command's wire time).
     const double te = tm.t_effect[i];
     const double aim_start = a.aim[i] + (a.rate[i] + 0.5 * rate_change * (te - t_a)) * (te - t_a);
-    const double aim_end = aim_b[i] + (rate_b + 0.5 * rate_change * (te + h - t_b)) * (te + h - t_b);
+    const double aim_end =
+        aim_b[i] + (rate_b + 0.5 * rate_change * (te + h - t_b)) * (te + h - t_b);
     const double mean_rate = (aim_end - aim_start) / h;
     // Feed-forward: the input of a first-order lag whose output follows the aim rate is
     // rate + tau rate'. Feedback: on the angle error where the command takes effect.
     const double feed_forward = mean_rate + tau * rate_change;
     const double error = aim_start - motion_[i].angle_rad;
     desired[i] = feed_forward + k_fb * error;
+    result_.method_rate_rad_s[i] = feed_forward;
     result_.aim_rad[i] = aim_start;
   }
   return true;
@@ -300,6 +314,7 @@ bool Stabilizer::jacobian(AxisArray& desired, bool iterate) {
 }
 
 void Stabilizer::run_pids(const AxisArray& rate, AxisArray& desired, bool iterate) {
+  result_.method_rate_rad_s = rate;
   // The PID iterates where a command is sent (every send_every samples, TR394 6.2's threshold):
   // m_n is what goes to the motors, and dt is the interval between its iterations. Iterating on
   // samples whose outputs are never sent would let the derivative terms of the sent ones stop
@@ -333,7 +348,7 @@ void Stabilizer::reset_pids() {
 void Stabilizer::prime_pids(const AxisArray& rate) {
   for (std::size_t i = 0; i < 3; ++i) {
     pids_[i].prime(config_.pid_input == PidInput::desired_velocity ? rate[i]
-                                                                     : rate[i] - last_command_[i]);
+                                                                   : rate[i] - last_command_[i]);
   }
 }
 
@@ -372,14 +387,14 @@ void Stabilizer::finish(const Timing& tm, const AxisArray& desired, double t_now
 const StepResult& Stabilizer::step(const PoseSample& sample, double t_now,
                                    const MotorLineTiming& line) {
   for (AxisCommand& a : result_.axes) a = AxisCommand{};
-  result_.desired_rad_s = {};
+  result_.desired_rad_s = result_.method_rate_rad_s = result_.pid_rad_s = {};
   if (!config_error_.ok()) {
     result_.status = Status::invalid_config;
     return result_;
   }
   const double t_pose = sample.t_s - sample.age_s;
-  const bool finite = std::isfinite(sample.t_s) && std::isfinite(sample.age_s) && sample.age_s >= 0 &&
-                      sample.loc.all_finite() && std::isfinite(t_now);
+  const bool finite = std::isfinite(sample.t_s) && std::isfinite(sample.age_s) &&
+                      sample.age_s >= 0 && sample.loc.all_finite() && std::isfinite(t_now);
   if (!finite || (!history_.empty() && !(t_pose > history_.back().t_s))) {
     result_.status = Status::bad_sample;
     return result_;
@@ -442,6 +457,7 @@ const StepResult& Stabilizer::step(const PoseSample& sample, double t_now,
   }
   if (!active) {
     desired = {};
+    result_.method_rate_rad_s = {};
     // Stopped: a PID method starts afresh when it resumes (TR394 5, from n = 0).
     reset_pids();
   }
@@ -453,6 +469,7 @@ const StepResult& Stabilizer::step(const PoseSample& sample, double t_now,
     for (std::size_t i = 0; i < 3; ++i) bump_offset_[i] = last_command_[i] - desired[i];
     bump_t_s_ = t_now;
   }
+  result_.pid_rad_s = desired;  // before the bumpless blend
   if (active && config_.bumpless_tau_s > 0) {
     const double w = std::exp(-(t_now - bump_t_s_) / config_.bumpless_tau_s);
     for (std::size_t i = 0; i < 3; ++i) desired[i] += bump_offset_[i] * w;
@@ -468,7 +485,7 @@ const StepResult& Stabilizer::tick(double t_now, const MotorLineTiming& line) {
   if (t_now - last_stamp_s_ < config_.stale_after_s) return result_;
   if (!models_[0].known() || !models_[1].known() || !models_[2].known()) return result_;
   result_.status = Status::no_data;
-  result_.desired_rad_s = {};
+  result_.desired_rad_s = result_.method_rate_rad_s = result_.pid_rad_s = {};
   reset_pids();
   const Timing tm = timing(t_now, line);
   for (std::size_t i = 0; i < 3; ++i) motion_[i] = models_[i].motion_at(tm.t_effect[i]);

@@ -44,21 +44,37 @@ void Engine::on_val_bytes(double t_s, std::string_view bytes) {
 }
 
 void Engine::handle_frame(const ValFrame& frame, double t_now_s) {
+  using Fate = FrameObservation::Fate;
+  using Verdict = control::SampleGate::Verdict;
   if (!frame.loc) {
     ++samples_ignored_;
     log_.warn("VAL sample gives a non-finite location: ignored");
+    if (observer_) observe(frame, t_now_s, Fate::non_finite, Verdict::accepted, nullptr);
     return;
   }
   // The plausibility gates (docs/daemon.md "Line noise").
   const double gap_s = config_.stabilization.restart_gap_ms / 1000.0;
-  if (gate_.admit(*frame.loc, frame.t_s, gap_s) != control::SampleGate::Verdict::accepted) return;
+  if (const Verdict v = gate_.admit(*frame.loc, frame.t_s, gap_s); v != Verdict::accepted) {
+    if (observer_) observe(frame, t_now_s, Fate::refused, v, nullptr);
+    return;
+  }
   last_kind_ = frame.raw.kind;
-  if (!supervisor_.on_sample(t_now_s)) return;
+  if (!supervisor_.on_sample(t_now_s)) {
+    if (observer_) observe(frame, t_now_s, Fate::taken, Verdict::accepted, nullptr);
+    return;
+  }
   const control::PoseSample sample{frame.t_s, frame.age_s, *frame.loc};
   const control::StepResult& r = stabilizer_.step(
       sample, t_now_s, motor_line_timing(links_, t_now_s, supervisor_.commanded_dps()));
   supervisor_.after_step(r, t_now_s);
   apply(r, sample.t_s);
+  if (observer_) observe(frame, t_now_s, Fate::stepped, Verdict::accepted, &r);
+}
+
+void Engine::observe(const ValFrame& frame, double t_now_s, FrameObservation::Fate fate,
+                     control::SampleGate::Verdict verdict, const control::StepResult* step) {
+  observer_->on_frame(FrameObservation{t_now_s, frame.t_s, frame.age_s, frame.loc, fate, verdict,
+                                       supervisor_.phase(), step});
 }
 
 void Engine::apply(const control::StepResult& r, double t_sample_s) {

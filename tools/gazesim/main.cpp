@@ -203,9 +203,17 @@ int main(int argc, char** argv) {
       commands << gazesim::command_log_line(t_s, line);
     };
   }
+  std::ofstream record;
+  sim::RecordSink record_sink;
+  if (!options.record_path.empty()) {
+    if (!open(record, options.record_path)) return 1;
+    record << sim::record_csv_header();
+    record_sink = [&record](const sim::RecordRow& row) { record << sim::record_csv_line(row); };
+  }
   const sim::LoopResult r =
-      sim::run_closed_loop(run->loop, run->duration_s, sink, true, command_sink);
-  if ((csv.is_open() && !csv.flush()) || (commands.is_open() && !commands.flush())) {
+      sim::run_closed_loop(run->loop, run->duration_s, sink, true, command_sink, record_sink);
+  if ((csv.is_open() && !csv.flush()) || (commands.is_open() && !commands.flush()) ||
+      (record.is_open() && !record.flush())) {
     std::fprintf(stderr, "gazesim: an output file could not be written completely\n");
     return 1;
   }

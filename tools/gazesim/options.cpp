@@ -136,6 +136,9 @@ int parse(int argc, char** argv, Options& o) {
   app.add_option("--csv-every-ms", o.csv_every_ms, "one CSV row every N ms")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  app.add_option("--record", o.record_path,
+                 "write the run's record to FILE: CSV, a row per VAL frame and per event, every "
+                 "signal of TR394 7's figures (gazeplot draws them; docs/figures.md)");
   app.add_option("--command-log", o.command_log_path,
                  "write every command line gazed sent to the motors to FILE (lines: t_s command)");
   app.add_flag("--table", o.table,

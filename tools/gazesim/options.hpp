@@ -29,6 +29,7 @@ struct Options {
   int val_field_width = 0;
   std::optional<double> truth_from_s;  ///< absent: from when gazed is first on target
   std::string csv_path, command_log_path;
+  std::string record_path;  ///< --record: the run's record (docs/figures.md)
   int csv_every_ms = 1;
 };
 

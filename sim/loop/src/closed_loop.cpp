@@ -95,7 +95,34 @@ std::array<double, 3> ClosedLoop::true_aim_deg(double t_s) const {
           kin::rad_to_deg(a.angles.pan_right)};
 }
 
+void ClosedLoop::set_record_sink(RecordSink sink) {
+  // The truth of a row: the true pose when VAL took it (its velocity by a central difference
+  // of the scenario's pose over 1 ms), the true angles and gaze error of the newest truth
+  // sample (at most world.truth_period_s old).
+  TruthProvider truth = [this](double, double t_pose_s) {
+    TruthAt t;
+    t.loc = world_->true_loc(t_pose_s);
+    constexpr double h = 0.0005;
+    const ArmPose a = world_->scenario().arm(t_pose_s - h),
+                  b = world_->scenario().arm(t_pose_s + h);
+    for (std::size_t i = 0; i < 3; ++i)
+      t.velocity_mm_s[i] = (b.position_lab[static_cast<Eigen::Index>(i)] -
+                            a.position_lab[static_cast<Eigen::Index>(i)]) /
+                           (2 * h);
+    t.motor_deg = last_truth_.motor_deg;
+    t.gaze_deg = last_truth_.error_deg;
+    return t;
+  };
+  recorder_ = std::make_unique<RunRecorder>(*engine_, std::move(sink), 0.0, std::move(truth));
+  engine_->set_observer(recorder_.get());
+}
+
+void ClosedLoop::finish_record() {
+  if (recorder_) recorder_->finish();
+}
+
 void ClosedLoop::on_truth(const TruthSample& s) {
+  if (recorder_) last_truth_ = s;
   if (!truth_sink_) return;
   TruthRecord r;
   r.t_s = s.t_s;
@@ -232,12 +259,15 @@ void ClosedLoop::flush(double t_s) {
     }
     engine_->on_written(w.port, t_s);
   }
-  for (engine::LogEvent& e : engine_->take_events()) events_.push_back(std::move(e));
+  std::vector<engine::LogEvent> events = engine_->take_events();
+  if (recorder_) recorder_->after(t_s, events);
+  for (engine::LogEvent& e : events) events_.push_back(std::move(e));
   note_engine(t_s);
 }
 
 LoopResult run_closed_loop(const LoopOptions& options, double duration_s, const TruthSink& sink,
-                           bool sink_with_aim, const CommandSink& commands) {
+                           bool sink_with_aim, const CommandSink& commands,
+                           const RecordSink& record) {
   LoopOptions o = options;
   o.keep_motor_tx = false;
   ClosedLoop loop(o);
@@ -271,7 +301,9 @@ LoopResult run_closed_loop(const LoopOptions& options, double duration_s, const 
       },
       with_aim);
   if (commands) loop.set_command_sink(commands);
+  if (record) loop.set_record_sink(record);
   loop.run_until(duration_s);
+  loop.finish_record();
 
   LoopResult r;
   r.world = loop.world().summary();

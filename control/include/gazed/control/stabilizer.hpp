@@ -139,8 +139,14 @@ struct StepResult {
   std::array<AxisCommand, 3> axes{};  ///< tilt, left, right
   AxisArray aim_rad{};                ///< the aim the commands are for
   AxisArray desired_rad_s{};          ///< the method's velocity, before the limits
-  AxisArray motor_rad{};              ///< the model's angle where the commands take effect
-  AxisArray t_effect_s{};             ///< when each axis's command is expected to take effect
+  /// The method's rate before the PID (TR394 7's "BEFORE PID"): differencing eq. 6, the
+  /// Jacobian's J times the pose rate (6.1), predictive the aim rate fed forward. And the PID's
+  /// output (predictive: feed-forward plus feedback), before the bumpless blend and the limits;
+  /// between the PID's iterations (send_every) the last one. Zeros on an inactive step.
+  AxisArray method_rate_rad_s{};
+  AxisArray pid_rad_s{};
+  AxisArray motor_rad{};   ///< the model's angle where the commands take effect
+  AxisArray t_effect_s{};  ///< when each axis's command is expected to take effect
   bool any_send() const { return axes[0].send || axes[1].send || axes[2].send; }
 };
 

@@ -18,6 +18,7 @@
 #include "gazed/engine/commands.hpp"
 #include "gazed/engine/events.hpp"
 #include "gazed/engine/latency.hpp"
+#include "gazed/engine/observer.hpp"
 #include "gazed/engine/ports.hpp"
 #include "gazed/engine/status.hpp"
 #include "gazed/engine/supervisor.hpp"
@@ -72,6 +73,9 @@ class Engine {
   std::vector<std::string> reload(const config::Config& next, double t_s);
   /// SIGTERM/SIGINT: S on every motor line, then stopped once each is answered (bounded).
   void request_shutdown(double t_s);
+  /// The record hook (observer.hpp): `observer` is told every VAL frame (nullptr: none). It
+  /// must outlive the engine or be removed first.
+  void set_observer(Observer* observer) { observer_ = observer; }
 
   // --- Outputs ---------------------------------------------------------------------------------
   /// Bytes to write, in order (taken: the engine forgets them).
@@ -102,6 +106,8 @@ class Engine {
 
  private:
   void handle_frame(const ValFrame& frame, double t_now_s);
+  void observe(const ValFrame& frame, double t_now_s, FrameObservation::Fate fate,
+               control::SampleGate::Verdict verdict, const control::StepResult* step);
   void apply(const control::StepResult& result, double t_sample_s);
   void pump(double t_s);
   /// After line `line` was polled: the queued commands it let out (the motor wait).
@@ -134,6 +140,7 @@ class Engine {
   LatencyHistogram latency_;
   LatencyHistogram motor_wait_;
   std::vector<Write> writes_;
+  Observer* observer_ = nullptr;
 };
 
 }  // namespace gazed::engine

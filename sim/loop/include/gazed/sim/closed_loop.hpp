@@ -13,6 +13,7 @@
 #include "gazed/engine/engine.hpp"
 #include "gazed/sim/device_world.hpp"
 #include "gazed/sim/rng.hpp"
+#include "gazed/sim/run_record.hpp"
 
 #include <array>
 #include <cstdint>
@@ -106,6 +107,10 @@ class ClosedLoop {
   /// Every truth sample from now on; `with_aim`: fill TruthRecord::aim_deg (a head aim each).
   void set_truth_sink(TruthSink sink, bool with_aim = false);
   void set_command_sink(CommandSink sink) { command_sink_ = std::move(sink); }
+  /// The run's record (run_record.hpp) from now on, with the world's truth; finish_record()
+  /// hands out the rows still held.
+  void set_record_sink(RecordSink sink);
+  void finish_record();
   /// The aim (tilt, left, right, deg) at the true pose at t_s: what would be exact.
   std::array<double, 3> true_aim_deg(double t_s) const;
 
@@ -153,6 +158,8 @@ class ClosedLoop {
   bool truth_with_aim_ = false;
   CommandSink command_sink_;
   HostCounters host_;
+  std::unique_ptr<RunRecorder> recorder_;
+  TruthSample last_truth_{};  // kept while recording
 };
 
 /// The summary of a run: the world's ground truth (pooled and per camera) and the host's.
@@ -170,9 +177,9 @@ struct LoopResult {
 };
 
 /// Runs `options` for duration_s of simulated time. `sink` gets every truth sample (with the
-/// aim when `sink_with_aim`), `commands` every command line.
+/// aim when `sink_with_aim`), `commands` every command line, `record` the run's record.
 LoopResult run_closed_loop(const LoopOptions& options, double duration_s,
                            const TruthSink& sink = {}, bool sink_with_aim = false,
-                           const CommandSink& commands = {});
+                           const CommandSink& commands = {}, const RecordSink& record = {});
 
 }  // namespace gazed::sim
