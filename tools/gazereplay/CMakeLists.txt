@@ -5,7 +5,7 @@ list(FILTER gazed_replay_sources EXCLUDE REGEX "/main\\.cpp$")
 add_library(gazed_replay ${gazed_replay_sources})
 add_library(gazed::replay ALIAS gazed_replay)
 target_include_directories(gazed_replay PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(gazed_replay PUBLIC gazed::engine gazed::drivers gazed::config PRIVATE gazed::serial yaml-cpp gazed_warnings)
+target_link_libraries(gazed_replay PUBLIC gazed::engine gazed::drivers gazed::config gazed::closed_loop PRIVATE gazed::serial yaml-cpp gazed_warnings)
 
 add_executable(gazereplay src/main.cpp)
 target_link_libraries(gazereplay PRIVATE gazed::replay CLI11::CLI11 gazed_warnings)

@@ -12,16 +12,17 @@ namespace {
 
 constexpr double kNever = std::numeric_limits<double>::infinity();
 
-std::unique_ptr<Scenario> scenario_or_circle(const std::string& name, std::uint64_t seed) {
-  auto s = make_scenario(name, seed);
-  return s ? std::move(s) : make_scenario("circle", seed);
+std::unique_ptr<Scenario> scenario_of(const DeviceWorldConfig& c) {
+  if (c.val_playback) return make_playback_scenario(c.val_playback->poses, c.val_playback->target);
+  auto s = make_scenario(c.scenario, c.seed);
+  return s ? std::move(s) : make_scenario("circle", c.seed);
 }
 
 }  // namespace
 
 DeviceWorld::DeviceWorld(const DeviceWorldConfig& config, double t0_s)
     : config_(config),
-      scenario_(scenario_or_circle(config.scenario, config.seed)),
+      scenario_(scenario_of(config)),
       head_(config.geometry),
       truth_(head_),
       sensor_(config.val, *scenario_, config.seed, t0_s),
@@ -63,7 +64,7 @@ double DeviceWorld::val_next_close_s() const {
 }
 
 void DeviceWorld::host_to_val(double t_s, std::string_view bytes) {
-  if (config_.val.protocol != ValProtocol::probocom || val_closed_) return;
+  if (config_.val.protocol != ValProtocol::probocom || val_closed_ || config_.val_playback) return;
   const double byte_s = config_.val.bits_per_byte / config_.val.baud;
   double t = t_s;
   for (char c : bytes) {
@@ -278,13 +279,20 @@ void DeviceWorld::truth_at(double t_s) {
   }
 }
 
+double DeviceWorld::next_val_s() const {
+  // The next robotalk frame's end, or the next recorded chunk.
+  if (const auto& p = config_.val_playback)
+    return next_playback_ < p->chunks.size() ? p->chunks[next_playback_].t_s : kNever;
+  return config_.val.protocol == ValProtocol::robotalk ? sensor_.next_frame().t_end_s : kNever;
+}
+
 double DeviceWorld::next_event_s() const { return std::min(next_output_s(), next_truth_s_); }
 
 double DeviceWorld::next_output_s() const {
   double t = kNever;
   for (const Delivery& d : val_out_) t = std::min(t, d.t_s);
   for (const Delivery& d : motor_out_) t = std::min(t, d.t_s);
-  if (config_.val.protocol == ValProtocol::robotalk) t = std::min(t, sensor_.next_frame().t_end_s);
+  t = std::min(t, next_val_s());
   if (!probocom_answers_.empty()) t = std::min(t, probocom_answers_.front().t_end_s);
   if (!motor_in_.empty()) t = std::min(t, motor_in_.front().first);
   t = std::min(t, controller_.next_event_s());
@@ -299,8 +307,7 @@ double DeviceWorld::next_output_s() const {
 void DeviceWorld::advance(double t_s) {
   // Events in time order up to t_s; each kind is handled at its own time.
   for (;;) {
-    const double robotalk_s =
-        config_.val.protocol == ValProtocol::robotalk ? sensor_.next_frame().t_end_s : kNever;
+    const double robotalk_s = next_val_s();
     const double answer_s = probocom_answers_.empty() ? kNever : probocom_answers_.front().t_end_s;
     const double byte_s = motor_in_.empty() ? kNever : motor_in_.front().first;
     const double tick_s = controller_.next_event_s();
@@ -330,6 +337,13 @@ void DeviceWorld::advance(double t_s) {
       controller_.advance(next, replies_);
     } else if (next == tick_s) {
       controller_.advance(next, replies_);
+    } else if (next == robotalk_s && config_.val_playback) {
+      const PlaybackChunk& c = config_.val_playback->chunks[next_playback_++];
+      if (!val_closed_) {
+        ++stats_.val_frames;
+        stats_.val_bytes += c.bytes.size();
+        val_out_.push_back(Delivery{c.t_s, c.bytes});
+      }
     } else if (next == robotalk_s) {
       emit_val(sensor_.next_frame());
       sensor_.pop_frame();

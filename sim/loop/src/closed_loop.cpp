@@ -35,6 +35,8 @@ std::string check(const LoopOptions& o) {
     for (const std::string& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
     return "unknown scenario '" + w.scenario + "' (" + known + ")";
   }
+  if (w.val_playback && w.val_playback->poses.empty())
+    return "a VAL playback needs at least one pose";
   if (!(w.val.baud > 0 && w.motor_baud > 0 && w.val.bits_per_byte > 0 && w.motor_bits_per_byte > 0))
     return "the lines' baud rates and bits per byte must be positive";
   if (!(w.val.noise_mm >= 0 && w.val.noise_deg >= 0 && w.val.frame_gap_s >= 0 &&

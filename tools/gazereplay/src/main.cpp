@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #ifndef GAZED_REPLAY_BUILD_GAZED
 #define GAZED_REPLAY_BUILD_GAZED ""
@@ -46,6 +47,8 @@ int main(int argc, char** argv) {
   CLI::App cli{"gazereplay: replays a capture's received bytes into gazed and compares what it sends with the capture"};
   std::string capture_path, config_path, gazed_path = default_gazed(), output_path, socat_port = "val", socat_rx = ">";
   std::vector<std::string> socat_motor;
+  std::string record_path;
+  bool no_compare = false;
   bool realtime = false, tick_at_deadline = false, shutdown_at_last_stop = false, progress_flag = false, verbose = false, write_golden = false;
   double shutdown_at = -1, compare_until = -1;
   std::size_t max_diffs = 10;
@@ -73,6 +76,12 @@ int main(int argc, char** argv) {
   cli.add_option("--shutdown-at", shutdown_at, "stop the daemon at this capture time, s (inputs without '# event' comments)");
   cli.add_flag("--shutdown-at-last-stop", shutdown_at_last_stop,
                "stop the daemon just before the input's last motor S (a transcript of a run ended by SIGTERM)");
+  cli.add_option("--record", record_path,
+                 "write the replay's record to FILE (CSV: a row per VAL frame and per event; gazeplot draws it; "
+                 "docs/figures.md); virtual clock only");
+  cli.add_flag("--no-compare", no_compare,
+               "only replay (and --record): exit 0 without comparing, also when the capture has no motor "
+               "commands to compare with");
   cli.add_flag("--progress", progress_flag, "progress on stderr even when it is not a terminal");
   cli.add_flag("--verbose", verbose, "--realtime: gazed's log on stderr");
   cli.add_flag("--write-golden", write_golden, "refused: goldens are what the live daemon sent (docs/replay.md)");
@@ -140,10 +149,38 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "gazereplay: %3.0f%% (%.1f of %.1f s)\n", end > 0 ? 100.0 * t / end : 100.0, t, end);
     };
 
+  if (realtime && !record_path.empty()) {
+    std::cerr << "gazereplay: --record takes the virtual clock, not --realtime\n";
+    return 2;
+  }
+  std::ofstream record;
+  gazed::sim::RecordSink record_sink;
+  if (!record_path.empty()) {
+    record.open(record_path, std::ios::trunc);
+    if (!record) {
+      std::cerr << "gazereplay: " << record_path << ": cannot be written\n";
+      return 2;
+    }
+    record << gazed::sim::record_csv_header();
+    record_sink = [&record](const gazed::sim::RecordRow& row) { record << gazed::sim::record_csv_line(row); };
+  }
+  // A capture of VAL alone: the loop closes with the simulated motor controller and head.
+  const bool closed_loop = gazed::replay::val_only(input);
+  std::optional<gazed::replay::ClosedLoopReplay> closed;
+
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<gazed::replay::TimedChunk> got;
   try {
-    if (realtime) {
+    if (closed_loop) {
+      if (realtime) {
+        std::cerr << "gazereplay: " << capture_path
+                  << " has no motor line: it replays closing the loop with the simulated controller, on the "
+                     "virtual clock (no --realtime)\n";
+        return 2;
+      }
+      closed = gazed::replay::replay_closed_loop(input, *loaded.config, progress, record_sink);
+      got = closed->sent;
+    } else if (realtime) {
       if (gazed_path.empty() || !fs::exists(gazed_path)) {
         std::cerr << "gazereplay: the gazed binary '" << gazed_path << "' does not exist (--gazed PATH)\n";
         return 2;
@@ -152,13 +189,18 @@ int main(int argc, char** argv) {
     } else {
       // No calibration file: captures are recorded without one (record.sh), and --realtime
       // gives gazed an absent one too.
-      got = gazed::replay::replay_virtual(input, *loaded.config, {0, 0, 0}, progress, !tick_at_deadline);
+      got = gazed::replay::replay_virtual(input, *loaded.config, {0, 0, 0}, progress, !tick_at_deadline,
+                                          record_sink);
     }
   } catch (const std::exception& e) {
     std::cerr << "gazereplay: " << e.what() << "\n";
     return 2;
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (record.is_open() && !record.flush()) {
+    std::cerr << "gazereplay: " << record_path << ": cannot be written completely\n";
+    return 2;
+  }
 
   if (!output_path.empty()) {
     gazed::drivers::Capture out;
@@ -187,6 +229,19 @@ int main(int argc, char** argv) {
               cmp.expected_commands, cmp.expected_velocity, cmp.got_commands, cmp.got_velocity, cmp.max_velocity_diff_dps,
               tol.time_ms, cmp.max_time_diff_ms);
   if (const auto truth = input.header_value("truth"); !truth.empty()) std::printf("truth (live run): %s\n", truth.c_str());
+  if (closed)
+    std::printf("closed loop (VAL from the capture, simulated motor controller and head): %zu poses; gaze error "
+                "against the capture's motion rms %.4f deg, max %.4f deg (from %.3f s)\n",
+                closed->poses, closed->truth.rms_deg, closed->truth.max_deg, closed->truth_from_s);
+  if (!record_path.empty()) std::printf("record: %s\n", record_path.c_str());
+  if (no_compare) return 0;
+  if (cmp.expected_commands == 0) {
+    // Nothing to compare with is no match (docs/replay.md "Comparison").
+    std::printf("nothing compared: the capture has no motor commands (the replay sent %zu); --no-compare to "
+                "replay only\n",
+                cmp.got_commands);
+    return 1;
+  }
   if (cmp.match()) {
     std::printf("match (velocities within %g °/s, times within %g ms)\n", tol.velocity_dps, tol.time_ms);
     return 0;

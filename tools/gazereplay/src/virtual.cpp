@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 
 namespace gazed::replay {
@@ -23,7 +24,8 @@ constexpr double kMaxTickLatencyS = 0.050;
 
 std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config& config,
                                        const std::array<double, 3>& calibration_offsets_deg,
-                                       const Progress& progress, bool align_ticks) {
+                                       const Progress& progress, bool align_ticks,
+                                       const sim::RecordSink& record) {
   engine::EngineSetup setup{config, {}, calibration_offsets_deg};
   {
     const auto g = config::resolve_head_profile(config.head.profile);
@@ -34,23 +36,35 @@ std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config&
   // other inputs), so every time below is the very double the live engine was given.
   std::int64_t start_us = 0;
   if (const std::string h = input.header_value("start_us"); !h.empty()) start_us = std::stoll(h);
-  const auto abs_of = [&](double t_rel) { return static_cast<double>(start_us + std::llround(t_rel * 1e6)) / 1e6; };
-  const auto rel_of = [&](double t_abs) { return static_cast<double>(std::llround(t_abs * 1e6) - start_us) / 1e6; };
+  const auto abs_of = [&](double t_rel) {
+    return static_cast<double>(start_us + std::llround(t_rel * 1e6)) / 1e6;
+  };
+  const auto rel_of = [&](double t_abs) {
+    return static_cast<double>(std::llround(t_abs * 1e6) - start_us) / 1e6;
+  };
   engine::Engine engine(setup, abs_of(0.0));
   if (engine.motor_ports() != 1)
     throw std::runtime_error(
-        "the configuration has one motor line per axis; gazecap 1 has a single motor port, so such a "
-        "capture cannot be replayed (docs/protocols.md)");
+        "the configuration has one motor line per axis; gazecap 1 has a single motor port, so such "
+        "a capture cannot be replayed (docs/protocols.md)");
 
+  std::unique_ptr<sim::RunRecorder> recorder;
+  if (record) {
+    recorder = std::make_unique<sim::RunRecorder>(engine, record, abs_of(0.0));
+    engine.set_observer(recorder.get());
+  }
   std::vector<TimedChunk> out;
   const auto flush = [&](double t) {
     for (auto& w : engine.take_writes()) {
       if (w.bytes.empty()) continue;
-      out.push_back(TimedChunk{rel_of(t), w.port == engine::kValPort ? drivers::CapturePort::val : drivers::CapturePort::motor,
-                               std::move(w.bytes)});
+      out.push_back(TimedChunk{
+          rel_of(t),
+          w.port == engine::kValPort ? drivers::CapturePort::val : drivers::CapturePort::motor,
+          std::move(w.bytes)});
       engine.on_written(w.port, t);
     }
-    engine.take_events();
+    const std::vector<engine::LogEvent> events = engine.take_events();
+    if (recorder) recorder->after(t, events);
     (void)engine.take_calibration_change();
   };
   // The live shell ticked when its timer fired: at the deadline plus its latency, which on a
@@ -115,6 +129,8 @@ std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config&
   }
   tick_until(abs_of(input.end_s));
   if (progress.report) progress.report(input.end_s, input.end_s);
+  if (recorder) recorder->finish();
+  engine.set_observer(nullptr);
   return out;
 }
 

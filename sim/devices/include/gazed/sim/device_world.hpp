@@ -13,6 +13,7 @@
 #include "gazed/drivers/probocom.hpp"
 #include "gazed/kinematics/head.hpp"
 #include "gazed/sim/motor_controller.hpp"
+#include "gazed/sim/playback.hpp"
 #include "gazed/sim/rng.hpp"
 #include "gazed/sim/scenario.hpp"
 #include "gazed/sim/truth.hpp"
@@ -79,6 +80,10 @@ struct DeviceWorldConfig {
   double truth_until_s = std::numeric_limits<double>::infinity();
   /// Keep every CommandChange (command_log()); off for unbounded runs.
   bool keep_command_log = false;
+  /// A recorded VAL line instead of the simulated one (robotalk: pushed, nothing answers the
+  /// host): its chunks at their times, its poses the arm's motion and its target the scenario's
+  /// (playback.hpp; `scenario` is then not used). VAL faults are not injected into it.
+  std::shared_ptr<const ValPlayback> val_playback;
 };
 
 /// A commanded velocity changing at the controller (a V executed, S, a FAULT's stop), in world
@@ -250,6 +255,8 @@ class DeviceWorld {
   std::deque<ValFrame> probocom_answers_;
   double next_garbage_s_ = 0;
   double next_truth_s_ = 0;
+  std::size_t next_playback_ = 0;  // the next chunk of config_.val_playback
+  double next_val_s() const;
   bool val_closed_ = false;
   double val_close_until_s_ = 0;
   int val_closes_done_ = 0;

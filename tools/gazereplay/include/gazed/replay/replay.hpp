@@ -11,6 +11,8 @@
 
 #include "gazed/config/config.hpp"
 #include "gazed/drivers/capture.hpp"
+#include "gazed/sim/device_world.hpp"
+#include "gazed/sim/run_record.hpp"
 
 #include <array>
 #include <cstddef>
@@ -31,14 +33,14 @@ struct Step {
 };
 
 struct Input {
-  std::string source;                 ///< the file(s) read, for messages
+  std::string source;  ///< the file(s) read, for messages
   /// Header, every record (rx and tx) and the events: the capture's "# event" lines, or
   /// inferred, plus a shutdown event when load_input() was asked for one.
   drivers::Capture capture;
-  bool events_inferred = false;       ///< no "# event" line: events guessed (docs/replay.md)
-  bool has_ticks = false;             ///< "# event <t> tick" lines: the live shell's timer ticks
-  double end_s = 0;                   ///< the last record's time
-  std::string header_config;          ///< the "# config:" header, resolved against the capture's folder
+  bool events_inferred = false;  ///< no "# event" line: events guessed (docs/replay.md)
+  bool has_ticks = false;        ///< "# event <t> tick" lines: the live shell's timer ticks
+  double end_s = 0;              ///< the last record's time
+  std::string header_config;     ///< the "# config:" header, resolved against the capture's folder
   std::string header_value(const std::string& key) const;
   /// rx records and events, in file order (times made non-decreasing).
   std::vector<Step> steps() const;
@@ -78,15 +80,38 @@ struct Progress {
 /// the capture's end. on_tick() where the capture has the live shell's ticks; without them
 /// (older captures, transcripts) at every deadline, with `align_ticks` when the live tick
 /// evidently ran (the first tx record after the deadline, before the next input; virtual.cpp),
-/// else 1 µs after the deadline as App::schedule() asks. Deterministic either way. Throws std::runtime_error for a configuration the capture
-/// cannot be replayed with (one motor line per axis).
+/// else 1 µs after the deadline as App::schedule() asks. Deterministic either way. Throws
+/// std::runtime_error for a configuration the capture cannot be replayed with (one motor line per
+/// axis). `record`: the run's record (sim/loop/run_record.hpp; the host's view, no truth).
 std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config& config,
                                        const std::array<double, 3>& calibration_offsets_deg,
-                                       const Progress& progress = {}, bool align_ticks = true);
+                                       const Progress& progress = {}, bool align_ticks = true,
+                                       const sim::RecordSink& record = {});
+
+/// Whether the input has nothing of a motor line (a socat transcript of VAL, a gazecap of VAL
+/// alone): replay_closed_loop() is its replay.
+bool val_only(const Input& input);
+
+struct ClosedLoopReplay {
+  std::vector<TimedChunk> sent;  ///< what the engine wrote to the simulated motor line
+  sim::WorldStats truth;         ///< the gaze error against the capture's own arm motion
+  std::size_t poses = 0;         ///< VAL poses the arm's motion was made of
+  double truth_from_s = 0;       ///< the truth counted from when gazed was first on target
+};
+
+/// A VAL-only input closing the loop (docs/replay.md "A VAL capture alone"): the capture's VAL
+/// bytes at their times into the Engine, the simulated motor controller and head on the
+/// virtual clock (sim/loop's ClosedLoop with a DeviceWorld playing the capture's VAL), the
+/// ground truth against the arm's motion the capture's poses describe. robotalk only (throws
+/// std::runtime_error otherwise, or when the capture has no VAL location).
+ClosedLoopReplay replay_closed_loop(const Input& input, const config::Config& config,
+                                    const Progress& progress = {},
+                                    const sim::RecordSink& record = {});
 
 struct RealtimeOptions {
   std::string gazed;        ///< the binary
-  std::string config_path;  ///< the configuration file (copied with socket/record/calibration paths replaced)
+  std::string config_path;  ///< the configuration file (copied with socket/record/calibration paths
+                            ///< replaced)
   bool verbose = false;     ///< gazed's log on stderr (else kept and shown only on failure)
   double startup_timeout_s = 15;
 };
@@ -132,8 +157,10 @@ struct Comparison {
   std::vector<Difference> differences;  ///< in time order
   std::size_t expected_commands = 0, got_commands = 0;
   std::size_t expected_velocity = 0, got_velocity = 0;  ///< V commands
-  double max_velocity_diff_dps = 0;  ///< largest difference at a velocity change, after the time allowance
-  double max_time_diff_ms = 0;       ///< largest |Δt| of the paired discrete commands (S, A, P, Q, VAL requests)
+  double max_velocity_diff_dps =
+      0;  ///< largest difference at a velocity change, after the time allowance
+  double max_time_diff_ms =
+      0;  ///< largest |Δt| of the paired discrete commands (S, A, P, Q, VAL requests)
   bool match() const { return differences.empty(); }
 };
 
