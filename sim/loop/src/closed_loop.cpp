@@ -65,6 +65,7 @@ const LoopOptions& checked(const LoopOptions& o) {
 ClosedLoop::ClosedLoop(const LoopOptions& o)
     : options_(checked(o)),
       truth_head_(o.world.geometry),
+      truth_eval_(truth_head_),
       jitter_rng_(Rng::derived(o.world.seed, kReadJitterStream)) {
   world_ = std::make_unique<DeviceWorld>(options_.world, 0.0);
   config::Config config = options_.config;
@@ -99,20 +100,25 @@ std::array<double, 3> ClosedLoop::true_aim_deg(double t_s) const {
 
 void ClosedLoop::set_record_sink(RecordSink sink) {
   // The truth of a row: the true pose when VAL took it (its velocity by a central difference
-  // of the scenario's pose over 1 ms), the true angles and gaze error of the newest truth
-  // sample (at most world.truth_period_s old).
-  TruthProvider truth = [this](double, double t_pose_s) {
+  // of the scenario's pose over 1 ms); the controller's angles and the gaze error they give
+  // (sim/truth.hpp) at the row's time, the world's present (it has advanced to it).
+  TruthProvider truth = [this](double t_s, double t_pose_s) {
     TruthAt t;
     t.loc = world_->true_loc(t_pose_s);
     constexpr double h = 0.0005;
-    const ArmPose a = world_->scenario().arm(t_pose_s - h),
-                  b = world_->scenario().arm(t_pose_s + h);
-    for (std::size_t i = 0; i < 3; ++i)
-      t.velocity_mm_s[i] = (b.position_lab[static_cast<Eigen::Index>(i)] -
-                            a.position_lab[static_cast<Eigen::Index>(i)]) /
-                           (2 * h);
-    t.motor_deg = last_truth_.motor_deg;
-    t.gaze_deg = last_truth_.error_deg;
+    const Scenario& sc = world_->scenario();
+    const kin::Vec3 v =
+        (sc.arm(t_pose_s + h).position_lab - sc.arm(t_pose_s - h).position_lab) / (2 * h);
+    kin::HeadAngles motors;
+    double* angle[3] = {&motors.tilt, &motors.pan_left, &motors.pan_right};
+    for (std::size_t i = 0; i < 3; ++i) {
+      t.velocity_mm_s[i] = v[static_cast<Eigen::Index>(i)];
+      t.motor_deg[i] = world_->controller().angle_deg(drivers::kAxes[i]);
+      *angle[i] = kin::deg_to_rad(t.motor_deg[i]);
+    }
+    const GazeErrors g = truth_eval_.evaluate(sc.arm(t_s), motors, world_->target(t_s));
+    for (std::size_t side = 0; side < 2; ++side)
+      t.gaze_deg[side] = kin::rad_to_deg(g.angle_rad[side]);
     return t;
   };
   recorder_ = std::make_unique<RunRecorder>(*engine_, std::move(sink), 0.0, std::move(truth));
@@ -124,7 +130,6 @@ void ClosedLoop::finish_record() {
 }
 
 void ClosedLoop::on_truth(const TruthSample& s) {
-  if (recorder_) last_truth_ = s;
   if (!truth_sink_) return;
   TruthRecord r;
   r.t_s = s.t_s;

@@ -140,6 +140,7 @@ class ClosedLoop {
   std::unique_ptr<DeviceWorld> world_;
   std::unique_ptr<engine::Engine> engine_;
   kin::HeadModel truth_head_;
+  TruthEvaluator truth_eval_;  // the record's truth
   double t_ = 0;
   bool val_closed_ = false;
   std::vector<TargetEvent> targets_;  // the scenario's, up to targets_horizon_s_
@@ -159,7 +160,6 @@ class ClosedLoop {
   CommandSink command_sink_;
   HostCounters host_;
   std::unique_ptr<RunRecorder> recorder_;
-  TruthSample last_truth_{};  // kept while recording
 };
 
 /// The summary of a run: the world's ground truth (pooled and per camera) and the host's.
