@@ -10,8 +10,17 @@ foreach(capture ${gazed_captures})
 endforeach()
 
 set(check ${CMAKE_CURRENT_SOURCE_DIR}/check.sh)
+# Every committed capture plots (docs/figures.md): its replay's record, every figure a PNG.
+if(TARGET gazeplot)
+  foreach(capture ${gazed_captures})
+    get_filename_component(name ${capture} NAME_WE)
+    add_test(NAME Replay.Plot.${name}
+             COMMAND ${check} plot $<TARGET_FILE:gazereplay> ${capture} $<TARGET_FILE:gazeplot>)
+    set_tests_properties(Replay.Plot.${name} PROPERTIES LABELS unit TIMEOUT 120)
+  endforeach()
+endif()
 set(probe ${CMAKE_CURRENT_SOURCE_DIR}/robotalk-predictive.gazecap)
-foreach(what deterministic altered badline golden)
+foreach(what deterministic altered badline golden valonly)
   add_test(NAME Replay.Check.${what} COMMAND ${check} ${what} $<TARGET_FILE:gazereplay> ${probe})
   set_tests_properties(Replay.Check.${what} PROPERTIES LABELS unit TIMEOUT 120)
 endforeach()

@@ -5,8 +5,13 @@
 #                                               mismatch naming it; +0.005 deg/s is not
 #   check.sh badline GAZEREPLAY CAPTURE         a broken record line: exit 2 naming file:line
 #   check.sh golden GAZEREPLAY CAPTURE          --write-golden is refused (exit 2), the capture unchanged
+#   check.sh plot GAZEREPLAY CAPTURE GAZEPLOT   the replay's record (--record) plots: every figure
+#                                               a PNG (docs/figures.md)
+#   check.sh valonly GAZEREPLAY CAPTURE         the capture without its motor line closes the loop
+#                                               in simulation: commands, a record with angles and
+#                                               gaze error; nothing compared is exit 1
 set -euo pipefail
-what=$1 replay=$2 capture=$3
+what=$1 replay=$2 capture=$3 plot=${4:-}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cfg=$(dirname "$capture")/$(sed -n 's/^# config: //p' "$capture" | head -1)
@@ -52,6 +57,38 @@ badline)
   cat "$tmp/err.txt"
   [ $rc -eq 2 ] || fail "exit $rc, expected 2"
   grep -q "bad.gazecap:$n:" "$tmp/err.txt" || fail "the error does not name bad.gazecap:$n"
+  ;;
+plot)
+  "$replay" "$capture" --record "$tmp/r.csv" --no-compare >/dev/null
+  rows=$(($(wc -l <"$tmp/r.csv") - 1))
+  [ "$rows" -gt 100 ] || fail "the record has $rows rows"
+  "$plot" "$tmp/r.csv" --all --out-dir "$tmp/figs" >"$tmp/out.txt" 2>"$tmp/err.txt" || { cat "$tmp/err.txt"; fail "gazeplot --all failed"; }
+  n=0
+  for png in $(cat "$tmp/out.txt"); do
+    [ "$(head -c 4 "$png" | od -An -c | tr -d ' ')" = "211PNG" ] || fail "$png is not a PNG"
+    n=$((n + 1))
+  done
+  # Every figure but the one needing several records' truth of a simulator may be left out.
+  [ "$n" -ge 17 ] || { cat "$tmp/err.txt"; fail "only $n figures drawn"; }
+  echo "$rows rows, $n figures"
+  ;;
+valonly)
+  grep -v ' motor ' "$capture" >"$tmp/val.gazecap"
+  cp "$cfg" "$tmp/"
+  rc=0
+  "$replay" "$tmp/val.gazecap" --record "$tmp/r.csv" >"$tmp/out.txt" || rc=$?
+  cat "$tmp/out.txt"
+  [ $rc -eq 1 ] || fail "exit $rc, expected 1 (nothing compared)"
+  grep -q "nothing compared" "$tmp/out.txt" || fail "no 'nothing compared'"
+  sent=$(sed -n 's/.*got \([0-9]*\) (\([0-9]*\) V).*/\2/p' "$tmp/out.txt")
+  [ "${sent:-0}" -gt 50 ] || fail "the closed loop sent ${sent:-0} velocity commands"
+  # The record has the host's angles and the true gaze error against the capture's motion.
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+           $c["row"] == "sample" && $c["angle_left_deg"] != "" && $c["true_gaze_left_deg"] != "" { n++ }
+           END { exit !(n > 100) }' "$tmp/r.csv" || fail "the record lacks angles or the gaze error"
+  rc=0
+  "$replay" "$tmp/val.gazecap" --no-compare >/dev/null || rc=$?
+  [ $rc -eq 0 ] || fail "--no-compare: exit $rc"
   ;;
 golden)
   cp "$capture" "$tmp/c.gazecap"
