@@ -135,6 +135,7 @@ std::vector<Figure> make_figures() {
                             {s("t_s", "true_gaze_left_deg", "left"),
                              s("t_s", "true_gaze_right_deg", "right", "dashed")})}};
   methods.every_record = true;
+  methods.panels.front().log_y = true;
   f.push_back(std::move(methods));
   f.push_back(Figure{
       "timeline",
@@ -223,15 +224,15 @@ const Figure* find_figure(const std::string& name) {
 
 std::optional<Drawn> draw(const Figure& figure, const std::vector<Record>& records,
                           const std::string& out_png, const std::string& data_path,
-                          std::string& error) {
+                          std::string& error, int width, int panel_height) {
   const std::size_t n_records = figure.every_record ? records.size() : 1;
   std::vector<std::vector<bool>> nan_rows;
   for (std::size_t k = 0; k < n_records; ++k) nan_rows.emplace_back(records[k].rows.size(), false);
   Drawn d;
-  const int height = 380 + 260 * static_cast<int>(figure.panels.size() - 1);
-  d.script += "reset\nset terminal pngcairo size 960," + std::to_string(height) +
-              " font 'DejaVu Sans,10' noenhanced\nset output " + quoted(out_png) +
-              "\nset grid\nset key top right box opaque\n";
+  const int height = panel_height * (4 + 3 * static_cast<int>(figure.panels.size() - 1)) / 3;
+  d.script += "reset\nset terminal pngcairo size " + std::to_string(width) + "," +
+              std::to_string(height) + " font 'DejaVu Sans,10' noenhanced\nset output " +
+              quoted(out_png) + "\nset grid\nset key top right box opaque\n";
   std::string title = figure.title;
   replace_all(title, "%m", records[0].method().empty() ? "?" : records[0].method());
   const bool multi = figure.panels.size() > 1;
@@ -297,6 +298,7 @@ std::optional<Drawn> draw(const Figure& figure, const std::vector<Record>& recor
       d.script += "set y2label " + quoted(p.y2label) + "\nset y2tics\nset ytics nomirror\n";
     else
       d.script += "unset y2label\nunset y2tics\nset ytics mirror\n";
+    d.script += p.log_y ? "set logscale y\n" : "unset logscale y\n";
     d.script += "plot ";
     for (std::size_t i = 0; i < plots.size(); ++i) d.script += (i ? ", \\\n     " : "") + plots[i];
     d.script += "\n";

@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> paths;
   std::string figure_name, out, out_dir, gnuplot = "gnuplot";
   bool all = false, list = false, analyse_flag = false;
+  int width = 960, panel_height = 300;
   cli.add_option("record", paths, "record CSV file(s); several for --figure methods");
   cli.add_option("--figure", figure_name, "the figure to draw (--list names them)");
   cli.add_option("--out", out, "the PNG to write (with --figure)");
@@ -73,6 +74,10 @@ int main(int argc, char** argv) {
                "print the record's measured numbers (send share, PID lead by cross-correlation, "
                "gaze error)");
   cli.add_option("--gnuplot", gnuplot, "the gnuplot program")->capture_default_str();
+  cli.add_option("--width", width, "pixels")->check(CLI::Range(200, 4000))->capture_default_str();
+  cli.add_option("--panel-height", panel_height, "pixels per panel")
+      ->check(CLI::Range(100, 3000))
+      ->capture_default_str();
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -137,7 +142,7 @@ int main(int argc, char** argv) {
     const Figure& f = *todo[i];
     const std::string data = (scratch / (f.name + ".dat")).string();
     std::string error;
-    const auto d = draw(f, records, pngs[i], data, error);
+    const auto d = draw(f, records, pngs[i], data, error, width, panel_height);
     if (!d) {
       // --all: a figure the record has nothing for (a method's figure, a single record) is left
       // out and said; a missing column is an error either way.

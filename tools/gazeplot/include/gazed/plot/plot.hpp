@@ -45,7 +45,8 @@ struct Series {
 struct Panel {
   std::string title, xlabel, ylabel, y2label;
   std::vector<Series> series;
-  bool zoom = false;  ///< x from 30.5 to 31.5 s (TR394 16b), else the record's middle second
+  bool zoom = false;  ///< x from 30 to 32 s (TR394 16b), else the record's middle two seconds
+  bool log_y = false;  ///< a logarithmic y axis (errors that differ by orders of magnitude)
 };
 
 struct Figure {
@@ -69,9 +70,10 @@ struct Drawn {
 
 /// The figure from the records (records[0] unless every_record); nullopt with `error` (exit 2)
 /// naming a missing column or a figure with nothing to draw.
+/// `width` x `panel_height` pixels per panel (the first panel a third taller for the title).
 std::optional<Drawn> draw(const Figure& figure, const std::vector<Record>& records,
                           const std::string& out_png, const std::string& data_path,
-                          std::string& error);
+                          std::string& error, int width = 960, int panel_height = 300);
 
 // --- Analysis (--analyse) ------------------------------------------------------------------
 
