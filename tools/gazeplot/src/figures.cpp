@@ -42,29 +42,29 @@ Figure tr394(int n, std::string what, std::string ylabel, std::vector<Series> se
                 {over_time("", std::move(ylabel), std::move(series))}};
 }
 
+/// TR394 figure `n`: one VAL column against another (`val_` + x, `val_` + y) and the truth's.
+Figure against(int n, const std::string& what, std::string xlabel, std::string ylabel,
+               const std::string& x, const std::string& y, std::string legend) {
+  const std::string num = std::to_string(n);
+  return Figure{"tr394-" + num,
+                what + " (TR394 figure " + num + ")",
+                "TR394 figure " + num + ": " + what + " (%m)",
+                {Panel{"",
+                       std::move(xlabel),
+                       std::move(ylabel),
+                       "",
+                       {s("val_" + x, "val_" + y, std::move(legend)),
+                        truth(s("true_" + x, "true_" + y, "true (simulator)", "dashed"))},
+                       false}}};
+}
+
 std::vector<Figure> make_figures() {
   std::vector<Figure> f;
-  f.push_back(Figure{"tr394-5",
-                     "robot position, Z against Y (TR394 figure 5)",
-                     "TR394 figure 5: robot position in LAB, Z against Y (%m)",
-                     {Panel{"",
-                            "Y / mm",
-                            "Z / mm",
-                            "",
-                            {s("val_y_mm", "val_z_mm", "as VAL reported it"),
-                             truth(s("true_y_mm", "true_z_mm", "true (simulator)", "dashed"))},
-                            false}}});
-  f.push_back(
-      Figure{"tr394-6",
-             "robot velocity, dz/dt against dy/dt (TR394 figure 6)",
-             "TR394 figure 6: robot velocity in LAB, dz/dt against dy/dt (%m)",
-             {Panel{"",
-                    "dy/dt / mm per second",
-                    "dz/dt / mm per second",
-                    "",
-                    {s("val_vy_mm_s", "val_vz_mm_s", "from VAL's locations (central difference)"),
-                     truth(s("true_vy_mm_s", "true_vz_mm_s", "true (simulator)", "dashed"))},
-                    false}}});
+  f.push_back(against(5, "robot position in LAB, Z against Y", "Y / mm", "Z / mm", "y_mm", "z_mm",
+                      "as VAL reported it"));
+  f.push_back(against(6, "robot velocity in LAB, dz/dt against dy/dt", "dy/dt / mm per second",
+                      "dz/dt / mm per second", "vy_mm_s", "vz_mm_s",
+                      "from VAL's locations (central difference)"));
   const auto vel = [](const std::string& c) {
     return std::vector<Series>{
         s("t_s", "val_v" + c + "_mm_s", "from VAL's locations (central difference)"),
