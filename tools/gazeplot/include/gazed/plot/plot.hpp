@@ -45,7 +45,7 @@ struct Series {
 struct Panel {
   std::string title, xlabel, ylabel, y2label;
   std::vector<Series> series;
-  bool zoom = false;  ///< x from 30 to 32 s (TR394 16b), else the record's middle two seconds
+  bool zoom = false;   ///< x from 30 to 32 s (TR394 16b), else the record's middle two seconds
   bool log_y = false;  ///< a logarithmic y axis (errors that differ by orders of magnitude)
 };
 
