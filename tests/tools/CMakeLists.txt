@@ -16,3 +16,8 @@ if(TARGET gazed AND TARGET gazectl AND TARGET gazesim AND TARGET gazereplay AND 
     GAZEKIN_PATH="$<TARGET_FILE:gazekin>")
   add_dependencies(cli_rule_test gazed gazectl gazesim gazereplay gazekin)
 endif()
+if(TARGET gazeplot)
+  gazed_add_gtest(gazeplot_test SOURCES gazeplot_test.cpp LIBS gazed::plot gazed::closed_loop)
+  target_compile_definitions(gazeplot_test PRIVATE GAZEPLOT_PATH="$<TARGET_FILE:gazeplot>")
+  add_dependencies(gazeplot_test gazeplot)
+endif()

@@ -35,6 +35,8 @@ std::string check(const LoopOptions& o) {
     for (const std::string& n : scenario_names()) known += (known.empty() ? "" : ", ") + n;
     return "unknown scenario '" + w.scenario + "' (" + known + ")";
   }
+  if (w.val_playback && w.val_playback->poses.empty())
+    return "a VAL playback needs at least one pose";
   if (!(w.val.baud > 0 && w.motor_baud > 0 && w.val.bits_per_byte > 0 && w.motor_bits_per_byte > 0))
     return "the lines' baud rates and bits per byte must be positive";
   if (!(w.val.noise_mm >= 0 && w.val.noise_deg >= 0 && w.val.frame_gap_s >= 0 &&
@@ -63,6 +65,7 @@ const LoopOptions& checked(const LoopOptions& o) {
 ClosedLoop::ClosedLoop(const LoopOptions& o)
     : options_(checked(o)),
       truth_head_(o.world.geometry),
+      truth_eval_(truth_head_),
       jitter_rng_(Rng::derived(o.world.seed, kReadJitterStream)) {
   world_ = std::make_unique<DeviceWorld>(options_.world, 0.0);
   config::Config config = options_.config;
@@ -95,6 +98,37 @@ std::array<double, 3> ClosedLoop::true_aim_deg(double t_s) const {
   const kin::AimResult a = truth_head_.aim(world_->true_loc(t_s), world_->target(t_s));
   return {kin::rad_to_deg(a.angles.tilt), kin::rad_to_deg(a.angles.pan_left),
           kin::rad_to_deg(a.angles.pan_right)};
+}
+
+void ClosedLoop::set_record_sink(RecordSink sink) {
+  // The truth of a row: the true pose when VAL took it (its velocity by a central difference
+  // of the scenario's pose over 1 ms); the controller's angles and the gaze error they give
+  // (sim/truth.hpp) at the row's time, the world's present (it has advanced to it).
+  TruthProvider truth = [this](double t_s, double t_pose_s) {
+    TruthAt t;
+    t.loc = world_->true_loc(t_pose_s);
+    constexpr double h = 0.0005;
+    const Scenario& sc = world_->scenario();
+    const kin::Vec3 v =
+        (sc.arm(t_pose_s + h).position_lab - sc.arm(t_pose_s - h).position_lab) / (2 * h);
+    kin::HeadAngles motors;
+    double* angle[3] = {&motors.tilt, &motors.pan_left, &motors.pan_right};
+    for (std::size_t i = 0; i < 3; ++i) {
+      t.velocity_mm_s[i] = v[static_cast<Eigen::Index>(i)];
+      t.motor_deg[i] = world_->controller().angle_deg(drivers::kAxes[i]);
+      *angle[i] = kin::deg_to_rad(t.motor_deg[i]);
+    }
+    const GazeErrors g = truth_eval_.evaluate(sc.arm(t_s), motors, world_->target(t_s));
+    for (std::size_t side = 0; side < 2; ++side)
+      t.gaze_deg[side] = kin::rad_to_deg(g.angle_rad[side]);
+    return t;
+  };
+  recorder_ = std::make_unique<RunRecorder>(*engine_, std::move(sink), 0.0, std::move(truth));
+  engine_->set_observer(recorder_.get());
+}
+
+void ClosedLoop::finish_record() {
+  if (recorder_) recorder_->finish();
 }
 
 void ClosedLoop::on_truth(const TruthSample& s) {
@@ -234,12 +268,15 @@ void ClosedLoop::flush(double t_s) {
     }
     engine_->on_written(w.port, t_s);
   }
-  for (engine::LogEvent& e : engine_->take_events()) events_.push_back(std::move(e));
+  std::vector<engine::LogEvent> events = engine_->take_events();
+  if (recorder_) recorder_->after(t_s, events);
+  for (engine::LogEvent& e : events) events_.push_back(std::move(e));
   note_engine(t_s);
 }
 
 LoopResult run_closed_loop(const LoopOptions& options, double duration_s, const TruthSink& sink,
-                           bool sink_with_aim, const CommandSink& commands) {
+                           bool sink_with_aim, const CommandSink& commands,
+                           const RecordSink& record) {
   LoopOptions o = options;
   o.keep_motor_tx = false;
   ClosedLoop loop(o);
@@ -273,7 +310,9 @@ LoopResult run_closed_loop(const LoopOptions& options, double duration_s, const 
       },
       with_aim);
   if (commands) loop.set_command_sink(commands);
+  if (record) loop.set_record_sink(record);
   loop.run_until(duration_s);
+  loop.finish_record();
 
   LoopResult r;
   r.world = loop.world().summary();
