@@ -5,6 +5,7 @@
 // docs/testing.md "Service" has the measured numbers.
 #include "../e2e/harness.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace gazed::e2e {
@@ -70,16 +71,18 @@ struct Instance {
 };
 
 TEST(Instances, TwoStabilizeTogetherEachAnsweringOnlyItsOwnGazectlAndStopIndependently) {
-  // 1. One gazed alone: the reference for this run, on this machine's load.
+  // 1. One gazed alone, twice: the reference for this run, on this machine's load. The larger
+  //    of two runs, since one run alone scatters by scheduling (0.009 to 0.016 deg seen on the
+  //    same machine minutes apart) and a lucky one would make the 1.2x bound a coin toss.
   double single_rms = 0;
-  {
-    Instance solo("solo");
+  for (int run = 0; run < 2; ++run) {
+    Instance solo("solo" + std::to_string(run));
     solo.start();
     solo.sim->wait_until(12.2);
     EXPECT_EQ(solo.status().value("state", ""), "stabilizing");
     solo.gazed->signal(SIGTERM);
     EXPECT_EQ(solo.gazed->wait(5.0), std::optional<int>(0)) << solo.gazed->err();
-    single_rms = solo.sim->finish()["rms_deg"].get<double>();
+    single_rms = std::max(single_rms, solo.sim->finish()["rms_deg"].get<double>());
   }
 
   // 2. Two at once.
