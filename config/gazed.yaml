@@ -73,6 +73,7 @@ stabilization:
   bumpless_tau_ms: 200       # after a mode switch the command blends into the new mode's
   restart_gap_ms: 500        # a longer gap between VAL samples restarts history and filter
   range_margin_deg: 1        # the stabilizer slows to a stop this far inside motors.limits
+  residual_gate_deg: 0.04    # a sample that would move the gaze this far off the prediction waits
   predictive:                # the predictive method (docs/config.md "Predictive parameters")
     position: {alpha: 0.784, beta: 0.384, gamma: 0.032}   # g-h-k filter, fading memory theta 0.6
     rotation: {alpha: 0.657, beta: 0.2295, gamma: 0.0135} # the same on the orientation, theta 0.7

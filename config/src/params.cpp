@@ -274,6 +274,12 @@ std::vector<Decl> build_table() {
       "the stabilizer slows to a stop this far inside motors.limits' angle "
       "ranges",
       [](auto& c) -> auto& { return c.stabilization.range_margin_deg; }));
+  t.push_back(real(
+      "stabilization.residual_gate_deg", 0.04, {0, 10}, "deg", kRetuneSupervisor,
+      "a VAL sample that would move the gaze more than this off the filter's prediction (or "
+      "than the line's noise allows) is held for the next one, which says whether it lied; 0: "
+      "off (docs/daemon.md \"Line noise\")",
+      [](auto& c) -> auto& { return c.stabilization.residual_gate_deg; }));
   // The predictive method: g-h-k filters of docs/config.md, defaults the fading-memory gains
   // of theta: 1 - theta^3, 1.5 (1 - theta)^2 (1 + theta), (1 - theta)^3 / 2. Tuned on gazed's
   // own host (docs/stabilization.md "Tuning"): theta 0.6 for the position, 0.7 for the

@@ -40,7 +40,9 @@ json val_json(const engine::ValStatus& v) {
   json val{{"frames", v.frames},
            {"ignored_non_finite", v.ignored_non_finite},
            {"implausible_motion", v.implausible_motion},
-           {"implausible_acceleration", v.implausible_acceleration}};
+           {"implausible_acceleration", v.implausible_acceleration},
+           {"inconsistent", v.inconsistent},
+           {"confirmed_late", v.confirmed_late}};
   json rejects;
   for (std::size_t i = 0; i < drivers::kValLineRejectCount; ++i)
     rejects[std::string(drivers::kValLineRejectNames[i])] =

@@ -49,16 +49,27 @@ void Engine::handle_frame(const ValFrame& frame, double t_now_s) {
     log_.warn("VAL sample gives a non-finite location: ignored");
     return;
   }
-  // The plausibility gates (docs/daemon.md "Line noise").
-  const double gap_s = config_.stabilization.restart_gap_ms / 1000.0;
-  if (gate_.admit(*frame.loc, frame.t_s, gap_s) != control::SampleGate::Verdict::accepted) return;
-  last_kind_ = frame.raw.kind;
-  if (!supervisor_.on_sample(t_now_s)) return;
-  const control::PoseSample sample{frame.t_s, frame.age_s, *frame.loc};
-  const control::StepResult& r = stabilizer_.step(
-      sample, t_now_s, motor_line_timing(links_, t_now_s, supervisor_.commanded_dps()));
-  supervisor_.after_step(r, t_now_s);
-  apply(r, sample.t_s);
+  // The plausibility gates (docs/daemon.md "Line noise"): speed, acceleration, and the residual
+  // against the filter's prediction, judged with the target's distance as the lever.
+  const config::StabilizationConfig& st = config_.stabilization;
+  const control::GatedSample candidate{frame.t_s, frame.age_s, *frame.loc};
+  control::ResidualCheck check{&stabilizer_.filter(), 0.0, st.residual_gate_deg};
+  if (gate_.last())
+    check.lever_mm = (stabilizer_.target_at(frame.t_s) -
+                      kin::Vec3(gate_.last()->loc.x, gate_.last()->loc.y, gate_.last()->loc.z))
+                         .norm();
+  const control::SampleGate::Admission admitted =
+      gate_.admit(candidate, st.restart_gap_ms / 1000.0, check);
+  for (std::uint8_t i = 0; i < admitted.count; ++i) {
+    const control::GatedSample& g = admitted.release[i];
+    last_kind_ = frame.raw.kind;
+    if (!supervisor_.on_sample(t_now_s)) continue;
+    const control::PoseSample sample{g.t_s, g.age_s, g.loc};
+    const control::StepResult& r = stabilizer_.step(
+        sample, t_now_s, motor_line_timing(links_, t_now_s, supervisor_.commanded_dps()));
+    supervisor_.after_step(r, t_now_s);
+    apply(r, sample.t_s);
+  }
 }
 
 void Engine::apply(const control::StepResult& r, double t_sample_s) {

@@ -31,6 +31,8 @@ Status Engine::status(double t_s) const {
   s.val.ignored_non_finite = samples_ignored_;
   s.val.implausible_motion = gate_.refused_too_fast();
   s.val.implausible_acceleration = gate_.refused_too_sudden();
+  s.val.inconsistent = gate_.refused_inconsistent();
+  s.val.confirmed_late = gate_.confirmed_late();
   s.val.line = ingest_.counters();
   for (std::size_t i = 0; i < links_.line_count(); ++i) {
     const drivers::MotorLink& link = links_.line(i);

@@ -189,6 +189,7 @@ stabilization:
   bumpless_tau_ms: 150
   restart_gap_ms: 700
   range_margin_deg: 2
+  residual_gate_deg: 0.5
   predictive:
     position: {alpha: 0.5, beta: 0.2, gamma: 0.01}
     rotation: {alpha: 0.6, beta: 0.25, gamma: 0.02}
@@ -259,6 +260,7 @@ TEST(ConfigLoad, EveryKeyReachesItsOwnField) {
   EXPECT_EQ(c.stabilization.bumpless_tau_ms, 150.0);
   EXPECT_EQ(c.stabilization.restart_gap_ms, 700.0);
   EXPECT_EQ(c.stabilization.range_margin_deg, 2.0);
+  EXPECT_EQ(c.stabilization.residual_gate_deg, 0.5);
   EXPECT_EQ(c.stabilization.predictive.position, (control::AbgGains{0.5, 0.2, 0.01}));
   EXPECT_EQ(c.stabilization.predictive.rotation, (control::AbgGains{0.6, 0.25, 0.02}));
   EXPECT_EQ(c.stabilization.predictive.feedback_gain_per_s, 3.0);

@@ -130,6 +130,7 @@ TEST(ConfigReload, EveryDeclaredFieldTakesPartInTheDiff) {
       {"stabilization.pid.pan.kg", "0.6"}, {"stabilization.pid_input", "velocity_error"},
       {"stabilization.bumpless_tau_ms", "0"}, {"stabilization.restart_gap_ms", "1000"},
       {"stabilization.range_margin_deg", "0"},
+      {"stabilization.residual_gate_deg", "0.2"},
       {"stabilization.predictive.position.alpha", "0.6"}, {"stabilization.predictive.position.beta", "0.2"},
       {"stabilization.predictive.position.gamma", "0"}, {"stabilization.predictive.rotation.alpha", "0.7"},
       {"stabilization.predictive.rotation.beta", "0.3"}, {"stabilization.predictive.rotation.gamma", "0.01"},

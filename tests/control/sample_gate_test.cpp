@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 namespace gazed::control {
 namespace {
 
@@ -126,6 +129,125 @@ TEST(SampleGate, AnAngularJumpWithinTheSpeedLimitIsRefusedByTheAccelerationGate)
   EXPECT_EQ(g.admit(flipped, kDt * 5, kGap), SampleGate::Verdict::too_sudden);
   EXPECT_EQ(g.refused_too_sudden(), 1u);
   EXPECT_EQ(g.refused_too_fast(), 0u);
+}
+
+// --- The residual gate ---------------------------------------------------------------------
+
+TEST(ResidualGate, GazeDegreesOfAResidualByHand) {
+  // 10 mm seen from 1000 mm: 0.01 rad = 0.5730 deg; a turn of 0.01 rad adds the same.
+  PoseResidual r;
+  r.position_mm = kin::Vec3(0, 6, 8);  // |(0, 6, 8)| = 10
+  EXPECT_NEAR(gaze_deg(r, 1000.0), 0.5729578, 1e-6);
+  r.rotation_rad = kin::Vec3(0, 0, 0.01);
+  EXPECT_NEAR(gaze_deg(r, 1000.0), 2 * 0.5729578, 1e-6);
+  // A target nearer than kMinLeverMm is judged from kMinLeverMm.
+  EXPECT_NEAR(gaze_deg(PoseResidual{kin::Vec3(1, 0, 0), {}}, 10.0),
+              kin::rad_to_deg(1.0 / kMinLeverMm), 1e-9);
+}
+
+/// A stream of samples through the gate into a filter, as the engine and the stabilizer do it:
+/// what the gate releases is what the filter takes.
+struct GatedTrack {
+  SampleGate gate;
+  PoseFilter filter{AbgGains::fading_memory(0.6), AbgGains::fading_memory(0.7)};
+  std::vector<double> stepped;  // the stamps of the samples released, in order
+  SampleGate::Admission feed(const kin::Loc& loc, double t_s) {
+    const ResidualCheck check{&filter, 1000.0, 0.04};
+    const SampleGate::Admission a = gate.admit(GatedSample{t_s, 0.0, loc}, kGap, check);
+    for (std::uint8_t i = 0; i < a.count; ++i) {
+      const GatedSample& g = a.release[i];
+      filter.update(g.pose_t_s(), kin::Vec3(g.loc.x, g.loc.y, g.loc.z),
+                    kin::lab_from_tool_rotation(g.loc.o, g.loc.a, g.loc.t));
+      stepped.push_back(g.t_s);
+    }
+    return a;
+  }
+};
+
+/// The arm along Y at 100 mm/s, then from sample `turn` on accelerating at `accel` mm/s^2.
+kin::Loc track(int i, int turn = 1 << 30, double accel = 0.0) {
+  const double t = kDt * i, t0 = kDt * turn;
+  const double y = -98 + 100.0 * t + (i > turn ? 0.5 * accel * (t - t0) * (t - t0) : 0.0);
+  return kin::Loc{1300, y, 780, kin::deg_to_rad(-6.4), kin::deg_to_rad(-90), 0};
+}
+
+TEST(ResidualGate, AFlippedMillimetreDigitThatBothGatesPassIsHeldThenRefused) {
+  GatedTrack g;
+  for (int i = 0; i < 20; ++i)
+    ASSERT_EQ(g.feed(track(i), kDt * i).verdict, SampleGate::Verdict::accepted);
+  // `Z 780.0` read as `Z 782.0` (bit 1 of the units digit): within the speed gate's 40 mm and
+  // the acceleration gate's 28.9 mm, but 2 mm seen from 1000 mm is 0.115 deg of gaze.
+  kin::Loc lie = track(20);
+  lie.z += 2.0;
+  ASSERT_FALSE(implausible_motion(track(19), kDt * 19, lie, kDt * 20));
+  ASSERT_FALSE(implausible_acceleration(track(18), kDt * 18, track(19), kDt * 19, lie, kDt * 20));
+  const SampleGate::Admission held = g.feed(lie, kDt * 20);
+  EXPECT_EQ(held.verdict, SampleGate::Verdict::held);
+  EXPECT_EQ(held.count, 0);
+  // The next sample is where the motion says: the held one lied, the new one is stepped.
+  const SampleGate::Admission next = g.feed(track(21), kDt * 21);
+  EXPECT_EQ(next.verdict, SampleGate::Verdict::accepted);
+  EXPECT_TRUE(next.refused_held);
+  ASSERT_EQ(next.count, 1);
+  EXPECT_EQ(next.release[0].t_s, kDt * 21);
+  EXPECT_EQ(g.gate.refused_inconsistent(), 1u);
+  EXPECT_EQ(g.gate.confirmed_late(), 0u);
+  EXPECT_EQ(std::count(g.stepped.begin(), g.stepped.end(), kDt * 20), 0) << "the lie never stepped";
+  EXPECT_EQ(g.gate.accepted(), 21u);
+}
+
+TEST(ResidualGate, ARealChangeOfMotionIsSteppedOneSampleLateInOrder) {
+  GatedTrack g;
+  // From sample 20 on the arm brakes at 2 m/s^2 (and reverses, to 660 mm/s by the last
+  // sample): 0.5 a dt^2 = 1.44 mm off the prediction at the first sample, 0.083 deg from
+  // 1000 mm, twice the floor; then more.
+  for (int i = 0; i <= 20; ++i) g.feed(track(i, 20, -2e3), kDt * i);
+  const SampleGate::Admission first = g.feed(track(21, 20, -2e3), kDt * 21);
+  EXPECT_EQ(first.verdict, SampleGate::Verdict::held);
+  const SampleGate::Admission second = g.feed(track(22, 20, -2e3), kDt * 22);
+  EXPECT_EQ(second.verdict, SampleGate::Verdict::accepted);
+  EXPECT_FALSE(second.refused_held);
+  ASSERT_EQ(second.count, 2);
+  EXPECT_EQ(second.release[0].t_s, kDt * 21);
+  EXPECT_EQ(second.release[1].t_s, kDt * 22);
+  EXPECT_EQ(g.gate.confirmed_late(), 1u);
+  EXPECT_EQ(g.gate.refused_inconsistent(), 0u);
+  // The bound opened for the manoeuvre (the held sample's residual went into its scale): the
+  // samples after it go straight through.
+  for (int i = 23; i < 30; ++i) {
+    EXPECT_EQ(g.feed(track(i, 20, -2e3), kDt * i).verdict, SampleGate::Verdict::accepted) << i;
+    EXPECT_GT(g.gate.residual_bound_deg(), 0.04) << i;
+  }
+  EXPECT_EQ(g.stepped.size(), 30u) << "every sample of the real motion was stepped";
+}
+
+TEST(ResidualGate, JudgesOnlyASettledFilterThatTookTheLastSample) {
+  // Before kResidualMinTrack filtered samples nothing is held.
+  GatedTrack g;
+  kin::Loc lie = track(3);
+  lie.z += 2.0;
+  for (int i = 0; i < 3; ++i) g.feed(track(i), kDt * i);
+  EXPECT_EQ(g.feed(lie, kDt * 3).verdict, SampleGate::Verdict::accepted);
+  // A filter that did not take the last accepted sample (the engine did not step it: a phase
+  // that only updates the pose) is not a reference.
+  GatedTrack h;
+  for (int i = 0; i < 20; ++i) h.feed(track(i), kDt * i);
+  const PoseFilter stale = h.filter;
+  ASSERT_EQ(h.feed(track(20), kDt * 20).count, 1);
+  kin::Loc lie2 = track(21);
+  lie2.z += 2.0;
+  const ResidualCheck check{&stale, 1000.0, 0.04};
+  EXPECT_EQ(h.gate.admit(GatedSample{kDt * 21, 0.0, lie2}, kGap, check).verdict,
+            SampleGate::Verdict::accepted);
+  // A floor of 0 turns the residual gate off.
+  GatedTrack off;
+  for (int i = 0; i < 20; ++i) off.feed(track(i), kDt * i);
+  kin::Loc lie3 = track(20);
+  lie3.z += 2.0;
+  EXPECT_EQ(
+      off.gate.admit(GatedSample{kDt * 20, 0.0, lie3}, kGap, ResidualCheck{&off.filter, 1000.0, 0})
+          .verdict,
+      SampleGate::Verdict::accepted);
 }
 
 }  // namespace

@@ -128,9 +128,9 @@ TEST(ControlJson, TheStatusCarriesTheKeysAndValueKindsOfTheSocket) {
             (std::set<std::string>{"tilt", "pan_left", "pan_right"}));
   EXPECT_EQ(keys(s["counters"]), (std::set<std::string>{"val", "motor"}));
   const json& val = s["counters"]["val"];
-  EXPECT_EQ(keys(val),
-            (std::set<std::string>{"frames", "ignored_non_finite", "implausible_motion",
-                                   "implausible_acceleration", "rejects", "skipped_bytes"}));
+  EXPECT_EQ(keys(val), (std::set<std::string>{"frames", "ignored_non_finite", "implausible_motion",
+                                              "implausible_acceleration", "inconsistent",
+                                              "confirmed_late", "rejects", "skipped_bytes"}));
   EXPECT_TRUE(val["frames"].is_number_unsigned());
   EXPECT_EQ(val["frames"].get<std::uint64_t>(), 5u);
   EXPECT_EQ(val["skipped_bytes"].get<std::uint64_t>(), 1u) << "the LF before the first frame";

@@ -183,23 +183,32 @@ TEST(Engine, AModeSwitchByReloadIsBumpless) {
 }
 
 TEST(Engine, CorruptedFramesAreCountedAndStabilizationHolds) {
-  auto o = circle_options();
-  o.world.faults.bitflip_per_byte = 0.003;  // ~10% of 37-byte frames
-  o.world.faults.garbage_per_s = 1.0;
-  o.world.truth_from_s = 5.0;
-  ClosedLoop loop(o);
-  loop.run_until(40.0);
-  EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
-  const Status status = loop.engine().status(loop.now());
-  EXPECT_GT(status.val.line.rejects.total(), 50u);
-  EXPECT_GT(loop.world().stats().injected_bitflips, 50u);
-  EXPECT_GT(status.val.implausible_motion, 0u);
-  // On target all along, within a fraction of TR394's own error (about 1.4°) although a
-  // tenth of the frames is corrupted and some corruptions are still valid numbers.
-  const sim::WorldStats w = loop.world().summary();
-  EXPECT_LT(w.rms_deg, 0.25) << "rms " << w.rms_deg;
-  EXPECT_LT(w.p95_deg, 0.5) << "p95 " << w.p95_deg;
-  EXPECT_EQ(loop.world().stats().faults, 0u);
+  // Issue 15's figures for a tenth of the frames corrupted, on five seeds: the largest error
+  // at most 0.3 deg and the RMS within 1.5x of a clean run of the same seed. Digit flips that
+  // keep a frame valid and pass the speed gate are judged by the residual gate (docs/daemon.md
+  // "Line noise"); without it the same runs reach 1.7 to 4.5 deg.
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    auto o = circle_options();
+    o.world.seed = seed;
+    o.world.truth_from_s = 5.0;
+    ClosedLoop clean(o);
+    clean.run_until(40.0);
+    o.world.faults.bitflip_per_byte = 0.00277;  // 1 - 0.9^(1/38): 10% of 38-byte frames
+    o.world.faults.garbage_per_s = 1.0;
+    ClosedLoop loop(o);
+    loop.run_until(40.0);
+    EXPECT_EQ(loop.engine().phase(), Phase::stabilizing);
+    const Status status = loop.engine().status(loop.now());
+    EXPECT_GT(status.val.line.rejects.total(), 50u);
+    EXPECT_GT(loop.world().stats().injected_bitflips, 50u);
+    EXPECT_GT(status.val.inconsistent, 0u) << "the residual gate refused the flips it saw";
+    const sim::WorldStats w = loop.world().summary();
+    const sim::WorldStats c = clean.world().summary();
+    EXPECT_LE(w.max_deg, 0.3) << "max " << w.max_deg;
+    EXPECT_LE(w.rms_deg, 1.5 * c.rms_deg) << "rms " << w.rms_deg << ", clean " << c.rms_deg;
+    EXPECT_EQ(loop.world().stats().faults, 0u);
+  }
 }
 
 TEST(Engine, AMotorFaultIsClearedWithSAndTheHeadReaimed) {

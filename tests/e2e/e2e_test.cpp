@@ -129,52 +129,69 @@ TEST(E2E, CleanRunStabilizesThroughThePtysAndSigtermStopsTheMotors) {
 
 // --- Corrupted VAL line -----------------------------------------------------------------------
 
-TEST(E2E, GarbageAndTenPercentCorruptedFramesAreRejectedAndStabilizationHolds) {
-  // A frame of L bytes is corrupted with probability 1 - (1 - p)^L; 10 % for L = 38 gives
-  // p = 1 - 0.9^(1/38).
-  const double p = 1.0 - std::pow(0.9, 1.0 / kFrameBytes);
-  Rig run(sim_args({"--duration", "30", "--truth-from", "5", "--truth-until", "19", "--bitflip",
-                    std::to_string(p), "--garbage-per-s", "2"}),
-          kTarget);
+/// One run over ptys of the circle from `seed` with `faults` (gazesim-serve options), the gaze
+/// error counted from kTruthFromS to 13 s: gazed's status at 13 s and the simulator's summary.
+std::pair<json, json> corrupted_run(int seed, std::initializer_list<std::string> faults) {
+  std::vector<std::string> a{"--scenario",    "circle", "--seed",       std::to_string(seed),
+                             "--duration",    "20",     "--truth-from", std::to_string(kTruthFromS),
+                             "--truth-until", "13"};
+  a.insert(a.end(), faults);
+  Rig run(a, kTarget);
   auto& [dir, sim, gazed] = run;
-  sim.wait_until(19.0);
+  sim.wait_until(13.0);
   const json st = gazed.status();
   EXPECT_TRUE(gazed.process().running()) << "gazed exited: " << gazed.process().err();
   EXPECT_EQ(st.value("state", ""), "stabilizing") << st.dump();
   EXPECT_EQ(gazed.terminate(5.0), std::optional<int>(0));
-  const json s = sim.finish();
+  return {st, sim.finish()};
+}
 
-  const double frames = s["val_frames"].get<double>();
-  const double corrupted = s["injected"]["corrupted_frames"].get<double>();
-  // About 10 % of the frames (binomial over ~500 frames: sd 1.3 %).
-  EXPECT_NEAR(corrupted / frames, 0.10, 0.04) << corrupted << " of " << frames;
-  // A flip of bit 4, 5, 6 or 7 of any byte of a frame makes it invalid under PROTOCOLS.md's
-  // rules (a digit becomes a space, a control character, a letter or a byte >= 0x80; a space
-  // becomes '0', '`', NUL or 0xa0 and merges or breaks fields; a lost CR or LF merges two
-  // frames), the tag 'C' -> 'c' aside: so at least half of the single-flip frames are rejected,
-  // the rest may be digits changed into digits (some caught by the plausibility gate). Every
-  // garbage burst adds at least one more. Lower bound with 3 sd of margin: 0.3 per corrupted
-  // frame. Upper bound: nothing but corrupted frames and garbage is rejected (a burst with an LF
-  // in it can make two rejected lines).
-  const double rejects = static_cast<double>(val_rejects(st));
-  EXPECT_GE(rejects, 0.3 * corrupted) << st["counters"]["val"].dump() << " corrupted " << corrupted;
-  EXPECT_LE(rejects, corrupted + 2.0 * s["injected"]["garbage_bursts"].get<double>())
-      << st["counters"]["val"].dump();
-  // Still on target: within a fraction of TR394's own error (about 1.4°), as the virtual-clock
-  // test CorruptedFramesAreCountedAndStabilizationHolds bounds it; digit flips that survive
-  // every check move a sample by up to a few mm.
-  RecordProperty("rms_deg", std::to_string(s["rms_deg"].get<double>()));
-  RecordProperty("p95_deg", std::to_string(s["p95_deg"].get<double>()));
-  // With the acceleration gate (docs/daemon.md "Line noise") the flips that survive the codec
-  // are mostly tenths and small mm digits: seven runs gave rms 0.038-0.043°, p95 0.055-0.067°
-  // (a clean run: 0.034°). One run in eight let a flip of about 1° through (it is within the
-  // gate's allowance): max 1.0°, rms 0.111°, p95 0.086°. The p95 bound holds such a run with
-  // margin; the rms bound stays the virtual-clock test's 0.25° (one spike moves an rms over
-  // 14 s that far), still far under the 0.19-2.16° the speed gate alone let through.
-  EXPECT_LE(s["rms_deg"].get<double>(), 0.25) << s.dump();
-  EXPECT_LE(s["p95_deg"].get<double>(), 0.20) << s.dump();
-  expect_clean_commands(s);
-  EXPECT_EQ(s["faults"].get<int>(), 0);
+TEST(E2E, GarbageAndTenPercentCorruptedFramesAreRejectedAndStabilizationHolds) {
+  // Issue 15: a tenth of the robotalk frames corrupted, five seeds, over ptys: the largest
+  // error at most 0.3 deg and the RMS within 1.5x of a clean run. The seed draws only the
+  // faults (the circle is the same world for every seed), so one clean run is the reference
+  // of all five; it runs first, under the same load.
+  const json clean = corrupted_run(1, {}).second;
+  const double clean_rms = clean["rms_deg"].get<double>();
+  RecordProperty("clean_rms_deg", std::to_string(clean_rms));
+  // A frame of L bytes is corrupted with probability 1 - (1 - p)^L; 10 % for L = 38 gives
+  // p = 1 - 0.9^(1/38).
+  const double p = 1.0 - std::pow(0.9, 1.0 / kFrameBytes);
+  for (int seed = 1; seed <= 5; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    // Seed 5 adds bursts of garbage (one a second) to the flips.
+    const auto [st, s] =
+        seed < 5 ? corrupted_run(seed, {"--bitflip", std::to_string(p)})
+                 : corrupted_run(seed, {"--bitflip", std::to_string(p), "--garbage-per-s", "1"});
+    const double frames = s["val_frames"].get<double>();
+    const double corrupted = s["injected"]["corrupted_frames"].get<double>();
+    // About 10 % of the frames (binomial over ~330 frames: sd 1.7 %).
+    EXPECT_NEAR(corrupted / frames, 0.10, 0.05) << corrupted << " of " << frames;
+    // A flip of bit 4, 5, 6 or 7 of any byte of a frame makes it invalid under PROTOCOLS.md's
+    // rules (a digit becomes a space, a control character, a letter or a byte >= 0x80; a space
+    // becomes '0', '`', NUL or 0xa0 and merges or breaks fields; a lost CR or LF merges two
+    // frames), the tag 'C' -> 'c' aside: so at least half of the single-flip frames are
+    // rejected by the codec, the rest may be digits changed into digits, for the gates. Every
+    // garbage burst adds at least one more. Lower bound with 3 sd of margin: 0.3 per corrupted
+    // frame. Upper bound: nothing but corrupted frames and garbage is rejected (a burst with an
+    // LF in it can make two rejected lines), and the residual gate refuses at most one sample
+    // per corrupted frame.
+    const double rejects = static_cast<double>(val_rejects(st));
+    EXPECT_GE(rejects, 0.3 * corrupted)
+        << st["counters"]["val"].dump() << " corrupted " << corrupted;
+    EXPECT_LE(rejects, corrupted + 2.0 * s["injected"]["garbage_bursts"].get<double>())
+        << st["counters"]["val"].dump();
+    const double inconsistent = st["counters"]["val"]["inconsistent"].get<double>();
+    EXPECT_LE(inconsistent, corrupted) << st["counters"]["val"].dump();
+    RecordProperty("rms_deg_seed" + std::to_string(seed),
+                   std::to_string(s["rms_deg"].get<double>()));
+    RecordProperty("max_deg_seed" + std::to_string(seed),
+                   std::to_string(s["max_deg"].get<double>()));
+    EXPECT_LE(s["max_deg"].get<double>(), 0.3) << s.dump();
+    EXPECT_LE(s["rms_deg"].get<double>(), 1.5 * clean_rms) << "clean " << clean_rms << s.dump();
+    expect_clean_commands(s);
+    EXPECT_EQ(s["faults"].get<int>(), 0);
+  }
 }
 
 // --- VAL stall --------------------------------------------------------------------------------

@@ -159,6 +159,12 @@ int parse(int argc, char** argv, Options& o) {
       ->capture_default_str();
   app.add_option("--noise-deg", o.noise_deg, "uniform noise on O, A, T before VAL rounds")
       ->capture_default_str();
+  app.add_option("--bitflip", o.bitflip,
+                 "probability of a bit flip per VAL byte (frames that may still look valid)")
+      ->capture_default_str();
+  app.add_option("--garbage-per-s", o.garbage_per_s,
+                 "bursts of garbage bytes on the VAL line per second (Poisson)")
+      ->capture_default_str();
   app.add_option("--val-gap-ms", o.val_gap_ms, "robotalk: VAL's pause between frames")
       ->capture_default_str();
   app.add_option("--val-field-width", o.val_field_width,
@@ -239,6 +245,16 @@ std::optional<Run> make_run(const Options& o, std::string& error) {
   w.val.noise_deg = o.noise_deg;
   w.val.frame_gap_s = o.val_gap_ms / 1000.0;
   w.val.field_width = o.val_field_width;
+  if (!(o.bitflip >= 0 && o.bitflip <= 1)) {
+    error = "--bitflip must be a probability, 0 to 1";
+    return std::nullopt;
+  }
+  w.faults.bitflip_per_byte = o.bitflip;
+  if (!(o.garbage_per_s >= 0 && o.garbage_per_s <= 1000)) {
+    error = "--garbage-per-s must be 0 to 1000";
+    return std::nullopt;
+  }
+  w.faults.garbage_per_s = o.garbage_per_s;
   if (o.truth_from_s) {
     run.loop.world.truth_from_s = *o.truth_from_s;
     run.loop.truth_from_ready = false;

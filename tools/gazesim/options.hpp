@@ -25,7 +25,7 @@ struct Options {
       feedback_gain;
   std::vector<std::string> switches;  ///< SECONDS:METHOD
   // The world and the run (not gazed's settings).
-  double jitter_ms = 0, noise_mm = 0, noise_deg = 0, val_gap_ms = 0;
+  double jitter_ms = 0, noise_mm = 0, noise_deg = 0, val_gap_ms = 0, bitflip = 0, garbage_per_s = 0;
   int val_field_width = 0;
   std::optional<double> truth_from_s;  ///< absent: from when gazed is first on target
   std::string csv_path, command_log_path;

@@ -177,6 +177,9 @@ struct StabilizationConfig {
   double bumpless_tau_ms;   ///< after a mode switch, the command blends into the new one's
   double restart_gap_ms;    ///< a gap this long between samples restarts history and filter
   double range_margin_deg;  ///< the stabilizer keeps this far inside motors.limits' ranges
+  /// A VAL sample whose residual against the filter's prediction would move the gaze more
+  /// than this (or than the line's own noise allows) waits for the next one (0: off).
+  double residual_gate_deg;
 };
 
 /// `watchdog:`

@@ -31,7 +31,9 @@ struct ValStatus {
   std::uint64_t ignored_non_finite = 0;        ///< frames whose location is not finite
   std::uint64_t implausible_motion = 0;        ///< refused by the speed gate
   std::uint64_t implausible_acceleration = 0;  ///< refused by the acceleration gate
-  ValLineCounters line;                        ///< the codec's rejects, skipped bytes, polls
+  std::uint64_t inconsistent = 0;              ///< held by the residual gate, then shown to lie
+  std::uint64_t confirmed_late = 0;  ///< held by the residual gate, then confirmed (one late)
+  ValLineCounters line;              ///< the codec's rejects, skipped bytes, polls
 };
 
 /// One motor line.
