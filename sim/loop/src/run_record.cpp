@@ -19,6 +19,7 @@ const char* refusal(control::SampleGate::Verdict v) {
   switch (v) {
     case control::SampleGate::Verdict::too_fast: return "refused: faster than an arm moves";
     case control::SampleGate::Verdict::too_sudden: return "refused: a sudden velocity change";
+    case control::SampleGate::Verdict::held: return "held: off the prediction, judged by the next";
     case control::SampleGate::Verdict::accepted: break;
   }
   return "refused";
