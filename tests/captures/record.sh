@@ -23,8 +23,8 @@ trim() { local s=$1; s=${s#"${s%%[![:space:]]*}"}; printf '%s' "${s%"${s##*[![:s
 
 for name in "${names[@]}"; do
   line=$(grep -E "^$name +\|" "$here/scenarios.txt") || { echo "record.sh: no scenario '$name' in scenarios.txt" >&2; exit 2; }
-  IFS='|' read -r _ cfg flags secs <<<"$line"
-  cfg=$(trim "$cfg"); flags=$(trim "$flags"); secs=$(trim "$secs")
+  IFS='|' read -r _ cfg flags secs note <<<"$line"
+  cfg=$(trim "$cfg"); flags=$(trim "$flags"); secs=$(trim "$secs"); note=$(trim "${note:-}")
   tmp=$(mktemp -d)
   serve_s=$(awk "BEGIN { print $secs + 5 }")
   trap 'rm -rf "$tmp"' EXIT
@@ -42,7 +42,7 @@ for name in "${names[@]}"; do
   "${gazed_cmd[@]}" 2>"$tmp/gazed.log" || { cat "$tmp/gazed.log" >&2; echo "record.sh: gazed failed" >&2; kill "$spid"; exit 1; }
   kill -TERM "$spid"; wait "$spid" || true
   truth=$(grep '^{' "$tmp/serve.out" | tail -1)
-  commit=$(git -C "$root" rev-parse --short HEAD)$(git -C "$root" diff --quiet HEAD -- daemon control drivers config kinematics sim || echo "+uncommitted")
+  commit=$(git -C "$root" rev-parse --short HEAD)$(git -C "$root" diff --quiet HEAD -- daemon control drivers config kinematics sim engine common || echo "+uncommitted")
   out=$here/$name.gazecap
   {
     head -1 "$tmp/raw.gazecap"
@@ -53,6 +53,7 @@ for name in "${names[@]}"; do
     echo "# date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
     echo "# commit: $commit"
     echo "# truth: $truth"
+    [ -z "$note" ] || echo "# note: $note"
     tail -n +2 "$tmp/raw.gazecap"
   } >"$out"
   echo "$out: $(wc -c <"$out") bytes, $(grep -c '^[0-9]' "$out") records; truth $(echo "$truth" | grep -o '"rms_deg":[^,]*')"
