@@ -57,7 +57,10 @@ void Engine::handle_frame(const ValFrame& frame, double t_now_s) {
   // against the filter's prediction, judged with the target's distance as the lever.
   const config::StabilizationConfig& st = config_.stabilization;
   const control::GatedSample candidate{frame.t_s, frame.age_s, *frame.loc};
-  control::ResidualCheck check{&stabilizer_.filter(), 0.0, st.residual_gate_deg};
+  // Not on a polled (probocom) line: at its 15 Hz a held sample costs more than the lies it
+  // catches (docs/daemon.md "Residual gate").
+  control::ResidualCheck check{&stabilizer_.filter(), 0.0,
+                               ingest_.polled() ? 0.0 : st.residual_gate_deg};
   if (gate_.last())
     check.lever_mm = (stabilizer_.target_at(frame.t_s) -
                       kin::Vec3(gate_.last()->loc.x, gate_.last()->loc.y, gate_.last()->loc.z))
