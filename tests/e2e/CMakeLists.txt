@@ -14,4 +14,6 @@ target_compile_definitions(e2e_tests PRIVATE
 add_dependencies(e2e_tests gazed gazesim-serve gazectl)
 # Each run takes 15-25 s of real time (the scenario's seconds); 60 s is the ceiling on a
 # loaded machine.
-gtest_discover_tests(e2e_tests PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 60 DISCOVERY_TIMEOUT 60)
+# The corrupted-frames test runs six worlds of 20 s (about 90 s): 150 s leaves room for a slow
+# machine.
+gtest_discover_tests(e2e_tests PROPERTIES LABELS e2e RUN_SERIAL TRUE TIMEOUT 150 DISCOVERY_TIMEOUT 60)

@@ -334,13 +334,20 @@ TEST(E2E, FloodsOfTheControllerAndOfTheValLineAreSurvivedAndCounted) {
   EXPECT_GE(s["flood_overflows"].get<int>(), 11) << s.dump();
   EXPECT_EQ(s["injected"]["flood_frames"].get<int>(), 500);
   expect_clean_commands(s);  // host_overflows 0: gazed itself never overflowed it
-  // Every frame of the VAL flood reached gazed's decoder and was counted: taken, rejected or
-  // refused by the plausibility gate (flood frames are the true pose, VAL's own are ~40 ms old:
-  // interleaved they look like fast motion). Regular frames in 3.2 s: ~80.
+  // Every frame of the VAL flood reached gazed's decoder and was counted: taken, rejected,
+  // refused by the speed or acceleration gate, or held and refused by the residual gate (flood
+  // frames are the true pose, VAL's own are ~40 ms old: interleaved they look like fast motion,
+  // and frames a millisecond apart are "read late" to the residual gate). Regular frames in
+  // 3.2 s: ~80.
+  const auto counted = [](const json& st) {
+    const auto& v = st["counters"]["val"];
+    return v["frames"].get<double>() + static_cast<double>(val_rejects(st)) +
+           v.value("implausible_acceleration", 0.0) + v.value("inconsistent", 0.0);
+  };
   const auto& v0 = mid["counters"]["val"];
   const auto& v1 = after["counters"]["val"];
-  const double counted0 = v0["frames"].get<double>() + static_cast<double>(val_rejects(mid));
-  const double counted1 = v1["frames"].get<double>() + static_cast<double>(val_rejects(after));
+  const double counted0 = counted(mid);
+  const double counted1 = counted(after);
   EXPECT_GE(counted1 - counted0, 500.0) << v0.dump() << " -> " << v1.dump();
 }
 
