@@ -195,6 +195,7 @@ json to_json(const engine::Status& st) {
   else
     s["last_sample"] = nullptr;
   s["head_deg"] = st.head_deg ? axes_json(*st.head_deg) : json(nullptr);
+  s["aim_error_deg"] = st.aim_error_deg ? axes_json(*st.aim_error_deg) : json(nullptr);
   s["commanded_dps"] = axes_json(st.commanded_dps);
   s["calibration_offsets_deg"] = axes_json(st.calibration_offsets_deg);
   s["stabilizer_status"] = control::to_string(st.stabilizer_status);

@@ -24,6 +24,10 @@ Status Engine::status(double t_s) const {
     known &= std::isfinite(head[i]);
   }
   if (known) s.head_deg = head;
+  if (const control::StepResult& r = stabilizer_.last(); r.status == control::Status::ok)
+    s.aim_error_deg = std::array<double, 3>{kin::rad_to_deg(r.aim_rad[0] - r.motor_rad[0]),
+                                            kin::rad_to_deg(r.aim_rad[1] - r.motor_rad[1]),
+                                            kin::rad_to_deg(r.aim_rad[2] - r.motor_rad[2])};
   s.commanded_dps = supervisor_.commanded_dps();
   s.calibration_offsets_deg = offsets;
   s.stabilizer_status = stabilizer_.last().status;

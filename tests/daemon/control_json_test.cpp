@@ -118,11 +118,12 @@ TEST(ControlJson, TheStatusCarriesTheKeysAndValueKindsOfTheSocket) {
   const engine::Status st = fed.e.status(0.2);
   const json s = to_json(st);
   // docs/daemon.md "Control socket"; the shell adds config, lines, uptime_s and compute_us.
-  EXPECT_EQ(keys(s), (std::set<std::string>{"state", "state_reason", "mode", "target_lab_mm",
-                                            "target_velocity_lab_mm_s", "last_sample", "head_deg",
-                                            "commanded_dps", "calibration_offsets_deg",
-                                            "stabilizer_status", "counters", "motor_faults", "aims",
-                                            "last_error", "latency_us", "motor_wait_us"}));
+  EXPECT_EQ(keys(s),
+            (std::set<std::string>{"state", "state_reason", "mode", "target_lab_mm",
+                                   "target_velocity_lab_mm_s", "last_sample", "head_deg",
+                                   "aim_error_deg", "commanded_dps", "calibration_offsets_deg",
+                                   "stabilizer_status", "counters", "motor_faults", "aims",
+                                   "last_error", "latency_us", "motor_wait_us"}));
   EXPECT_EQ(s["state"], "starting");
   EXPECT_EQ(s["mode"], "predictive");
   ASSERT_TRUE(s["target_lab_mm"].is_array());
@@ -134,6 +135,7 @@ TEST(ControlJson, TheStatusCarriesTheKeysAndValueKindsOfTheSocket) {
   EXPECT_NEAR(s["last_sample"]["loc"][2].get<double>(), 780.0, 1e-9);
   EXPECT_NEAR(s["last_sample"]["age_ms"].get<double>(), 200.0 - 5 * 38.0, 1e-9);
   EXPECT_TRUE(s["head_deg"].is_null()) << "no motor angle known yet";
+  EXPECT_TRUE(s["aim_error_deg"].is_null()) << "no active step yet";
   EXPECT_EQ(keys(s["commanded_dps"]), (std::set<std::string>{"tilt", "pan_left", "pan_right"}));
   EXPECT_EQ(keys(s["calibration_offsets_deg"]),
             (std::set<std::string>{"tilt", "pan_left", "pan_right"}));

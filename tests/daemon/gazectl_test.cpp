@@ -18,6 +18,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 namespace gazed::daemon {
 namespace {
@@ -102,6 +103,43 @@ TEST(Gazectl, EachCommandPrintsWhatGazedDidAndTheHeadDoesIt) {
   const CtlRun zero = s.rig.gazectl({"zero"});
   EXPECT_EQ(zero.rc, 0) << zero.err;
   EXPECT_THAT(zero.out, StartsWith("calibration saved: offsets tilt "));
+}
+
+TEST(Gazectl, WatchPrintsOneLinePerUpdateWithTheStabilizersError) {
+  Stabilizing s;
+  const std::string out = s.dir.path() + "/watch.out";
+  test_support::Process p({GAZED_GAZECTL, "--socket", s.rig.socket(), "watch", "--rate", "20"}, out,
+                          out + ".err");
+  const auto lines = [&] {
+    const std::string text = p.out();
+    return std::count(text.begin(), text.end(), '\n');
+  };
+  // Served at the real clock's pace: 20 updates a second, so three lines come within a second.
+  s.rig.serve_until([&] { return lines() >= 3 || !p.running(); }, 1.0, 10);
+  p.signal(SIGTERM);
+  p.wait(5.0);
+  std::istringstream text(p.out());
+  std::string line;
+  int n = 0;
+  while (std::getline(text, line)) {
+    ++n;
+    EXPECT_THAT(line, StartsWith("stabilizing (predictive)  error tilt ")) << line;
+    EXPECT_THAT(line, HasSubstr("  commanded tilt ")) << line;
+    // The error on the circle is hundredths of a degree (docs/stabilization.md); a watch line
+    // that printed the aim, or the aim minus a head angle of another moment (a sample interval
+    // of 5 deg/s: 0.2 deg), would show tenths.
+    double tilt = 0, left = 0, right = 0;
+    ASSERT_EQ(
+        std::sscanf(line.c_str(), "stabilizing (predictive)  error tilt %lf° left %lf° right %lf°",
+                    &tilt, &left, &right),
+        3)
+        << line;
+    EXPECT_LT(std::abs(tilt), 0.05) << line;
+    EXPECT_LT(std::abs(left), 0.05) << line;
+    EXPECT_LT(std::abs(right), 0.05) << line;
+  }
+  EXPECT_GE(n, 3) << p.out() << p.err();
+  EXPECT_EQ(p.out().find('{'), std::string::npos) << "no JSON without --json";
 }
 
 TEST(Gazectl, ADaemonThatIsNotRunningIsNamedWithTheSocket) {

@@ -130,6 +130,15 @@ std::string counters_line(const json& c) {
   return out.str();
 }
 
+/// One line of `gazectl watch` (docs/daemon.md "gazectl"): the phase, the stabilizer's error
+/// per axis (the aim minus the model's angle where the commands take effect) and the commanded
+/// velocities.
+void print_watch_line(const json& s) {
+  std::cout << s.value("state", "?") << " (" << s.value("mode", "?") << ")  error "
+            << axes(s.value("aim_error_deg", json()), 4, "°") << "  commanded "
+            << axes(s.value("commanded_dps", json()), 3, "°/s") << "\n";
+}
+
 void print_status(const json& s) {
   auto row = [](const char* name, const std::string& value) {
     std::cout << "  " << name << std::string(13 - std::strlen(name), ' ') << value << "\n";
@@ -301,10 +310,12 @@ int main(int argc, char** argv) {
           STDIN_FILENO, std::cout);
     client.send(request);
     if (*watch) {
-      const bool tty = ::isatty(STDOUT_FILENO) != 0 && !as_json;
+      // One readable line per update; --json: the replies as they are.
       while (auto reply = client.receive()) {
-        if (tty) std::cout << "\x1b[H\x1b[2J";
-        print_reply(*reply, as_json);
+        if (as_json || !reply->contains("state"))
+          print_reply(*reply, as_json);
+        else
+          print_watch_line(*reply);
         std::cout.flush();
       }
       return 0;

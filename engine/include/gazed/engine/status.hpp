@@ -60,6 +60,10 @@ struct Status {
   /// The head's kinematic angles (motor angles minus the offsets), deg; none while an axis
   /// angle is unknown.
   std::optional<std::array<double, 3>> head_deg;
+  /// The stabilizer's last active step: the aim minus the axis model's angle, both at the
+  /// moment its commands take effect, deg (the error it corrects; `gazectl watch` prints it);
+  /// none unless that step was ok.
+  std::optional<std::array<double, 3>> aim_error_deg;
   std::array<double, 3> commanded_dps{};  ///< tilt, left, right
   std::array<double, 3> calibration_offsets_deg{};
   control::Status stabilizer_status = control::Status::no_data;
