@@ -16,6 +16,7 @@ option(GAZED_WERROR "Treat warnings as errors" OFF)
 option(GAZED_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GAZED_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(GAZED_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(GAZED_TSAN "Build with ThreadSanitizer (the tsan preset: the suites that run threads)" OFF)
 option(GAZED_FUZZ "Build libFuzzer targets (clang only)" OFF)
 
 # Warnings for every target of the project (not for third-party headers).
@@ -29,6 +30,10 @@ endif()
 if(GAZED_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(GAZED_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

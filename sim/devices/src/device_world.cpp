@@ -12,12 +12,37 @@ namespace {
 
 constexpr double kNever = std::numeric_limits<double>::infinity();
 
+/// A number in [0, 1) from (key, k): the offset of window k of a repeated fault.
+double unit_hash(std::uint64_t key, long long k) {
+  std::uint64_t z = key ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(k + 1));
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+}
+
+FaultWindows windows(double at_s, double ms, double every_s, double jitter_s, std::uint64_t seed,
+                     std::uint64_t kind) {
+  return FaultWindows{at_s, ms, every_s, jitter_s, seed * 0x2545f4914f6cdd1dULL + kind};
+}
+
 std::unique_ptr<Scenario> scenario_or_circle(const std::string& name, std::uint64_t seed) {
   auto s = make_scenario(name, seed);
   return s ? std::move(s) : make_scenario("circle", seed);
 }
 
 }  // namespace
+
+double FaultWindows::start(long long k) const {
+  if (k <= 0 || every_s <= 0) return at_s;
+  const double room = std::max(0.0, std::min(jitter_s, every_s - ms / 1000.0));
+  return at_s + every_s * static_cast<double>(k) + room * unit_hash(key, k);
+}
+
+long long FaultWindows::window_at(double t_s) const {
+  if (at_s < 0 || !(t_s >= at_s)) return -1;
+  const long long k = every_s > 0 ? static_cast<long long>(std::floor((t_s - at_s) / every_s)) : 0;
+  return t_s >= start(k) && t_s < end(k) ? k : -1;
+}
 
 DeviceWorld::DeviceWorld(const DeviceWorldConfig& config, double t0_s)
     : config_(config),
@@ -34,9 +59,19 @@ DeviceWorld::DeviceWorld(const DeviceWorldConfig& config, double t0_s)
     next_garbage_s_ = t0_s - std::log(1.0 - fault_rng_.uniform()) / config_.faults.garbage_per_s;
   else
     next_garbage_s_ = kNever;
-  if (config_.faults.val_flood_at_s >= 0 && config_.faults.val_flood_ms > 0 &&
-      config_.faults.val_flood_hz > 0)
-    next_val_flood_s_ = config_.faults.val_flood_at_s;
+  const FaultConfig& f = config_.faults;
+  stall_ = windows(f.stall_at_s, f.stall_ms, f.stall_every_s, f.jitter_s, config.seed, 1);
+  silence_ = windows(f.motor_silent_at_s, f.motor_silent_ms, f.motor_silent_every_s, f.jitter_s,
+                     config.seed, 2);
+  flood_ = windows(f.flood_count > 0 ? f.flood_at_s : -1, 0, f.flood_every_s, f.jitter_s,
+                   config.seed, 3);
+  val_flood_ = windows(f.val_flood_ms > 0 && f.val_flood_hz > 0 ? f.val_flood_at_s : -1,
+                       f.val_flood_ms, f.val_flood_every_s, f.jitter_s, config.seed, 4);
+  val_close_ = windows(f.val_close_every_s > 0
+                           ? (f.val_close_at_s >= 0 ? f.val_close_at_s : f.val_close_every_s)
+                           : -1,
+                       f.val_close_ms, f.val_close_every_s, f.jitter_s, config.seed, 5);
+  if (val_flood_.at_s >= 0) next_val_flood_s_ = val_flood_.at_s;
   for (std::size_t i = 0; i < 3; ++i) seen_dps_[i] = controller_.commanded_dps(drivers::kAxes[i]);
 }
 
@@ -48,18 +83,13 @@ kin::Loc DeviceWorld::true_loc(double t_s) const {
   return kin::loc_from_lab_from_tool(lab_from_tool);
 }
 
-bool DeviceWorld::motor_silent(double t_s) const {
-  const FaultConfig& f = config_.faults;
-  return f.motor_silent_at_s >= 0 && t_s >= f.motor_silent_at_s &&
-         t_s < f.motor_silent_at_s + f.motor_silent_ms / 1000.0;
-}
+bool DeviceWorld::motor_silent(double t_s) const { return silence_.window_at(t_s) >= 0; }
 
 double DeviceWorld::val_next_close_s() const {
   const FaultConfig& f = config_.faults;
   if (f.val_close_every_s <= 0) return kNever;
   if (f.val_close_count > 0 && val_closes_done_ >= f.val_close_count) return kNever;
-  const double first_s = f.val_close_at_s >= 0 ? f.val_close_at_s : f.val_close_every_s;
-  return first_s + f.val_close_every_s * val_closes_done_;
+  return val_close_.start(val_closes_done_);
 }
 
 void DeviceWorld::host_to_val(double t_s, std::string_view bytes) {
@@ -163,9 +193,7 @@ void DeviceWorld::deliver_replies(std::vector<TimedReply>& replies) {
 void DeviceWorld::emit_val(const ValFrame& frame) {
   const FaultConfig& f = config_.faults;
   if (val_closed_) return;
-  if (f.stall_at_s >= 0 && frame.t_start_s >= f.stall_at_s &&
-      frame.t_start_s < f.stall_at_s + f.stall_ms / 1000.0)
-    return;
+  if (stall_.window_at(frame.t_start_s) >= 0) return;
   if (f.drop_frame_prob > 0 && fault_rng_.uniform() < f.drop_frame_prob) {
     ++stats_.dropped_frames;
     return;
@@ -194,12 +222,18 @@ void DeviceWorld::emit_val(const ValFrame& frame) {
 
 void DeviceWorld::emit_flood_frame(double t_s) {
   const FaultConfig& f = config_.faults;
-  // Frame k at val_flood_at_s + k / val_flood_hz (no accumulated rounding), k < ms * hz / 1000.
+  // Frame k of a window at its start + k / val_flood_hz (no accumulated rounding),
+  // k < ms * hz / 1000; then the next window's (FaultConfig::val_flood_every_s), if any.
+  if (val_flood_sent_ == 0) ++stats_.val_floods;
   ++val_flood_sent_;
   const double n = std::floor(f.val_flood_ms / 1000.0 * f.val_flood_hz + 1e-9);
-  next_val_flood_s_ = static_cast<double>(val_flood_sent_) < n
-                          ? f.val_flood_at_s + static_cast<double>(val_flood_sent_) / f.val_flood_hz
-                          : kNever;
+  if (static_cast<double>(val_flood_sent_) < n) {
+    next_val_flood_s_ =
+        val_flood_.start(val_flood_window_) + static_cast<double>(val_flood_sent_) / f.val_flood_hz;
+  } else {
+    val_flood_sent_ = 0;
+    next_val_flood_s_ = f.val_flood_every_s > 0 ? val_flood_.start(++val_flood_window_) : kNever;
+  }
   if (val_closed_) return;
   std::string text =
       format_val_location(config_.val.protocol, true_loc(t_s).to_val(), config_.val.field_width);
@@ -234,6 +268,23 @@ void DeviceWorld::observe_commands(double t_s) {
     stats_.stall_stop_ms = (t_s - f.stall_at_s) * 1000.0;
   }
   if (val_closed_ && all_zero) val_all_zero_while_away_ = true;
+  observe_windows(t_s, all_zero);
+}
+
+void DeviceWorld::observe_windows(double t_s, bool all_zero) {
+  if (const long long k = stall_.window_at(t_s); k >= 0) {
+    if (k != stall_window_) {
+      stall_window_ = k;
+      ++stats_.stalls;
+      stats_.stall_stops_ms.push_back(-1);
+    }
+    if (all_zero && stats_.stall_stops_ms.back() < 0)
+      stats_.stall_stops_ms.back() = (t_s - stall_.start(k)) * 1000.0;
+  }
+  if (const long long k = silence_.window_at(t_s); k >= 0 && k != silence_window_) {
+    silence_window_ = k;
+    ++stats_.motor_silences;
+  }
 }
 
 void DeviceWorld::inject_garbage(double t_s) {
@@ -278,6 +329,11 @@ void DeviceWorld::truth_at(double t_s) {
   }
 }
 
+double DeviceWorld::next_flood_s() const {
+  if (flood_.at_s < 0 || (flood_.every_s <= 0 && floods_done_ > 0)) return kNever;
+  return flood_.start(floods_done_);
+}
+
 double DeviceWorld::next_event_s() const { return std::min(next_output_s(), next_truth_s_); }
 
 double DeviceWorld::next_output_s() const {
@@ -290,8 +346,7 @@ double DeviceWorld::next_output_s() const {
   t = std::min(t, controller_.next_event_s());
   t = std::min(t, next_garbage_s_);
   t = std::min(t, val_closed_ ? val_close_until_s_ : val_next_close_s());
-  if (!flood_done_ && config_.faults.flood_at_s >= 0 && config_.faults.flood_count > 0)
-    t = std::min(t, config_.faults.flood_at_s);
+  t = std::min(t, next_flood_s());
   t = std::min(t, next_val_flood_s_);
   return t;
 }
@@ -305,10 +360,7 @@ void DeviceWorld::advance(double t_s) {
     const double byte_s = motor_in_.empty() ? kNever : motor_in_.front().first;
     const double tick_s = controller_.next_event_s();
     const double close_s = val_closed_ ? val_close_until_s_ : val_next_close_s();
-    const double flood_s =
-        !flood_done_ && config_.faults.flood_at_s >= 0 && config_.faults.flood_count > 0
-            ? config_.faults.flood_at_s
-            : kNever;
+    const double flood_s = next_flood_s();
     const double next = std::min({robotalk_s, answer_s, byte_s, tick_s, next_truth_s_,
                                   next_garbage_s_, close_s, flood_s, next_val_flood_s_});
     if (!(next <= t_s)) break;
@@ -339,7 +391,8 @@ void DeviceWorld::advance(double t_s) {
     } else if (next == next_garbage_s_) {
       inject_garbage(next);
     } else if (next == flood_s) {
-      flood_done_ = true;
+      ++floods_done_;
+      ++stats_.controller_floods;
       controller_.advance(next, replies_);
       flood_now(next, config_.faults.flood_count);
     } else if (next == next_val_flood_s_) {

@@ -58,6 +58,31 @@ struct FaultConfig {
   double val_flood_at_s = -1;
   double val_flood_ms = 0;
   double val_flood_hz = 1000;
+  /// Repeats (a soak, issue 15): with `*_every_s` > 0, the stall, the silence, the controller
+  /// flood and the VAL flood come back once in every later period of that length after their
+  /// first time, and each VAL closure after the first, at a random offset of up to
+  /// `jitter_s` into the period (drawn from the seed and the period's number; FaultWindows).
+  double stall_every_s = 0;
+  double motor_silent_every_s = 0;
+  double flood_every_s = 0;
+  double val_flood_every_s = 0;
+  double jitter_s = 0;
+};
+
+/// The times of a fault that lasts `ms` from `at_s` and, with every_s > 0, comes back in each
+/// later period of every_s at an offset in [0, jitter_s] of its own (capped so that a window
+/// stays inside its period). Stateless: window k's start is a function of k and the key.
+struct FaultWindows {
+  double at_s = -1;
+  double ms = 0;
+  double every_s = 0;
+  double jitter_s = 0;
+  std::uint64_t key = 0;
+  /// Window k's start and end, s (k = 0: at_s).
+  double start(long long k) const;
+  double end(long long k) const { return start(k) + ms / 1000.0; }
+  /// The window that contains t_s, or -1.
+  long long window_at(double t_s) const;
 };
 
 struct DeviceWorldConfig {
@@ -112,6 +137,11 @@ struct WorldStats {
   std::uint64_t injected_garbage_bytes = 0, injected_bitflips = 0, dropped_frames = 0,
                 truncated_frames = 0;
   std::uint64_t val_closures = 0;
+  /// Windows of the repeatable faults that began (FaultConfig::*_every_s; 1 for a one-shot).
+  std::uint64_t stalls = 0, motor_silences = 0, controller_floods = 0, val_floods = 0;
+  /// Per stall, in order: from its start to every commanded velocity at 0 (0 if already), ms;
+  /// -1: the motors were not stopped while it lasted.
+  std::vector<double> stall_stops_ms;
   std::array<double, 3> max_abs_angle_deg{};
   std::array<double, 3> max_abs_velocity_dps{};
 
@@ -223,10 +253,13 @@ class DeviceWorld {
   void truth_at(double t_s);
   bool motor_silent(double t_s) const;
   double val_next_close_s() const;
+  double next_flood_s() const;
   void emit_flood_frame(double t_s);
   void flood_now(double t_s, int n);
   /// Compares the controller's commanded velocities with the last seen ones after an event.
   void observe_commands(double t_s);
+  /// Counts the windows of the repeatable faults as they begin (observe_commands).
+  void observe_windows(double t_s, bool all_zero);
 
   DeviceWorldConfig config_;
   std::unique_ptr<Scenario> scenario_;
@@ -253,10 +286,13 @@ class DeviceWorld {
   bool val_closed_ = false;
   double val_close_until_s_ = 0;
   int val_closes_done_ = 0;
-  bool flood_done_ = false;
+  FaultWindows stall_, silence_, flood_, val_flood_, val_close_;
+  long long floods_done_ = 0;
   bool flood_in_queue_ = false;  // commands of a flood_controller() still in the buffer
-  std::uint64_t val_flood_sent_ = 0;
+  long long val_flood_window_ = 0;
+  std::uint64_t val_flood_sent_ = 0;  // frames of the current VAL flood window
   double next_val_flood_s_ = kNeverS;
+  long long stall_window_ = -1, silence_window_ = -1;  // the last window observed
 
   // Observation (observe_commands).
   std::array<double, 3> seen_dps_{};

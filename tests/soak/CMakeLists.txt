@@ -1,0 +1,19 @@
+# The fault soak and the control socket under abuse (issue 15, docs/reliability.md): the real
+# gazed, gazesim-serve and gazectl over ptys, as the e2e tests (their harness). Label e2e and
+# RUN_SERIAL like them: a parallel ctest must not disturb their timing.
+#
+#   ctest --preset ci -L soak            the two-minute soak
+#   scripts/soak                         the one-hour soak (GAZED_SOAK_S=3600)
+foreach(suite soak)
+  add_executable(${suite}_tests ${suite}_test.cpp)
+  target_link_libraries(${suite}_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest
+    GTest::gtest_main gazed_warnings)
+  target_compile_definitions(${suite}_tests PRIVATE
+    GAZED_SOAK_GAZED="$<TARGET_FILE:gazed>"
+    GAZED_SOAK_SIM="$<TARGET_FILE:gazesim-serve>"
+    GAZED_SOAK_GAZECTL="$<TARGET_FILE:gazectl>")
+  add_dependencies(${suite}_tests gazed gazesim-serve gazectl)
+endforeach()
+# The soak: 120 s of faults plus start-up and the stop; its ceiling is for a loaded machine.
+gtest_discover_tests(soak_tests PROPERTIES LABELS "e2e;soak" RUN_SERIAL TRUE TIMEOUT 240
+  DISCOVERY_TIMEOUT 60)
