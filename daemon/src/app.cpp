@@ -3,6 +3,7 @@
 #include "gazed/config/calibration.hpp"
 #include "gazed/config/load.hpp"
 #include "gazed/config/reload.hpp"
+#include "gazed/daemon/capture_file.hpp"
 #include "gazed/daemon/control_json.hpp"
 #include "gazed/drivers/capture.hpp"
 #include "gazed/serial/serial_line.hpp"
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 #include <variant>
 
 namespace gazed::daemon {
@@ -44,18 +46,23 @@ serial::SerialSettings serial_settings(const config::SerialSettings& s) {
 }
 
 /// Writes every chunk of every line into one gazecap file, and tells the engine when a write
-/// to a motor line completed (the loop's latency figure).
+/// to a motor line completed (the loop's latency figure). The file takes whole lines or none
+/// (CaptureFile): a full disk pauses the recording, never the loop; said once each way.
 class Recorder final : public serial::ChunkRecorder {
  public:
-  Recorder(std::ostream* out, double start_s, std::function<void(std::string_view, double)> on_tx)
-      : writer_(out ? std::make_unique<drivers::CaptureWriter>(*out) : nullptr), on_tx_(std::move(on_tx)),
-        start_s_(start_s) {
+  using Log = std::function<void(Level, const std::string&)>;
+  Recorder(CaptureFile* file, std::string path, double start_s,
+           std::function<void(std::string_view, double)> on_tx, Log log)
+      : file_(file), path_(std::move(path)),
+        writer_(file ? std::make_unique<drivers::CaptureWriter>(text_) : nullptr),
+        on_tx_(std::move(on_tx)), log_(std::move(log)), start_s_(start_s) {
     if (writer_) {
       const std::vector<drivers::CaptureHeader> header{
           {"tool", "gazed"},
           {"note", "recorded by gazed record.path; t = seconds since gazed opened the capture"},
           {"start_us", std::to_string(std::llround(start_s * 1e6))}};  // the engine's clock at t = 0
       writer_->begin(header, start_s);
+      put();
     }
   }
   void on_chunk(serial::Clock::time_point t, std::string_view port, serial::Direction dir,
@@ -67,20 +74,46 @@ class Recorder final : public serial::ChunkRecorder {
     const auto d = dir == serial::Direction::rx ? drivers::CaptureDirection::rx : drivers::CaptureDirection::tx;
     if (auto err = writer_->record(ts, p, d, bytes); err && !failed_) {
       failed_ = true;
-      std::fprintf(stderr, "gazed: capture stopped: %s\n", err->c_str());
+      log_(Level::error, "capture: record refused: " + *err);
     }
+    put();
   }
   /// "# event <t> ...": a line opened or lost, a shutdown, a tick (drivers::CaptureEvent;
   /// gazereplay replays them, docs/replay.md). e.t_s: the engine's clock, made capture time here.
   void event(drivers::CaptureEvent e) {
-    if (!writer_ || failed_) return;
+    if (!writer_) return;
     e.t_s = std::max(0.0, e.t_s - start_s_);
     writer_->event(e);
+    put();
   }
 
  private:
+  /// Hands what the writer produced to the file; one message when writing stops or resumes,
+  /// and a comment in the capture where lines are missing.
+  void put() {
+    const std::string text = text_.str();
+    text_.str("");
+    const auto change = file_->put(text);
+    const CaptureFile::Losses& l = file_->losses();
+    if (change == CaptureFile::Change::stopped) {
+      log_(Level::error, "record.path " + path_ + ": cannot write (" + l.last_error +
+                             "): recording paused, stabilization goes on; lost lines are counted "
+                             "(status \"record\") and writing resumes when there is room");
+    } else if (change == CaptureFile::Change::resumed) {
+      const std::string lost = std::to_string(l.lines) + " lines (" + std::to_string(l.bytes) + " bytes)";
+      log_(Level::info, "record.path " + path_ + ": writing again; " + lost + " lost so far");
+      writer_->comment(lost + " lost so far: record.path could not be written");
+      file_->put(text_.str());
+      text_.str("");
+    }
+  }
+
+  CaptureFile* file_;
+  std::string path_;
+  std::ostringstream text_;
   std::unique_ptr<drivers::CaptureWriter> writer_;
   std::function<void(std::string_view, double)> on_tx_;
+  Log log_;
   double start_s_ = 0;
   bool failed_ = false;
 };
@@ -119,16 +152,19 @@ void App::log(Level level, const std::string& message) const {
 std::string App::start() {
   const config::Config& c = options_.config;
   if (c.record.enabled()) {
-    capture_file_ = std::make_unique<std::ofstream>(c.record.path, std::ios::trunc);
-    if (!*capture_file_) {
-      log(Level::error, "record.path " + c.record.path + " cannot be written: recording off");
+    capture_file_ = std::make_unique<CaptureFile>();
+    if (const std::string err = capture_file_->open(c.record.path); !err.empty()) {
+      log(Level::error, "record.path " + c.record.path + " cannot be written (" + err + "): recording off");
       capture_file_.reset();
     }
   }
-  recorder_ = std::make_shared<Recorder>(capture_file_.get(), start_s_, [this](std::string_view port, double t) {
-    for (Port p = 0; p < lines_.size(); ++p)
-      if (lines_[p] && lines_[p]->name() == port) engine_->on_written(p, t);
-  });
+  recorder_ = std::make_shared<Recorder>(
+      capture_file_.get(), c.record.path, start_s_,
+      [this](std::string_view port, double t) {
+        for (Port p = 0; p < lines_.size(); ++p)
+          if (lines_[p] && lines_[p]->name() == port) engine_->on_written(p, t);
+      },
+      [this](Level level, const std::string& message) { log(level, message); });
 
   // Port 0: VAL; ports 1..n: the motor line(s), named as the engine names them.
   std::vector<std::string> paths{options_.val_device.value_or(c.val.device)};
@@ -371,7 +407,6 @@ void App::finish() {
   signals_.cancel(ignored);
   if (control_) control_->stop();
   for (auto& l : lines_) l->stop();
-  if (capture_file_) capture_file_->flush();
 }
 
 nlohmann::json App::reload() {
@@ -464,6 +499,12 @@ nlohmann::json App::status() const {
                         {"opens", c.opens},            {"writes_refused", c.writes_refused_closed + c.writes_refused_full}};
   }
   s["lines"] = lines;
+  if (capture_file_) {
+    const CaptureFile::Losses& l = capture_file_->losses();
+    s["record"] = {{"path", options_.config.record.path}, {"writing", !l.failing},
+                   {"lost_lines", l.lines},   {"lost_bytes", l.bytes},
+                   {"episodes", l.episodes}};
+  }
   return s;
 }
 

@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace gazed::engine {
 
 double LatencyHistogram::upper_edge(int bucket) {
-  if (bucket >= kBuckets - 1) return INFINITY;
+  if (bucket >= kBuckets - 1) return std::numeric_limits<double>::infinity();
   return std::exp2(static_cast<double>(bucket) / 4.0);  // bucket 0: [0, 1) µs
 }
 

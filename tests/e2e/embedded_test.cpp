@@ -9,9 +9,10 @@ namespace {
 
 TEST(Embedded, TheSimulatorThreadTheTruthPrinterAndTheLoopRunTogetherAndStop) {
   TempDir dir;
-  const std::string config = write_config(
-      dir, "stabilization:\n  mode: predictive\n  target_lab_mm: [2140, -170, 805]\n"
-           "simulator:\n  scenario: circle\n");
+  const std::string config =
+      write_config(dir,
+                   "stabilization:\n  mode: predictive\n  target_lab_mm: [2140, -170, 805]\n"
+                   "simulator:\n  scenario: circle\n");
   Process gazed({GAZED_E2E_GAZED, "--config", config, "--duration", "8"}, dir / "gazed.out",
                 dir / "gazed.err");
   const std::string socket = dir / "control.sock";

@@ -4,7 +4,7 @@
 #
 #   ctest --preset ci -L soak            the two-minute soak
 #   scripts/soak                         the one-hour soak (GAZED_SOAK_S=3600)
-foreach(suite soak)
+foreach(suite soak abuse disk_full)
   add_executable(${suite}_tests ${suite}_test.cpp)
   target_link_libraries(${suite}_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest
     GTest::gtest_main gazed_warnings)
@@ -16,4 +16,11 @@ foreach(suite soak)
 endforeach()
 # The soak: 120 s of faults plus start-up and the stop; its ceiling is for a loaded machine.
 gtest_discover_tests(soak_tests PROPERTIES LABELS "e2e;soak" RUN_SERIAL TRUE TIMEOUT 240
+  DISCOVERY_TIMEOUT 60)
+# The abuse cases share one gazed (a start-up each would add 10 s): one ctest test runs them all
+# (~7 cases of three 5 s windows each, plus start-up).
+add_test(NAME abuse.ControlSocket COMMAND abuse_tests)
+set_tests_properties(abuse.ControlSocket PROPERTIES LABELS "e2e;abuse" RUN_SERIAL TRUE TIMEOUT 300)
+target_link_libraries(disk_full_tests PRIVATE gazed::drivers)
+gtest_discover_tests(disk_full_tests PROPERTIES LABELS "e2e;abuse" RUN_SERIAL TRUE TIMEOUT 120
   DISCOVERY_TIMEOUT 60)

@@ -3,6 +3,7 @@
 // engine's deadline timer, signals, the control socket, sd_notify). No blocking call on it.
 
 #include "gazed/config/config.hpp"
+#include "gazed/daemon/capture_file.hpp"
 #include "gazed/daemon/control_server.hpp"
 #include "gazed/daemon/notify.hpp"
 #include "gazed/engine/engine.hpp"
@@ -98,7 +99,7 @@ class App {
   boost::asio::steady_timer exit_timer_;
   boost::asio::signal_set signals_;
   std::shared_ptr<serial::ChunkRecorder> recorder_;
-  std::unique_ptr<std::ofstream> capture_file_;
+  std::unique_ptr<CaptureFile> capture_file_;
   bool ready_notified_ = false;
   bool finishing_ = false;
   int exit_code_ = 0;

@@ -1,0 +1,81 @@
+val:
+  device: ""                 # restart. tty of the VAL line, e.g. /dev/ttyS0; "" = simulated VAL
+  baud: 9600                 # restart. a standard termios rate
+  data_bits: 8               # restart. 5..8
+  parity: none               # restart. none | even | odd
+  stop_bits: 1               # restart. 1 | 2
+  flow_control: none         # restart. none | rtscts | xonxoff
+  reopen_backoff_ms: [100, 5000]  # restart. a vanished line is retried after 100 ms, doubling to 5 s
+  protocol: robotalk         # restart. robotalk (VAL pushes, 0.1 unit) | probocom (polled, integers)
+  poll_hz: 15                # probocom request rate, 1..50 (TR394 4: about 15 Hz)
+  reply_timeout_ms: 250      # restart. probocom: no reply after this long is a timeout
+motors:
+  device: ""                 # restart. e.g. /dev/ttyS1
+  tilt: ""                   # restart. per-axis form: the tilt controller's line
+  left: ""                   # restart. per-axis form: the left pan controller's line
+  right: ""                  # restart. per-axis form: the right pan controller's line
+  baud: 9600                 # restart. the serial settings apply to every motor line
+  data_bits: 8               # restart
+  parity: none               # restart
+  stop_bits: 1               # restart
+  flow_control: none         # restart
+  reopen_backoff_ms: [100, 5000]  # restart
+  buffer_size: 8             # restart. the controller's input buffer (one more overflows it)
+  in_flight: 4               # restart. unanswered commands allowed per controller, <= buffer_size
+  readback_hz: 5             # P angle read-backs per axis per second; 0 = dead reckoning only
+  reply_timeout_ms: 250      # restart. no reply after this long: query and reset the window
+  limits:                    # never commanded beyond these
+    tilt_deg: [-40, 40]      # [min, max]
+    pan_deg: [-60, 60]       # [min, max], each pan
+    velocity_dps: 90         # |velocity| of any axis
+    acceleration_dps2: 1000  # |change of commanded velocity| per second
+  delay_ms: 20               # motor delay used in the prediction horizon (TR394 8)
+head:
+  profile: tr394             # restart. tr394 | tr394-text | tr259 | a head file path (ERRATA.md)
+  tool: nulltool             # restart. nulltool | flange_tool | [X, Y, Z, O, A, T] (mm, deg)
+arm:
+  model: rochester-lab       # rochester-lab | puma560 (Corke) | custom (needs dh)
+  dh: ~                      # custom: 6 rows [d_mm, a_mm, alpha_deg, offset_deg, sign]
+  base: ~                    # LAB from the DH base, [X, Y, Z, O, A, T] relative (zeros: identity)
+  t6: ~                      # the DH end frame relative to T6, as a TOOL (rochester-lab: NULLTOOL)
+stabilization:
+  mode: predictive           # predictive | differencing (TR394 5) | jacobian (TR394 6); bumpless
+  target_lab_mm: [2140, -170, 805]         # the LAB point (TR394 7's target)
+  target_velocity_lab_mm_s: [0, 0, 0]      # a moving target's LAB velocity
+  window: 10                 # samples between the two differenced locations (TR394 6.2), 2..255
+  send_every: 4              # differencing/jacobian: a command every n samples (TR394 "threshold")
+  pid_input: desired_velocity  # differencing/jacobian: desired_velocity | velocity_error
+  pid:                       # TR394 5: m = Kg (Kp e + Ki sum c^(n-k) e_k + Kd (e_n - e_n-1) / dt)
+    tilt: {kp: 1.5, ki: 0.1, kd: 0.5, c: 0.46, kg: 0.58}   # TR394 7's tilt gains
+    pan: {kp: 1.0, ki: 0.1, kd: 0.5, c: 0.46, kg: 0.58}    # TR394 7's pan gains
+  bumpless_tau_ms: 200       # after a mode switch the command blends into the new mode's
+  restart_gap_ms: 500        # a longer gap between VAL samples restarts history and filter
+  range_margin_deg: 1        # the stabilizer slows to a stop this far inside motors.limits
+  predictive:                # the predictive method (docs/config.md "Predictive parameters")
+    position: {alpha: 0.784, beta: 0.384, gamma: 0.032}   # g-h-k filter, fading memory theta 0.6
+    rotation: {alpha: 0.657, beta: 0.2295, gamma: 0.0135} # the same on the orientation, theta 0.7
+    feedback_gain_per_s: 15  # rate added per radian of angle error, 1/s
+    readback_gain: 1         # share of a read-back's disagreement taken at once, 0..1
+    send_every: 1            # a command every n samples
+watchdog:
+  stream_timeout_ms: 250     # no VAL sample for this long: every axis is stopped
+control:
+  socket: /run/gazed/gazed.sock   # restart
+  socket_mode: 0660               # restart. octal, with its leading 0
+  max_line_bytes: 65536           # restart. longest request line
+  max_clients: 16                 # restart. simultaneous connections
+  max_watch_hz: 50                # restart. fastest status stream a watch client may ask for
+record:
+  path: ""                   # restart. a gazecap file of all serial traffic; "" = no capture
+log:
+  level: info                # restart. trace | debug | info | warn | error | critical | off
+  status_interval_s: 60      # restart. a status line in the log this often; 0 = never
+calibration:
+  path: /var/lib/gazed/calibration.yaml   # restart. zero offsets written by `gazectl zero`
+realtime:
+  sched_fifo_priority: 0     # restart. 1..99 = SCHED_FIFO (gazed.service allows up to 50); 0 = off
+  lock_memory: false         # restart. mlockall at start
+simulator:
+  scenario: circle           # restart. circle (TR394 7) | circle-swing | sweep-y | sweep-o | step | random | moving-target
+  seed: 1                    # restart. same seed, same run
+  motor_lag_ms: 20           # restart. simulated motors' first-order velocity lag
