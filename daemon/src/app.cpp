@@ -53,9 +53,12 @@ class Recorder final : public serial::ChunkRecorder {
   using Log = std::function<void(Level, const std::string&)>;
   Recorder(CaptureFile* file, std::string path, double start_s,
            std::function<void(std::string_view, double)> on_tx, Log log)
-      : file_(file), path_(std::move(path)),
+      : file_(file),
+        path_(std::move(path)),
         writer_(file ? std::make_unique<drivers::CaptureWriter>(text_) : nullptr),
-        on_tx_(std::move(on_tx)), log_(std::move(log)), start_s_(start_s) {
+        on_tx_(std::move(on_tx)),
+        log_(std::move(log)),
+        start_s_(start_s) {
     if (writer_) {
       const std::vector<drivers::CaptureHeader> header{
           {"tool", "gazed"},
@@ -91,21 +94,28 @@ class Recorder final : public serial::ChunkRecorder {
   /// Hands what the writer produced to the file; one message when writing stops or resumes,
   /// and a comment in the capture where lines are missing.
   void put() {
-    const std::string text = text_.str();
-    text_.str("");
-    const auto change = file_->put(text);
+    const std::string text = take();
     const CaptureFile::Losses& l = file_->losses();
+    const std::string lost =
+        std::to_string(l.lines) + " lines (" + std::to_string(l.bytes) + " bytes)";
+    std::string note;
+    if (l.failing) {
+      writer_->comment(lost + " lost so far: record.path could not be written");
+      note = take();
+    }
+    const auto change = file_->put(text, note);
     if (change == CaptureFile::Change::stopped) {
       log_(Level::error, "record.path " + path_ + ": cannot write (" + l.last_error +
                              "): recording paused, stabilization goes on; lost lines are counted "
                              "(status \"record\") and writing resumes when there is room");
     } else if (change == CaptureFile::Change::resumed) {
-      const std::string lost = std::to_string(l.lines) + " lines (" + std::to_string(l.bytes) + " bytes)";
       log_(Level::info, "record.path " + path_ + ": writing again; " + lost + " lost so far");
-      writer_->comment(lost + " lost so far: record.path could not be written");
-      file_->put(text_.str());
-      text_.str("");
     }
+  }
+  std::string take() {
+    std::string text = text_.str();
+    text_.str("");
+    return text;
   }
 
   CaptureFile* file_;
@@ -154,7 +164,8 @@ std::string App::start() {
   if (c.record.enabled()) {
     capture_file_ = std::make_unique<CaptureFile>();
     if (const std::string err = capture_file_->open(c.record.path); !err.empty()) {
-      log(Level::error, "record.path " + c.record.path + " cannot be written (" + err + "): recording off");
+      log(Level::error,
+          "record.path " + c.record.path + " cannot be written (" + err + "): recording off");
       capture_file_.reset();
     }
   }
@@ -501,8 +512,10 @@ nlohmann::json App::status() const {
   s["lines"] = lines;
   if (capture_file_) {
     const CaptureFile::Losses& l = capture_file_->losses();
-    s["record"] = {{"path", options_.config.record.path}, {"writing", !l.failing},
-                   {"lost_lines", l.lines},   {"lost_bytes", l.bytes},
+    s["record"] = {{"path", options_.config.record.path},
+                   {"writing", !l.failing},
+                   {"lost_lines", l.lines},
+                   {"lost_bytes", l.bytes},
                    {"episodes", l.episodes}};
   }
   return s;

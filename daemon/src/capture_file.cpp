@@ -18,12 +18,19 @@ std::string CaptureFile::open(const std::string& path) {
   return fd_ < 0 ? std::strerror(errno) : std::string();
 }
 
-CaptureFile::Change CaptureFile::put(std::string_view lines) {
+CaptureFile::Change CaptureFile::put(std::string_view lines, std::string_view note) {
   if (fd_ < 0 || lines.empty()) return Change::none;
+  std::string joined;
+  std::string_view all = lines;
+  if (losses_.failing && !note.empty()) {
+    joined.reserve(note.size() + lines.size());
+    joined.append(note).append(lines);
+    all = joined;
+  }
   std::size_t done = 0;
   int err = 0;
-  while (done < lines.size()) {
-    const ssize_t n = ::write(fd_, lines.data() + done, lines.size() - done);
+  while (done < all.size()) {
+    const ssize_t n = ::write(fd_, all.data() + done, all.size() - done);
     if (n > 0) {
       done += static_cast<std::size_t>(n);
     } else if (n < 0 && errno == EINTR) {
@@ -34,7 +41,7 @@ CaptureFile::Change CaptureFile::put(std::string_view lines) {
     }
   }
   if (err == 0) {
-    good_ += lines.size();
+    good_ += all.size();
     if (!losses_.failing) return Change::none;
     losses_.failing = false;
     return Change::resumed;

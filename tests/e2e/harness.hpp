@@ -53,8 +53,8 @@ class TempDir {
     // GAZED_E2E_TMP: a parent other than /tmp (scripts/soak: one of its own, out of reach of
     // whatever clears /tmp/gazed-e2e-* during an hour's run).
     const char* parent = std::getenv("GAZED_E2E_TMP");
-    std::string tmpl = std::string(parent != nullptr && *parent != 0 ? parent : "/tmp") +
-                       "/gazed-e2e-XXXXXX";
+    std::string tmpl =
+        std::string(parent != nullptr && *parent != 0 ? parent : "/tmp") + "/gazed-e2e-XXXXXX";
     if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
     path_ = tmpl;
   }

@@ -40,12 +40,20 @@ nlohmann::json to_json(const gazed::sim::WorldStats& s) {
           {"syntax_errors", s.syntax_errors},
           {"val_frames", s.val_frames},
           {"truth_samples", s.truth_samples},
-          {"injected", {{"garbage_bytes", s.injected_garbage_bytes}, {"bitflips", s.injected_bitflips},
-                        {"dropped_frames", s.dropped_frames}, {"truncated_frames", s.truncated_frames},
-                        {"val_closures", s.val_closures}, {"garbage_bursts", s.garbage_bursts}, {"corrupted_frames", s.corrupted_frames},
-                        {"flood_frames", s.flood_frames}, {"flooded_commands", s.flooded_commands},
-                        {"stalls", s.stalls}, {"motor_silences", s.motor_silences},
-                        {"controller_floods", s.controller_floods}, {"val_floods", s.val_floods}}},
+          {"injected",
+           {{"garbage_bytes", s.injected_garbage_bytes},
+            {"bitflips", s.injected_bitflips},
+            {"dropped_frames", s.dropped_frames},
+            {"truncated_frames", s.truncated_frames},
+            {"val_closures", s.val_closures},
+            {"garbage_bursts", s.garbage_bursts},
+            {"corrupted_frames", s.corrupted_frames},
+            {"flood_frames", s.flood_frames},
+            {"flooded_commands", s.flooded_commands},
+            {"stalls", s.stalls},
+            {"motor_silences", s.motor_silences},
+            {"controller_floods", s.controller_floods},
+            {"val_floods", s.val_floods}}},
           {"stall_stops_ms", s.stall_stops_ms},
           {"val_bytes", s.val_bytes},
           {"final_commanded_dps", s.final_commanded_dps},
@@ -126,12 +134,15 @@ int serve_main(int argc, char** argv) {
   app.add_option("--val-flood-at", f.val_flood_at_s, "VAL sends extra valid frames at --val-flood-hz from this time, s");
   app.add_option("--val-flood-ms", f.val_flood_ms, "for this long, ms");
   app.add_option("--val-flood-hz", f.val_flood_hz, "frames per second of that flood")->check(CLI::PositiveNumber);
-  app.add_option("--stall-every", f.stall_every_s, "the stall comes back once in every period of this length, s (0: once)");
-  app.add_option("--motor-silent-every", f.motor_silent_every_s, "the silence comes back likewise, s");
+  app.add_option("--stall-every", f.stall_every_s,
+                 "the stall comes back once in every period of this length, s (0: once)");
+  app.add_option("--motor-silent-every", f.motor_silent_every_s,
+                 "the silence comes back likewise, s");
   app.add_option("--flood-every", f.flood_every_s, "the controller flood comes back likewise, s");
   app.add_option("--val-flood-every", f.val_flood_every_s, "the VAL flood comes back likewise, s");
   app.add_option("--fault-jitter", f.jitter_s,
-                 "each repeat (and each VAL closure after the first) starts up to this many s into its period, at random")
+                 "each repeat (and each VAL closure after the first) starts up to this many s into "
+                 "its period, at random")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--record", c.record_path, "write a gazecap 1 capture of both lines to this file (rx: to the daemon)");
   std::string command_log_path;

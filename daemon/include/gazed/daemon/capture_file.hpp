@@ -32,8 +32,11 @@ class CaptureFile {
   /// Creates or truncates `path`; the error text (strerror) when it cannot be opened.
   std::string open(const std::string& path);
   bool is_open() const { return fd_ >= 0; }
-  /// Writes `lines` (one or more whole lines) or none of them.
-  Change put(std::string_view lines);
+  /// Writes `lines` (one or more whole lines) or none of them. While failing, `note` (whole
+  /// lines saying what was lost) goes before them, in the same all-or-nothing write, and is not
+  /// counted as lost if it does not fit: a resumption needs room for both (no flapping on the
+  /// last few bytes of a disk).
+  Change put(std::string_view lines, std::string_view note = {});
   const Losses& losses() const { return losses_; }
 
  private:
