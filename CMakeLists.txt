@@ -34,6 +34,11 @@ endif()
 if(GAZED_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
+  # g++ warns that TSan does not model the std::atomic_thread_fence Asio's executor ops use:
+  # a note, not a finding of ours (the loop runs on one thread; the fences order nothing here).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-tsan)
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
