@@ -19,12 +19,6 @@ using e2e::json;
 
 constexpr long kLimitBytes = 32768;
 
-std::size_t count_of(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
-  return n;
-}
-
 TEST(DiskFull, ARecordingThatCannotBeWrittenPausesCountsAndResumesWhileStabilizing) {
   if (!std::filesystem::exists("/usr/bin/prlimit")) GTEST_SKIP() << "no /usr/bin/prlimit";
   e2e::TempDir dir;
