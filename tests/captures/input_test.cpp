@@ -4,6 +4,8 @@
 // (tools/gazereplay/include/gazed/replay/replay.hpp).
 #include "gazed/replay/replay.hpp"
 
+#include "gazed/config/load.hpp"
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -100,6 +102,30 @@ TEST_F(ReplayInput, ABadEventLineIsNamedByFileAndLine) {
   ASSERT_TRUE(err.has_value());
   EXPECT_NE(err->message.find(path + ":3: "), std::string::npos) << err->message;
   EXPECT_NE(err->message.find("port 0..3"), std::string::npos) << err->message;
+}
+
+// Found by replay_input_fuzz: a start_us header that is not a number reached std::stoll in
+// replay_virtual (gazereplay said only "stoll"). Now the load refuses it, naming the header;
+// replay_virtual, given such an Input anyway, throws the documented runtime_error.
+TEST_F(ReplayInput, AStartUsHeaderThatIsNotWholeMicrosecondsIsRefusedByName) {
+  for (const std::string bad :
+       {"\"", "x12", "12.5", "-3", "99999999999999999999", "1000000000000001"}) {
+    const std::string path = write("s.gazecap", "# gazecap 1\n# tool: gazed\n# start_us: " + bad +
+                                                    "\n0.001000 val rx \"C\"\n");
+    Input in;
+    const auto err = load_input({path}, {}, -1, in);
+    ASSERT_TRUE(err.has_value()) << bad;
+    EXPECT_NE(err->message.find(path + ": header start_us: \"" + bad + "\""), std::string::npos)
+        << err->message;
+  }
+  EXPECT_EQ(start_us_of("6742513482"), std::optional<std::int64_t>(6742513482));
+  EXPECT_EQ(start_us_of("0"), std::optional<std::int64_t>(0));
+  EXPECT_EQ(start_us_of(""), std::nullopt);
+  EXPECT_EQ(start_us_of(" 1"), std::nullopt);
+  Input forged;
+  forged.capture.header.push_back({"start_us", "stoll"});
+  const auto config = *config::parse_config("", "gazed.yaml").config;
+  EXPECT_THROW(replay_virtual(forged, config, {}), std::runtime_error);
 }
 
 // Two transcripts, the motor line's starting 1.5 s after midnight, VAL's 0.25 s before it: the

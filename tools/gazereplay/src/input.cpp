@@ -4,6 +4,7 @@
 #include "gazed/replay/replay.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -57,6 +58,14 @@ std::vector<Step> Input::steps() const {
   return out;
 }
 
+std::optional<std::int64_t> start_us_of(std::string_view value) {
+  std::int64_t v = 0;
+  const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), v);
+  if (ec != std::errc() || end != value.data() + value.size() || v < 0 || v > 1'000'000'000'000'000)
+    return std::nullopt;
+  return v;
+}
+
 std::optional<LoadError> load_input(const SocatInput& first, const std::vector<SocatInput>& more,
                                     double shutdown_at_s, Input& out) {
   out = Input{};
@@ -70,6 +79,10 @@ std::optional<LoadError> load_input(const SocatInput& first, const std::vector<S
     out.capture = p.capture;
     for (const auto& e : out.capture.events)
       out.has_ticks = out.has_ticks || e.event.kind == drivers::CaptureEventKind::tick;
+    // Found by replay_input_fuzz: "# start_us: x" reached std::stoll in replay_virtual.
+    if (const std::string us = out.header_value("start_us"); !us.empty() && !start_us_of(us))
+      return LoadError{first.path + ": header start_us: \"" + us +
+                       "\" is not whole microseconds (0 .. 10^15)"};
     const std::string cfg = out.header_value("config");
     if (!cfg.empty()) {
       const std::filesystem::path c(cfg);

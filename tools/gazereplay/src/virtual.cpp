@@ -33,7 +33,13 @@ std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config&
   // The live engine's clock: whole microseconds from start_us (the header gazed writes; 0 for
   // other inputs), so every time below is the very double the live engine was given.
   std::int64_t start_us = 0;
-  if (const std::string h = input.header_value("start_us"); !h.empty()) start_us = std::stoll(h);
+  if (const std::string h = input.header_value("start_us"); !h.empty()) {
+    const auto us = start_us_of(h);
+    if (!us)
+      throw std::runtime_error("header start_us: \"" + h +
+                               "\" is not whole microseconds (0 .. 10^15)");
+    start_us = *us;
+  }
   const auto abs_of = [&](double t_rel) { return static_cast<double>(start_us + std::llround(t_rel * 1e6)) / 1e6; };
   const auto rel_of = [&](double t_abs) { return static_cast<double>(std::llround(t_abs * 1e6) - start_us) / 1e6; };
   engine::Engine engine(setup, abs_of(0.0));

@@ -14,9 +14,11 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace gazed::replay {
@@ -54,6 +56,10 @@ struct SocatInput {
 struct LoadError {
   std::string message;
 };
+
+/// The "# start_us:" header gazed writes (the engine's clock at t = 0): whole microseconds in
+/// 0 .. 10^15 (31 years of monotonic time), or nullopt when the value is not one.
+std::optional<std::int64_t> start_us_of(std::string_view value);
 
 /// Reads a gazecap 1 capture, or a `socat -v -x` transcript (detected by its first line:
 /// "> YYYY/MM/DD ..." or "< ..."), plus optional further transcripts of the other line, merged
