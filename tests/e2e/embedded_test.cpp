@@ -1,13 +1,15 @@
 // gazed with no devices configured: its embedded simulator (PtyServer on its own thread) plays
 // VAL and the controller on ptys, a thread prints the ground truth, the Asio loop runs the
 // engine and the control socket: the three threads of one process (docs/daemon.md "The
-// simulator"). The tsan preset runs this test under ThreadSanitizer.
+// simulator"). And gazesim-serve: its world thread (PtyServer) and its status loop. The tsan
+// preset runs these under ThreadSanitizer (so they check that the threads work together and
+// stop, not the gaze error, which a sanitizer's slowdown changes).
 #include "harness.hpp"
 
 namespace gazed::e2e {
 namespace {
 
-TEST(Embedded, TheSimulatorThreadTheTruthPrinterAndTheLoopRunTogetherAndStop) {
+TEST(Threads, GazedWithItsEmbeddedSimulatorTruthPrinterAndLoopRunsAndStops) {
   TempDir dir;
   const std::string config =
       write_config(dir,
@@ -39,8 +41,23 @@ TEST(Embedded, TheSimulatorThreadTheTruthPrinterAndTheLoopRunTogetherAndStop) {
   ASSERT_TRUE(j.is_object()) << out;
   EXPECT_GT(j["commands_sent"].get<int>(), 100) << j.dump();
   EXPECT_EQ(j["faults"].get<int>(), 0) << j.dump();
-  // On target after the start-up slew: well within TR394's 1.4° (the clean e2e run: 0.034°).
-  EXPECT_LT(j["rms_deg"].get<double>(), 0.5) << j.dump();
+  EXPECT_TRUE(std::isfinite(j["rms_deg"].get<double>())) << j.dump();
+}
+
+TEST(Threads, GazesimServeWithItsStatusLoopServesGazedAndStops) {
+  TempDir dir;
+  // A status line every 0.5 s (harness.hpp): the main thread reads the world's figures while it
+  // runs.
+  Sim sim(dir, {"--scenario", "circle", "--seed", "2", "--duration", "20"});
+  Gazed gazed(dir, write_config(dir, "stabilization:\n  target_lab_mm: [2140, -170, 805]\n"), sim);
+  ASSERT_TRUE(gazed.wait_socket()) << gazed.process().err();
+  sim.wait_until(6.0);
+  EXPECT_EQ(gazed.state(), "stabilizing");
+  EXPECT_EQ(gazed.terminate(5.0), std::optional<int>(0)) << gazed.process().err();
+  const json s = sim.finish();
+  EXPECT_GT(s["commands_sent"].get<int>(), 100) << s.dump();
+  EXPECT_EQ(s["host_overflows"].get<int>(), 0);
+  EXPECT_GE(count_of(sim.process().err(), "gaze error"), 8u) << "the status loop did not run";
 }
 
 }  // namespace

@@ -128,6 +128,13 @@ class Process {
   std::string out_path_, err_path_;
 };
 
+/// How many times `what` occurs in `text` (a log's messages).
+inline std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
 /// Polls `cond` every 5 ms until it holds or timeout_s passes.
 inline bool eventually(double timeout_s, const std::function<bool()>& cond) {
   const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);

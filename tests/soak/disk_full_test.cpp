@@ -87,14 +87,14 @@ TEST(DiskFull, ARecordingThatCannotBeWrittenPausesCountsAndResumesWhileStabilizi
 
   // Said once each way.
   const std::string log = gazed.err();
-  EXPECT_EQ(count_of(log, ": cannot write ("), 1u) << log;
-  EXPECT_EQ(count_of(log, ": writing again;"), 1u) << log;
+  EXPECT_EQ(e2e::count_of(log, ": cannot write ("), 1u) << log;
+  EXPECT_EQ(e2e::count_of(log, ": writing again;"), 1u) << log;
   // Whole lines only: the capture parses, and says where lines are missing.
   const std::string text = e2e::read_text(capture);
   const auto parsed = drivers::parse_capture(text);
   EXPECT_TRUE(parsed.ok()) << (parsed.error ? parsed.error->message : "") << " line "
                            << (parsed.error ? parsed.error->line : 0);
-  EXPECT_EQ(count_of(text, "lost so far: record.path could not be written"), 1u);
+  EXPECT_EQ(e2e::count_of(text, "lost so far: record.path could not be written"), 1u);
   EXPECT_FALSE(parsed.capture.records.empty());
   // And the head was on target throughout (the simulator's ground truth from 5 s on).
   const json s = sim.finish();

@@ -238,7 +238,7 @@ TEST(Soak, EveryFaultAtRandomTimesWithReloadsModeSwitchesAndClients) {
   // Stalls: each the watchdog's stop ("no valid VAL sample for 150 ms"), and within 300 ms
   // at the controller (stall_stops_ms, one per stall). The watchdog may also fire on a run of
   // damaged or refused frames outside the stalls (reported, not a failure).
-  const std::size_t watchdog_stops = count_of(log, "no valid VAL sample for 150 ms");
+  const std::size_t watchdog_stops = e2e::count_of(log, "no valid VAL sample for 150 ms");
   EXPECT_GE(watchdog_stops, periods) << log;
   const json& stops = s["stall_stops_ms"];
   double worst_stop_ms = 0;
