@@ -248,12 +248,17 @@ TEST(Soak, EveryFaultAtRandomTimesWithReloadsModeSwitchesAndClients) {
     stopped_in_time += ms.get<double>() >= 0 && ms.get<double>() <= 300.0;
   }
   EXPECT_EQ(stopped_in_time, stops.size()) << stops.dump();
-  // Silences: each detected (a reply timeout) and recovered (a Q probe answered after it).
+  // Silences: each detected (a reply timeout) and recovered (a Q probe answered after it). A
+  // flood's FAULT renewed by gazed's own commands meeting the buffer it filled can need one
+  // more probe (the hour's run: 125 recoveries for 120 silences and 120 floods, 5 FAULTs seen
+  // twice): at most one per flood.
   const json& motor = st["counters"]["motor"];
-  EXPECT_EQ(motor["recovered"].get<std::uint64_t>(), inj["motor_silences"].get<std::uint64_t>())
+  const std::uint64_t silences = inj["motor_silences"].get<std::uint64_t>();
+  EXPECT_GE(motor["recovered"].get<std::uint64_t>(), silences) << motor.dump();
+  EXPECT_LE(motor["recovered"].get<std::uint64_t>(),
+            silences + inj["controller_floods"].get<std::uint64_t>())
       << motor.dump();
-  EXPECT_GE(motor["reply_timeout"].get<std::uint64_t>(),
-            inj["motor_silences"].get<std::uint64_t>());
+  EXPECT_GE(motor["reply_timeout"].get<std::uint64_t>(), silences);
   // Controller floods: each a FAULT gazed saw and cleared.
   EXPECT_GE(st["motor_faults"].get<std::uint64_t>(), inj["controller_floods"].get<std::uint64_t>())
       << st.dump();
