@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -39,8 +40,14 @@ inline std::string read_text(const std::string& path) {
 /// (its path is printed), removed otherwise.
 class TempDir {
  public:
+  /// Under $GAZED_E2E_TMP when it is set (scripts/soak: a parent of its own, out of reach of
+  /// whatever clears /tmp during an hour's run), else the system's temporary folder.
   explicit TempDir(const std::string& prefix) {
-    std::string tmpl = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+    const char* parent = std::getenv("GAZED_E2E_TMP");
+    const std::filesystem::path base = parent != nullptr && *parent != 0
+                                           ? std::filesystem::path(parent)
+                                           : std::filesystem::temp_directory_path();
+    std::string tmpl = (base / (prefix + "-XXXXXX")).string();
     if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
     path_ = tmpl;
   }

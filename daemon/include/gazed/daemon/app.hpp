@@ -3,6 +3,7 @@
 // engine's deadline timer, signals, the control socket, sd_notify). No blocking call on it.
 
 #include "gazed/config/config.hpp"
+#include "gazed/daemon/capture_file.hpp"
 #include "gazed/daemon/control_server.hpp"
 #include "gazed/daemon/instance.hpp"
 #include "gazed/daemon/notify.hpp"
@@ -113,7 +114,7 @@ class App {
   boost::asio::steady_timer exit_timer_;
   boost::asio::signal_set signals_;
   std::shared_ptr<serial::ChunkRecorder> recorder_;
-  std::unique_ptr<std::ofstream> capture_file_;
+  std::unique_ptr<CaptureFile> capture_file_;
   /// The phase STATUS= last described; nullopt before READY.
   std::optional<Phase> notified_phase_;
   control::Method notified_mode_{};
