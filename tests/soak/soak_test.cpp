@@ -265,18 +265,21 @@ TEST(Soak, EveryFaultAtRandomTimesWithReloadsModeSwitchesAndClients) {
   EXPECT_GE(s["flood_overflows"].get<std::uint64_t>(),
             11 * inj["controller_floods"].get<std::uint64_t>());
   // VAL lines: every frame sent (the floods' too) reached gazed's decoder and was counted,
-  // taken or refused. Damaged frames may merge with the next (a flipped or cut CR LF) or
+  // taken or refused (by the codec, the speed or acceleration gate, or held and refused by the
+  // residual gate: `inconsistent`; one still held at the status request may be missing).
+  // Damaged frames may merge with the next (a flipped or cut CR LF) or
   // split (a flip making an LF), a garbage burst may add a line; a frame in the pty at a
   // closure may be lost.
   const json& val = st["counters"]["val"];
   const double counted =
       val["frames"].get<double>() + static_cast<double>(e2e::sum_of(val["rejects"])) +
-      val.value("implausible_motion", 0.0) + val.value("implausible_acceleration", 0.0);
+      val.value("implausible_motion", 0.0) + val.value("implausible_acceleration", 0.0) +
+      val.value("inconsistent", 0.0);
   const double sent = s["val_frames"].get<double>() + inj["flood_frames"].get<double>();
   const double damaged = inj["corrupted_frames"].get<double>() +
                          inj["truncated_frames"].get<double>() +
                          inj["garbage_bursts"].get<double>();
-  EXPECT_GE(counted, sent - damaged - 3 * inj["val_closures"].get<double>())
+  EXPECT_GE(counted, sent - damaged - 3 * inj["val_closures"].get<double>() - 1)
       << val.dump() << s.dump();
   EXPECT_LE(counted, sent + damaged + 2 * inj["garbage_bursts"].get<double>())
       << val.dump() << s.dump();
