@@ -22,45 +22,51 @@ bool can_answer(MotorCommand::Kind kind, Axis axis, const MotorReply& r) {
   switch (kind) {
     case MotorCommand::Kind::velocity:
     case MotorCommand::Kind::slew:
-      return r.kind == K::ack || r.kind == K::error_syntax || r.kind == K::error_range || r.kind == K::error_fault;
+      return r.kind == K::ack || r.kind == K::error_syntax || r.kind == K::error_range ||
+             r.kind == K::error_fault;
     case MotorCommand::Kind::position:
-      return (r.kind == K::position && r.axis == axis) || r.kind == K::error_syntax || r.kind == K::error_fault;
+      return (r.kind == K::position && r.axis == axis) || r.kind == K::error_syntax ||
+             r.kind == K::error_fault;
     case MotorCommand::Kind::query:
       return r.kind == K::state || r.kind == K::error_syntax || r.kind == K::error_fault;
-    case MotorCommand::Kind::stop:
-      return r.kind == K::ack || r.kind == K::error_syntax;
+    case MotorCommand::Kind::stop: return r.kind == K::ack || r.kind == K::error_syntax;
   }
   return false;
 }
 
-bool is_motion(MotorCommand::Kind k) { return k == MotorCommand::Kind::velocity || k == MotorCommand::Kind::slew; }
+bool is_motion(MotorCommand::Kind k) {
+  return k == MotorCommand::Kind::velocity || k == MotorCommand::Kind::slew;
+}
 
 }  // namespace
 
 std::optional<std::string> validate(const MotorLinkConfig& c) {
   if (c.axes.empty()) return std::string("motor link: axes is empty");
   if (c.buffer_size < 1 || c.buffer_size > MotorLink::kMaxBufferSize) {
-    return "motor link: buffer_size must be in [1, " + std::to_string(MotorLink::kMaxBufferSize) + "], got " +
-           std::to_string(c.buffer_size);
+    return "motor link: buffer_size must be in [1, " + std::to_string(MotorLink::kMaxBufferSize) +
+           "], got " + std::to_string(c.buffer_size);
   }
   if (c.window < 1 || c.window > c.buffer_size) {
-    return "motor link: window must be in [1, buffer_size = " + std::to_string(c.buffer_size) + "], got " +
-           std::to_string(c.window);
+    return "motor link: window must be in [1, buffer_size = " + std::to_string(c.buffer_size) +
+           "], got " + std::to_string(c.window);
   }
   // A live controller empties a full buffer in buffer_size * 5 ms; 50 ms more covers a command
   // and its reply on a 9600-baud wire.
   const double min_timeout_s = c.buffer_size * kMotorCommandPeriodS + 0.05;
-  if (!std::isfinite(c.reply_timeout_s) || c.reply_timeout_s < min_timeout_s || c.reply_timeout_s > 60) {
-    return "motor link: reply_timeout_s must be in [" + std::to_string(min_timeout_s) + ", 60], got " +
-           std::to_string(c.reply_timeout_s);
+  if (!std::isfinite(c.reply_timeout_s) || c.reply_timeout_s < min_timeout_s ||
+      c.reply_timeout_s > 60) {
+    return "motor link: reply_timeout_s must be in [" + std::to_string(min_timeout_s) +
+           ", 60], got " + std::to_string(c.reply_timeout_s);
   }
   if (!std::isfinite(c.position_period_s) || c.position_period_s < 0 ||
       (c.position_period_s > 0 && c.position_period_s < 0.005)) {
     return "motor link: position_period_s must be 0 (off) or at least 0.005, got " +
            std::to_string(c.position_period_s);
   }
-  if (!positive_finite_below(c.limits.tilt_deg, 360.0)) return "motor link: limits.tilt_deg must be in (0, 360)";
-  if (!positive_finite_below(c.limits.pan_deg, 360.0)) return "motor link: limits.pan_deg must be in (0, 360)";
+  if (!positive_finite_below(c.limits.tilt_deg, 360.0))
+    return "motor link: limits.tilt_deg must be in (0, 360)";
+  if (!positive_finite_below(c.limits.pan_deg, 360.0))
+    return "motor link: limits.pan_deg must be in (0, 360)";
   if (!positive_finite_below(c.limits.velocity_dps, kMotorValueLimit)) {
     return "motor link: limits.velocity_dps must be in (0, 100000)";
   }
@@ -93,8 +99,9 @@ std::optional<std::string> MotorLink::retune(double position_period_s, const Lin
   for (Axis a : kAxes) {
     Motion& m = motion_[axis_index(a)];
     if (!m.pending) continue;
-    const std::int64_t limit = m.kind == MotorCommand::Kind::velocity ? velocity_limit_thousandths_
-                                                                      : angle_limit_thousandths_[axis_index(a)];
+    const std::int64_t limit = m.kind == MotorCommand::Kind::velocity
+                                   ? velocity_limit_thousandths_
+                                   : angle_limit_thousandths_[axis_index(a)];
     m.thousandths = std::clamp(m.thousandths, -limit, limit);
   }
   return std::nullopt;
@@ -153,7 +160,8 @@ double MotorLink::slew_destination_deg(Axis axis, double angle_deg, bool* clampe
 MotorRequest MotorLink::queue_motion(Axis axis, MotorCommand::Kind kind, std::int64_t thousandths) {
   Motion& m = motion_[axis_index(axis)];
   const Velocity& v = velocity_[axis_index(axis)];
-  if (kind == MotorCommand::Kind::velocity && config_.suppress_repeats && v.known && v.thousandths == thousandths) {
+  if (kind == MotorCommand::Kind::velocity && config_.suppress_repeats && v.known &&
+      v.thousandths == thousandths) {
     if (m.pending) {  // an unsent change is overtaken by a return to the velocity in effect
       m.pending = false;
       events_.add(MotorLinkEvent::velocity_replaced);
@@ -285,17 +293,10 @@ std::optional<MotorLine> MotorLink::poll(double now_s) {
   if (best == none) return std::nullopt;
   switch (next.kind) {
     case MotorCommand::Kind::velocity:
-    case MotorCommand::Kind::slew:
-      motion_[axis_index(next.axis)].pending = false;
-      break;
-    case MotorCommand::Kind::position:
-      position_[axis_index(next.axis)].pending = false;
-      break;
-    case MotorCommand::Kind::query:
-      query_.pending = false;
-      break;
-    case MotorCommand::Kind::stop:
-      break;
+    case MotorCommand::Kind::slew: motion_[axis_index(next.axis)].pending = false; break;
+    case MotorCommand::Kind::position: position_[axis_index(next.axis)].pending = false; break;
+    case MotorCommand::Kind::query: query_.pending = false; break;
+    case MotorCommand::Kind::stop: break;
   }
   return send(next);
 }
@@ -311,7 +312,8 @@ void MotorLink::predict_execution_s(double now_s, const std::array<std::size_t, 
   for (std::size_t k = 0; k < in_flight_size_; ++k) {
     const Sent& s = in_flight_[(in_flight_head_ + k) % in_flight_.size()];
     previous = timing_.execution_after(s.arrival_s, previous);
-    const bool long_answer = s.kind == MotorCommand::Kind::position || s.kind == MotorCommand::Kind::query;
+    const bool long_answer =
+        s.kind == MotorCommand::Kind::position || s.kind == MotorCommand::Kind::query;
     answered_s[n++] = previous + (long_answer ? 12.0 : 3.0) * byte_s;
   }
   double line_free = timing_.line_free_s();
@@ -379,7 +381,8 @@ std::optional<MotorLinkReport> MotorLink::enter_fault(const Sent& answered, cons
   events_.add(MotorLinkEvent::fault_entered);
   MotorLinkReport r;
   r.kind = MotorLinkReport::Kind::fault;
-  r.command = MotorCommand{answered.kind, answered.axis, static_cast<double>(answered.thousandths) / 1000.0};
+  r.command = MotorCommand{answered.kind, answered.axis,
+                           static_cast<double>(answered.thousandths) / 1000.0};
   r.reply = reply;
   r.sent_s = answered.sent_s;
   r.received_s = now_s;
@@ -396,7 +399,8 @@ std::optional<MotorLinkReport> MotorLink::handle_reply(const MotorReply& reply, 
   }
   const Sent answered = oldest();
   MotorLinkReport report;
-  report.command = MotorCommand{answered.kind, answered.axis, static_cast<double>(answered.thousandths) / 1000.0};
+  report.command = MotorCommand{answered.kind, answered.axis,
+                                static_cast<double>(answered.thousandths) / 1000.0};
   report.reply = reply;
   report.sent_s = answered.sent_s;
   report.received_s = now_s;
@@ -465,7 +469,8 @@ std::optional<MotorLinkReport> MotorLink::handle_reply(const MotorReply& reply, 
 
 // ---------------------------------------------------------------------------------------------
 
-MotorLinkConfig MotorLinks::config_for(MotorTopology topology, const MotorLinkConfig& base, std::size_t line) {
+MotorLinkConfig MotorLinks::config_for(MotorTopology topology, const MotorLinkConfig& base,
+                                       std::size_t line) {
   MotorLinkConfig c = base;
   c.axes = topology == MotorTopology::shared_line ? AxisSet::all() : AxisSet::only(kAxes[line]);
   return c;

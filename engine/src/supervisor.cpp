@@ -276,7 +276,8 @@ void Supervisor::begin_aim(double t_s, bool at_start) {
   if (at_start) {
     bool on_target = true;
     for (std::size_t i = 0; i < 3; ++i)
-      on_target &= readback_s_[i] >= 0 && std::abs(kin_deg[i] + offsets_deg_[i] - present[i]) <= kOnTargetDeg;
+      on_target &= readback_s_[i] >= 0 &&
+                   std::abs(kin_deg[i] + offsets_deg_[i] - present[i]) <= kOnTargetDeg;
     if (on_target) {
       parts_.stabilizer.set_motor_angles(
           kin::HeadAngles{kin::deg_to_rad(present[0] - offsets_deg_[0]),

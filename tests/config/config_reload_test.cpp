@@ -33,7 +33,8 @@ TEST(ConfigReload, ReloadableChangesAreAcceptedAndListed) {
   const Config running = defaults();
   const Config candidate = load(
       "stabilization:\n  mode: differencing\n  target_lab_mm: [2000, -170, 805]\n"
-      "  pid: {tilt: {kp: 2}}\nwatchdog: {stream_timeout_ms: 300}\nmotors: {limits: {velocity_dps: 60}}\n");
+      "  pid: {tilt: {kp: 2}}\nwatchdog: {stream_timeout_ms: 300}\nmotors: {limits: {velocity_dps: "
+      "60}}\n");
   const ReloadDecision d = check_reload(running, candidate);
   EXPECT_TRUE(d.accepted);
   EXPECT_TRUE(d.refusals.empty());
@@ -61,20 +62,23 @@ TEST(ConfigReload, ANonReloadableChangeRefusesTheWholeFile) {
   ASSERT_EQ(d.changes.size(), 2u);  // both listed, neither applied
   ASSERT_EQ(d.refusals.size(), 1u);
   EXPECT_EQ(d.refusals[0],
-            "val.device: \"/dev/ttyS0\" -> \"/dev/ttyS1\" is not reloadable (restart gazed to change it)");
+            "val.device: \"/dev/ttyS0\" -> \"/dev/ttyS1\" is not reloadable (restart gazed to "
+            "change it)");
 }
 
 TEST(ConfigReload, TheSocketAndTheHeadNeedARestart) {
   const Config running = defaults();
-  for (const char* text : {"control: {socket: /run/gazed/other.sock}\n", "control: {socket_mode: 0600}\n",
-                           "head: {tool: [0, 0, 100, 90, -90, 0]}\n", "head: {profile: tr259}\n",
-                           "val: {protocol: probocom}\n", "motors: {in_flight: 1}\n",
-                           "realtime: {lock_memory: true}\n"}) {
+  for (const char* text :
+       {"control: {socket: /run/gazed/other.sock}\n", "control: {socket_mode: 0600}\n",
+        "head: {tool: [0, 0, 100, 90, -90, 0]}\n", "head: {profile: tr259}\n",
+        "val: {protocol: probocom}\n", "motors: {in_flight: 1}\n",
+        "realtime: {lock_memory: true}\n"}) {
     const ReloadDecision d = check_reload(running, load(text));
     EXPECT_FALSE(d.accepted) << text;
     EXPECT_EQ(d.refusals.size(), 1u) << text;
   }
-  const ReloadDecision tool = check_reload(running, load("head: {tool: [0, 0, 100, 90, -90, 0]}\n"));
+  const ReloadDecision tool =
+      check_reload(running, load("head: {tool: [0, 0, 100, 90, -90, 0]}\n"));
   ASSERT_EQ(tool.changes.size(), 1u);
   EXPECT_EQ(tool.changes[0].old_value, "nulltool");
   EXPECT_EQ(tool.changes[0].new_value, "[0, 0, 100, 90, -90, 0]");
@@ -85,17 +89,48 @@ TEST(ConfigReload, TheSocketAndTheHeadNeedARestart) {
 // restart; what the Engine reads (rates, limits, gains, target, watchdog) may change at a
 // sample boundary, and Engine::reload applies each of those (tests/daemon/engine_test.cpp).
 TEST(ConfigReload, ThePolicyIsAsDocumented) {
-  const std::set<std::string> restart{
-      "val.device", "val.baud", "val.data_bits", "val.parity", "val.stop_bits", "val.flow_control",
-      "val.reopen_backoff_ms", "val.protocol", "val.reply_timeout_ms",
-      "motors.device", "motors.tilt", "motors.left", "motors.right", "motors.baud",
-      "motors.data_bits", "motors.parity", "motors.stop_bits", "motors.flow_control",
-      "motors.reopen_backoff_ms", "motors.buffer_size", "motors.in_flight", "motors.reply_timeout_ms",
-      "head.profile", "head.tool", "arm.model", "arm.dh", "arm.base", "arm.t6",
-      "control.socket", "control.socket_mode", "control.max_line_bytes", "control.max_clients",
-      "control.max_watch_hz", "record.path", "log.level", "log.status_interval_s", "calibration.path",
-      "realtime.sched_fifo_priority", "realtime.lock_memory",
-      "simulator.scenario", "simulator.seed", "simulator.motor_lag_ms"};
+  const std::set<std::string> restart{"val.device",
+                                      "val.baud",
+                                      "val.data_bits",
+                                      "val.parity",
+                                      "val.stop_bits",
+                                      "val.flow_control",
+                                      "val.reopen_backoff_ms",
+                                      "val.protocol",
+                                      "val.reply_timeout_ms",
+                                      "motors.device",
+                                      "motors.tilt",
+                                      "motors.left",
+                                      "motors.right",
+                                      "motors.baud",
+                                      "motors.data_bits",
+                                      "motors.parity",
+                                      "motors.stop_bits",
+                                      "motors.flow_control",
+                                      "motors.reopen_backoff_ms",
+                                      "motors.buffer_size",
+                                      "motors.in_flight",
+                                      "motors.reply_timeout_ms",
+                                      "head.profile",
+                                      "head.tool",
+                                      "arm.model",
+                                      "arm.dh",
+                                      "arm.base",
+                                      "arm.t6",
+                                      "control.socket",
+                                      "control.socket_mode",
+                                      "control.max_line_bytes",
+                                      "control.max_clients",
+                                      "control.max_watch_hz",
+                                      "record.path",
+                                      "log.level",
+                                      "log.status_interval_s",
+                                      "calibration.path",
+                                      "realtime.sched_fifo_priority",
+                                      "realtime.lock_memory",
+                                      "simulator.scenario",
+                                      "simulator.seed",
+                                      "simulator.motor_lag_ms"};
   std::set<std::string> seen;
   for (const ParamInfo& p : parameters()) {
     EXPECT_EQ(p.reloadable, !restart.contains(p.path)) << p.path;
@@ -108,49 +143,92 @@ TEST(ConfigReload, EveryDeclaredFieldTakesPartInTheDiff) {
   // Change one key at a time through YAML; the diff names exactly that key.
   const Config base = defaults();
   const std::map<std::string, std::string> other_value{
-      {"val.device", "/dev/ttyS9"}, {"val.baud", "19200"}, {"val.data_bits", "7"},
-      {"val.parity", "odd"}, {"val.stop_bits", "2"}, {"val.flow_control", "rtscts"},
-      {"val.reopen_backoff_ms", "[100, 6000]"}, {"val.protocol", "probocom"}, {"val.poll_hz", "10"},
-      {"val.reply_timeout_ms", "200"}, {"motors.device", "/dev/ttyS8"}, {"motors.baud", "4800"},
-      {"motors.data_bits", "5"}, {"motors.parity", "even"}, {"motors.stop_bits", "2"},
-      {"motors.flow_control", "xonxoff"}, {"motors.reopen_backoff_ms", "[10, 5000]"},
-      {"motors.buffer_size", "9"}, {"motors.in_flight", "1"}, {"motors.readback_hz", "0"},
-      {"motors.reply_timeout_ms", "100"}, {"motors.limits.tilt_deg", "[-40, 30]"},
-      {"motors.limits.pan_deg", "[-61, 60]"}, {"motors.limits.velocity_dps", "89.5"},
-      {"motors.limits.acceleration_dps2", "200"}, {"motors.delay_ms", "0"},
-      {"head.profile", "tr394-text"}, {"head.tool", "flange_tool"}, {"arm.model", "puma560"},
-      {"arm.base", "[0, 0, 10, 0, 0, 0]"}, {"arm.t6", "[0, 0, 0, 0, 0, 0]"}, {"stabilization.mode", "jacobian"},
+      {"val.device", "/dev/ttyS9"},
+      {"val.baud", "19200"},
+      {"val.data_bits", "7"},
+      {"val.parity", "odd"},
+      {"val.stop_bits", "2"},
+      {"val.flow_control", "rtscts"},
+      {"val.reopen_backoff_ms", "[100, 6000]"},
+      {"val.protocol", "probocom"},
+      {"val.poll_hz", "10"},
+      {"val.reply_timeout_ms", "200"},
+      {"motors.device", "/dev/ttyS8"},
+      {"motors.baud", "4800"},
+      {"motors.data_bits", "5"},
+      {"motors.parity", "even"},
+      {"motors.stop_bits", "2"},
+      {"motors.flow_control", "xonxoff"},
+      {"motors.reopen_backoff_ms", "[10, 5000]"},
+      {"motors.buffer_size", "9"},
+      {"motors.in_flight", "1"},
+      {"motors.readback_hz", "0"},
+      {"motors.reply_timeout_ms", "100"},
+      {"motors.limits.tilt_deg", "[-40, 30]"},
+      {"motors.limits.pan_deg", "[-61, 60]"},
+      {"motors.limits.velocity_dps", "89.5"},
+      {"motors.limits.acceleration_dps2", "200"},
+      {"motors.delay_ms", "0"},
+      {"head.profile", "tr394-text"},
+      {"head.tool", "flange_tool"},
+      {"arm.model", "puma560"},
+      {"arm.base", "[0, 0, 10, 0, 0, 0]"},
+      {"arm.t6", "[0, 0, 0, 0, 0, 0]"},
+      {"stabilization.mode", "jacobian"},
       {"stabilization.target_lab_mm", "[2140, -170, 806]"},
-      {"stabilization.target_velocity_lab_mm_s", "[0, 0, 1]"}, {"stabilization.window", "11"},
-      {"stabilization.send_every", "1"}, {"stabilization.pid.tilt.kp", "1.4"},
-      {"stabilization.pid.tilt.ki", "0"}, {"stabilization.pid.tilt.kd", "0"},
-      {"stabilization.pid.tilt.c", "0.9"}, {"stabilization.pid.tilt.kg", "1"},
-      {"stabilization.pid.pan.kp", "1.1"}, {"stabilization.pid.pan.ki", "0.2"},
-      {"stabilization.pid.pan.kd", "0.4"}, {"stabilization.pid.pan.c", "0.5"},
-      {"stabilization.pid.pan.kg", "0.6"}, {"stabilization.pid_input", "velocity_error"},
-      {"stabilization.bumpless_tau_ms", "0"}, {"stabilization.restart_gap_ms", "1000"},
+      {"stabilization.target_velocity_lab_mm_s", "[0, 0, 1]"},
+      {"stabilization.window", "11"},
+      {"stabilization.send_every", "1"},
+      {"stabilization.pid.tilt.kp", "1.4"},
+      {"stabilization.pid.tilt.ki", "0"},
+      {"stabilization.pid.tilt.kd", "0"},
+      {"stabilization.pid.tilt.c", "0.9"},
+      {"stabilization.pid.tilt.kg", "1"},
+      {"stabilization.pid.pan.kp", "1.1"},
+      {"stabilization.pid.pan.ki", "0.2"},
+      {"stabilization.pid.pan.kd", "0.4"},
+      {"stabilization.pid.pan.c", "0.5"},
+      {"stabilization.pid.pan.kg", "0.6"},
+      {"stabilization.pid_input", "velocity_error"},
+      {"stabilization.bumpless_tau_ms", "0"},
+      {"stabilization.restart_gap_ms", "1000"},
       {"stabilization.range_margin_deg", "0"},
       {"stabilization.residual_gate_deg", "0.2"},
-      {"stabilization.predictive.position.alpha", "0.6"}, {"stabilization.predictive.position.beta", "0.2"},
-      {"stabilization.predictive.position.gamma", "0"}, {"stabilization.predictive.rotation.alpha", "0.7"},
-      {"stabilization.predictive.rotation.beta", "0.3"}, {"stabilization.predictive.rotation.gamma", "0.01"},
-      {"stabilization.predictive.readback_gain", "0.5"}, {"stabilization.predictive.send_every", "4"},
-      {"stabilization.predictive.feedback_gain_per_s", "0"}, {"watchdog.stream_timeout_ms", "300"},
-      {"control.socket", "/run/g.sock"}, {"control.socket_mode", "0666"},
-      {"control.max_line_bytes", "256"}, {"control.max_clients", "1"}, {"control.max_watch_hz", "1"},
-      {"record.path", "/tmp/x.gazecap"}, {"log.level", "warn"}, {"log.status_interval_s", "1"},
-      {"calibration.path", "/tmp/cal.yaml"}, {"realtime.sched_fifo_priority", "10"},
-      {"realtime.lock_memory", "true"}, {"simulator.scenario", "random"}, {"simulator.seed", "0"},
+      {"stabilization.predictive.position.alpha", "0.6"},
+      {"stabilization.predictive.position.beta", "0.2"},
+      {"stabilization.predictive.position.gamma", "0"},
+      {"stabilization.predictive.rotation.alpha", "0.7"},
+      {"stabilization.predictive.rotation.beta", "0.3"},
+      {"stabilization.predictive.rotation.gamma", "0.01"},
+      {"stabilization.predictive.readback_gain", "0.5"},
+      {"stabilization.predictive.send_every", "4"},
+      {"stabilization.predictive.feedback_gain_per_s", "0"},
+      {"watchdog.stream_timeout_ms", "300"},
+      {"control.socket", "/run/g.sock"},
+      {"control.socket_mode", "0666"},
+      {"control.max_line_bytes", "256"},
+      {"control.max_clients", "1"},
+      {"control.max_watch_hz", "1"},
+      {"record.path", "/tmp/x.gazecap"},
+      {"log.level", "warn"},
+      {"log.status_interval_s", "1"},
+      {"calibration.path", "/tmp/cal.yaml"},
+      {"realtime.sched_fifo_priority", "10"},
+      {"realtime.lock_memory", "true"},
+      {"simulator.scenario", "random"},
+      {"simulator.seed", "0"},
       {"simulator.motor_lag_ms", "0"}};
   for (const ParamInfo& p : parameters()) {
-    if (p.path == "motors.tilt" || p.path == "motors.left" || p.path == "motors.right" || p.path == "arm.dh")
+    if (p.path == "motors.tilt" || p.path == "motors.left" || p.path == "motors.right" ||
+        p.path == "arm.dh")
       continue;  // below
     const auto it = other_value.find(p.path);
     ASSERT_NE(it, other_value.end()) << p.path << " has no test value";
     // Build nested YAML from the dotted path.
     std::string yaml, close;
     std::string_view rest = p.path;
-    for (std::size_t dot; (dot = rest.find('.')) != std::string_view::npos; rest.remove_prefix(dot + 1)) {
+    for (std::size_t dot; (dot = rest.find('.')) != std::string_view::npos;
+         rest.remove_prefix(dot + 1)) {
       yaml += std::string(rest.substr(0, dot)) + ": {";
       close += "}";
     }

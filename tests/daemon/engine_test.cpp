@@ -545,8 +545,9 @@ TEST(AccelerationGate, TheEngineRefusesAFlippedFrameAndTakesARealSuddenMoveOnThe
   ASSERT_TRUE(s.last_sample.has_value());
   EXPECT_NEAR(s.last_sample->loc_val[1], -98 + 3.8 * 30, 1e-9);
   const kin::Loc last = kin::Loc::from_val(s.last_sample->loc_val);
-  const kin::Mat3 turned = kin::lab_from_tool_rotation(0, kin::deg_to_rad(-90), 0).transpose() *
-                           kin::lab_from_tool_rotation(last.o - kin::deg_to_rad(-6.4), last.a, last.t);
+  const kin::Mat3 turned =
+      kin::lab_from_tool_rotation(0, kin::deg_to_rad(-90), 0).transpose() *
+      kin::lab_from_tool_rotation(last.o - kin::deg_to_rad(-6.4), last.a, last.t);
   EXPECT_NEAR(kin::rad_to_deg(Eigen::AngleAxisd(turned).angle()), 6.0, 1e-6);
 }
 

@@ -50,7 +50,8 @@ TEST(MotorLinkConfig, ValidationNamesTheBadParameter) {
   bad([](MotorLinkConfig& c) { c.window = 0; }, "window");
   bad([](MotorLinkConfig& c) { c.window = 9; }, "window");
   bad([](MotorLinkConfig& c) { c.buffer_size = 0; }, "buffer_size");
-  bad([](MotorLinkConfig& c) { c.reply_timeout_s = 0.05; }, "reply_timeout_s");  // < 8 * 5 ms + 50 ms
+  bad([](MotorLinkConfig& c) { c.reply_timeout_s = 0.05; },
+      "reply_timeout_s");  // < 8 * 5 ms + 50 ms
   bad([](MotorLinkConfig& c) { c.reply_timeout_s = NAN; }, "reply_timeout_s");
   bad([](MotorLinkConfig& c) { c.position_period_s = -1; }, "position_period_s");
   bad([](MotorLinkConfig& c) { c.limits.velocity_dps = 0; }, "velocity_dps");
@@ -149,7 +150,8 @@ TEST(MotorLink, ValuesAreClampedToTheLimitsAndNonFiniteOnesRefused) {
   link.set_velocity(Axis::tilt, -89.9996);  // within it: rounds to the limit, not beyond
   EXPECT_EQ(drain(link, 0), (Lines{"VT -90.000\r"}));
   EXPECT_EQ(link.events()[MotorLinkEvent::velocity_clamped], 3U);
-  for (double v : {std::nan(""), std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()}) {
+  for (double v : {std::nan(""), std::numeric_limits<double>::infinity(),
+                   -std::numeric_limits<double>::infinity()}) {
     EXPECT_EQ(link.set_velocity(Axis::left, v), MotorRequest::refused);
     EXPECT_EQ(link.slew_to(Axis::left, v), MotorRequest::refused);
   }
@@ -225,7 +227,7 @@ TEST(MotorLink, E3MeansFaultAndStopDiscardsTheQueueAndGoesOutWhenASlotFrees) {
   // One slot is free (VL is still unanswered): S goes at once, then nothing until its K.
   EXPECT_EQ(drain(link, 0.01), (Lines{"S\r"}));
   EXPECT_EQ(link.state(), MotorLinkState::stopping);
-  link.set_velocity(Axis::right, 5);  // after stop(): kept, sent after the K
+  link.set_velocity(Axis::right, 5);                   // after stop(): kept, sent after the K
   EXPECT_TRUE(answer(link, "E3\r\n", 0.015).empty());  // VL's answer: the stop handles it
   EXPECT_TRUE(drain(link, 0.015).empty());
   EXPECT_TRUE(answer(link, "K\r\n", 0.02).empty());
@@ -405,17 +407,18 @@ struct ControllerModel {
         slewing = {};
         return reply({MotorReply::Kind::ack});
       case K::velocity:
-        if (!std::isfinite(c.value) || std::fabs(c.value) > 90.0) return reply({MotorReply::Kind::error_range});
+        if (!std::isfinite(c.value) || std::fabs(c.value) > 90.0)
+          return reply({MotorReply::Kind::error_range});
         velocity[i] = c.value;
         slewing[i] = false;
         return reply({MotorReply::Kind::ack});
       case K::slew:
-        if (!std::isfinite(c.value) || std::fabs(c.value) > limit(c.axis)) return reply({MotorReply::Kind::error_range});
+        if (!std::isfinite(c.value) || std::fabs(c.value) > limit(c.axis))
+          return reply({MotorReply::Kind::error_range});
         slew_target[i] = c.value;
         slewing[i] = true;
         return reply({MotorReply::Kind::ack});
-      case K::position:
-        return reply({MotorReply::Kind::position, c.axis, angle[i]});
+      case K::position: return reply({MotorReply::Kind::position, c.axis, angle[i]});
       case K::query:
         return reply({MotorReply::Kind::state, Axis::tilt, 0, fault,
                       kMotorBufferSize - static_cast<int>(queue.size())});
@@ -427,7 +430,8 @@ struct ControllerModel {
       const std::size_t i = axis_index(a);
       if (slewing[i]) {
         const double d = slew_target[i] - angle[i];
-        angle[i] = std::fabs(d) <= 30.0 * dt ? slew_target[i] : angle[i] + std::copysign(30.0 * dt, d);
+        angle[i] =
+            std::fabs(d) <= 30.0 * dt ? slew_target[i] : angle[i] + std::copysign(30.0 * dt, d);
       } else {
         angle[i] = std::clamp(angle[i] + velocity[i] * dt, -limit(a), limit(a));
       }
@@ -524,11 +528,13 @@ TEST_P(MotorLinkFlood, AThousandUpdatesASecondNeverOverflowTheBufferAndTheNewest
   EXPECT_EQ(bench.link.state(), MotorLinkState::ok);
   EXPECT_GT(bench.link.events()[MotorLinkEvent::refused_non_finite], 0U);
   EXPECT_GT(bench.link.events()[MotorLinkEvent::velocity_clamped], 0U);
-  EXPECT_EQ(bench.link.events()[MotorLinkEvent::error_range], 0U);  // clamped within the controller's limits
+  EXPECT_EQ(bench.link.events()[MotorLinkEvent::error_range],
+            0U);  // clamped within the controller's limits
   EXPECT_EQ(bench.controller.decoder.rejections().total(), 0U);
   // After the flood, every axis runs at the newest velocity it was given (clamped to 90).
   for (Axis a : kAxes) {
-    const double want = static_cast<double>(*to_thousandths(std::clamp(last[axis_index(a)], -90.0, 90.0))) / 1000.0;
+    const double want =
+        static_cast<double>(*to_thousandths(std::clamp(last[axis_index(a)], -90.0, 90.0))) / 1000.0;
     EXPECT_EQ(bench.controller.velocity[axis_index(a)], want) << axis_letter(a);
   }
   // The link writes no faster than the 9600-baud line carries (960 bytes/s), and with a
@@ -606,7 +612,8 @@ TEST(MotorLinkAgainstController, AnOverflowCausedElsewhereIsDetectedAndCleared) 
   for (; t < end; t += kDt) {
     bench.link.set_velocity(Axis::tilt, 5.0 + t);
     bench.step(t, kDt);
-    if (overflows_after_recovery < 0 && bench.link.state() == MotorLinkState::ok && !bench.controller.fault) {
+    if (overflows_after_recovery < 0 && bench.link.state() == MotorLinkState::ok &&
+        !bench.controller.fault) {
       overflows_after_recovery = bench.controller.overflows;
     }
   }
@@ -652,7 +659,7 @@ TEST(MotorLinkAgainstController, ASlewAimsTheAxisAndReadBackFollowsIt) {
   MotorLinkConfig c;
   c.position_period_s = 0.05;
   Bench bench(c, AxisSet::all());
-  bench.link.slew_to(Axis::tilt, 50);   // clamped to 40
+  bench.link.slew_to(Axis::tilt, 50);  // clamped to 40
   bench.link.slew_to(Axis::right, -15);
   for (double t = 0; t < 2.0; t += kDt) bench.step(t, kDt);
   EXPECT_EQ(bench.controller.angle[0], 40.0);  // 40 deg at 30 deg/s: there after 1.33 s

@@ -70,9 +70,11 @@ class Sim {
  public:
   Sim(const TempDir& dir, std::vector<std::string> args)
       : proc_(make_argv(dir, std::move(args)), dir / "sim.out", dir / "sim.err") {
-    const bool up = eventually(10.0, [&] { return proc_.out().find("motor: ") != std::string::npos || !proc_.running(); });
+    const bool up = eventually(
+        10.0, [&] { return proc_.out().find("motor: ") != std::string::npos || !proc_.running(); });
     start_ = Clock::now();
-    if (!up || !proc_.running()) throw std::runtime_error("gazesim-serve did not start: " + proc_.err());
+    if (!up || !proc_.running())
+      throw std::runtime_error("gazesim-serve did not start: " + proc_.err());
     std::istringstream in(proc_.out());
     for (std::string line; std::getline(in, line);) {
       if (line.rfind("val: ", 0) == 0) val_ = line.substr(5);
@@ -93,7 +95,8 @@ class Sim {
     EXPECT_EQ(rc, std::optional<int>(0)) << "gazesim-serve: " << proc_.err();
     const std::string out = proc_.out();
     const auto last = out.rfind("\n{");
-    const auto j = last == std::string::npos ? json() : json::parse(out.substr(last + 1), nullptr, false);
+    const auto j =
+        last == std::string::npos ? json() : json::parse(out.substr(last + 1), nullptr, false);
     if (!j.is_object()) {
       ADD_FAILURE() << "no JSON summary from gazesim-serve: " << out;
       return json::object();
@@ -115,7 +118,8 @@ class Sim {
 /// A configuration for the test: the circle's target, the control socket and calibration in
 /// the test's folder, and whatever YAML the test adds (top-level sections, merged by the test
 /// writing whole sections it needs).
-inline std::string write_config(const TempDir& dir, const std::string& extra_yaml, const std::string& name = "gazed.yaml") {
+inline std::string write_config(const TempDir& dir, const std::string& extra_yaml,
+                                const std::string& name = "gazed.yaml") {
   const std::string path = dir / name;
   std::ofstream out(path, std::ios::trunc);
   out << "control:\n  socket: " << (dir / "control.sock") << "\n"
@@ -130,7 +134,8 @@ class Gazed {
  public:
   Gazed(const TempDir& dir, const std::string& config, const Sim& sim)
       : socket_(dir / "control.sock"),
-        proc_({GAZED_E2E_GAZED, "--config", config, "--val-device", sim.val(), "--motor-device", sim.motor()},
+        proc_({GAZED_E2E_GAZED, "--config", config, "--val-device", sim.val(), "--motor-device",
+               sim.motor()},
               dir / "gazed.out", dir / "gazed.err") {}
   Process& process() { return proc_; }
   const std::string& socket() const { return socket_; }
@@ -146,8 +151,8 @@ class Gazed {
     const auto rc = p.wait(10.0);
     const std::string text = p.out();
     if (rc != expect_rc) {
-      ADD_FAILURE() << "gazectl " << args.at(0) << " exited " << (rc ? std::to_string(*rc) : "late") << ": " << text
-                    << p.err();
+      ADD_FAILURE() << "gazectl " << args.at(0) << " exited " << (rc ? std::to_string(*rc) : "late")
+                    << ": " << text << p.err();
       return std::nullopt;
     }
     const auto j = json::parse(text, nullptr, false);
@@ -161,7 +166,9 @@ class Gazed {
   std::string state() const { return status().value("state", std::string("?")); }
   /// Waits for the control socket (gazed creates it at start).
   bool wait_socket(double timeout_s = 10.0) {
-    return eventually(timeout_s, [&] { return std::filesystem::exists(socket_) || !proc_.running(); }) && proc_.running();
+    return eventually(timeout_s,
+                      [&] { return std::filesystem::exists(socket_) || !proc_.running(); }) &&
+           proc_.running();
   }
   /// SIGTERM and the exit code (nullopt: still running after timeout_s).
   std::optional<int> terminate(double timeout_s = 5.0) {
@@ -182,7 +189,8 @@ struct Rig {
   Gazed gazed;
   Rig(std::vector<std::string> sim_args, const std::string& yaml)
       : sim(dir, std::move(sim_args)), gazed(dir, write_config(dir, yaml), sim) {
-    if (!gazed.wait_socket()) throw std::runtime_error("gazed did not start: " + gazed.process().err());
+    if (!gazed.wait_socket())
+      throw std::runtime_error("gazed did not start: " + gazed.process().err());
   }
 };
 

@@ -30,7 +30,8 @@ std::string_view first_line(std::string_view text) {
 
 bool is_socat(std::string_view text) {
   const std::string_view l = first_line(text);
-  return l.size() > 2 && (l[0] == '>' || l[0] == '<') && l[1] == ' ' && l.find("length=") != std::string_view::npos;
+  return l.size() > 2 && (l[0] == '>' || l[0] == '<') && l[1] == ' ' &&
+         l.find("length=") != std::string_view::npos;
 }
 
 }  // namespace
@@ -73,9 +74,12 @@ std::optional<LoadError> load_input(const SocatInput& first, const std::vector<S
   if (!read_file(first.path, text)) return LoadError{first.path + ": cannot be read"};
   out.source = first.path;
   if (!is_socat(text)) {
-    if (!more.empty()) return LoadError{first.path + ": further transcripts go with a socat transcript, not a gazecap"};
+    if (!more.empty())
+      return LoadError{first.path +
+                       ": further transcripts go with a socat transcript, not a gazecap"};
     const drivers::CaptureParse p = drivers::parse_capture(text);
-    if (!p.ok()) return LoadError{first.path + ":" + std::to_string(p.error->line) + ": " + p.error->message};
+    if (!p.ok())
+      return LoadError{first.path + ":" + std::to_string(p.error->line) + ": " + p.error->message};
     out.capture = p.capture;
     for (const auto& e : out.capture.events)
       out.has_ticks = out.has_ticks || e.event.kind == drivers::CaptureEventKind::tick;
@@ -86,7 +90,8 @@ std::optional<LoadError> load_input(const SocatInput& first, const std::vector<S
     const std::string cfg = out.header_value("config");
     if (!cfg.empty()) {
       const std::filesystem::path c(cfg);
-      out.header_config = c.is_absolute() ? cfg : (std::filesystem::path(first.path).parent_path() / c).string();
+      out.header_config =
+          c.is_absolute() ? cfg : (std::filesystem::path(first.path).parent_path() / c).string();
     }
   } else {
     // One transcript per line; merged on socat's absolute times (the parser makes each
@@ -102,12 +107,15 @@ std::optional<LoadError> load_input(const SocatInput& first, const std::vector<S
       } else {
         t = text;
       }
-      if (!is_socat(t)) return LoadError{s.path + ":1: not a socat -v -x transcript (\"> YYYY/MM/DD hh:mm:ss.f length=...\")"};
+      if (!is_socat(t))
+        return LoadError{
+            s.path + ":1: not a socat -v -x transcript (\"> YYYY/MM/DD hh:mm:ss.f length=...\")"};
       drivers::SocatOptions o;
       o.port = s.port;
       o.rx_marker = s.rx_marker;
       drivers::CaptureParse p = drivers::parse_socat_transcript(t, o);
-      if (!p.ok()) return LoadError{s.path + ":" + std::to_string(p.error->line) + ": " + p.error->message};
+      if (!p.ok())
+        return LoadError{s.path + ":" + std::to_string(p.error->line) + ": " + p.error->message};
       // The parser took the first block's time as 0: that block's absolute time aligns them.
       const auto first_block =
           drivers::parse_socat_block_header(first_line(t), o.microseconds_in_nine_digits);
@@ -147,7 +155,8 @@ std::optional<LoadError> load_input(const SocatInput& first, const std::vector<S
   }
   if (shutdown_at_s >= 0) {
     std::size_t before = 0;
-    while (before < out.capture.records.size() && out.capture.records[before].t_s <= shutdown_at_s) ++before;
+    while (before < out.capture.records.size() && out.capture.records[before].t_s <= shutdown_at_s)
+      ++before;
     // Keep the events in file order: insert in place.
     std::size_t at = 0;
     while (at < events.size() && events[at].records_before <= before) ++at;

@@ -54,7 +54,13 @@ enum class ArmModel : std::uint8_t { rochester_lab, puma560, custom };
 /// The simulated world's scenarios (the simulator's names, TR394 7 and 8; circle-swing: the
 /// circle with the head turning, docs/stabilization.md).
 enum class Scenario : std::uint8_t {
-  circle, sweep_y, sweep_o, step, random, moving_target, circle_swing
+  circle,
+  sweep_y,
+  sweep_o,
+  step,
+  random,
+  moving_target,
+  circle_swing
 };
 
 std::string_view to_string(Protocol v);
