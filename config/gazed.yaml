@@ -80,6 +80,11 @@ stabilization:
     feedback_gain_per_s: 15  # rate added per radian of angle error, 1/s
     readback_gain: 1         # share of a read-back's disagreement taken at once, 0..1
     send_every: 1            # a command every n samples
+    maneuver:                # a second, faster filter for changes of motion (docs/stabilization.md)
+      enabled: true          # use, per part, the filter whose recent predictions were the closer
+      position: {alpha: 0.957125, beta: 0.8555625, gamma: 0.1373125}  # fading memory theta 0.35
+      rotation: {alpha: 0.957125, beta: 0.8555625, gamma: 0.1373125}  # the same, orientation
+      memory: 0.9            # score = memory score + (1 - memory) residual^2, 0..1
 
 watchdog:
   stream_timeout_ms: 250     # no VAL sample for this long: every axis is stopped

@@ -123,6 +123,12 @@ class Rules {
     watchdog();
     filter_stability("stabilization.predictive.position", c_.stabilization.predictive.position);
     filter_stability("stabilization.predictive.rotation", c_.stabilization.predictive.rotation);
+    if (c_.stabilization.predictive.maneuver.enabled) {
+      filter_stability("stabilization.predictive.maneuver.position",
+                       c_.stabilization.predictive.maneuver.position);
+      filter_stability("stabilization.predictive.maneuver.rotation",
+                       c_.stabilization.predictive.maneuver.rotation);
+    }
     range_margin();
     arm();
   }

@@ -290,6 +290,26 @@ std::vector<Decl> build_table() {
   add_filter(
       t, "stabilization.predictive.rotation", "orientation", {0.657, 0.2295, 0.0135},
       [](auto& c) -> auto& { return c.stabilization.predictive.rotation; });
+  // The maneuver filter (control/estimator.hpp ManeuverGains): the fading-memory gains of theta
+  // 0.35 for both parts (docs/stabilization.md "Changes of motion").
+  t.push_back(boolean(
+      "stabilization.predictive.maneuver.enabled", true, kStabilizer,
+      "predictive: run a second, faster filter beside the first and use, for the position and "
+      "for the orientation, the one whose recent predictions met the samples the closer",
+      [](auto& c) -> auto& { return c.stabilization.predictive.maneuver.enabled; }));
+  add_filter(
+      t, "stabilization.predictive.maneuver.position", "maneuver position",
+      {0.957125, 0.8555625, 0.1373125},
+      [](auto& c) -> auto& { return c.stabilization.predictive.maneuver.position; });
+  add_filter(
+      t, "stabilization.predictive.maneuver.rotation", "maneuver orientation",
+      {0.957125, 0.8555625, 0.1373125},
+      [](auto& c) -> auto& { return c.stabilization.predictive.maneuver.rotation; });
+  t.push_back(real(
+      "stabilization.predictive.maneuver.memory", 0.9, {0, 1, false, true}, "", kStabilizer,
+      "predictive: the memory of each filter's score, the mean squared residual of its "
+      "one-step predictions (score = memory score + (1 - memory) residual^2)",
+      [](auto& c) -> auto& { return c.stabilization.predictive.maneuver.memory; }));
   t.push_back(real(
       "stabilization.predictive.feedback_gain_per_s", 15, {0, 1000}, "1/s", kStabilizer,
       "predictive: rate added per radian of angle error (aim at predicted pose "

@@ -39,8 +39,9 @@ kin::Mat3 reorthonormalize(const kin::Mat3& r) {
 }
 
 bool finite(const PoseEstimate& e) {
-  return e.position_lab.allFinite() && e.velocity_lab.allFinite() && e.acceleration_lab.allFinite() &&
-         e.lab_from_tool.allFinite() && e.angular_velocity_lab.allFinite() && e.angular_acceleration_lab.allFinite();
+  return e.position_lab.allFinite() && e.velocity_lab.allFinite() &&
+         e.acceleration_lab.allFinite() && e.lab_from_tool.allFinite() &&
+         e.angular_velocity_lab.allFinite() && e.angular_acceleration_lab.allFinite();
 }
 
 }  // namespace
@@ -63,15 +64,53 @@ AbgGains start_of_track(const AbgGains& fading, std::uint64_t n) {
 
 }  // namespace
 
+void PoseFilter::correct(Track& track, double dt, const kin::Vec3& p, const kin::Mat3& r,
+                         const AbgGains& position, const AbgGains& rotation, double memory) const {
+  PoseEstimate& s = track.estimate;
+  // Position.
+  {
+    const AbgGains g = start_of_track(position, count_);
+    const kin::Vec3 x_pred =
+        s.position_lab + s.velocity_lab * dt + 0.5 * dt * dt * s.acceleration_lab;
+    const kin::Vec3 v_pred = s.velocity_lab + s.acceleration_lab * dt;
+    const kin::Vec3 res = p - x_pred;
+    s.position_lab = x_pred + g.alpha * res;
+    s.velocity_lab = v_pred + (g.beta / dt) * res;
+    s.acceleration_lab += (2.0 * g.gamma / (dt * dt)) * res;
+    track.position_score = memory * track.position_score + (1.0 - memory) * res.squaredNorm();
+  }
+  // Orientation, on the tangent space at the prediction.
+  {
+    const AbgGains g = start_of_track(rotation, count_);
+    const kin::Mat3 r_pred =
+        so3_exp(s.angular_velocity_lab * dt + 0.5 * dt * dt * s.angular_acceleration_lab) *
+        s.lab_from_tool;
+    const kin::Vec3 w_pred = s.angular_velocity_lab + s.angular_acceleration_lab * dt;
+    const kin::Vec3 res = so3_log(r * r_pred.transpose());
+    s.lab_from_tool = reorthonormalize(so3_exp(g.alpha * res) * r_pred);
+    s.angular_velocity_lab = w_pred + (g.beta / dt) * res;
+    s.angular_acceleration_lab += (2.0 * g.gamma / (dt * dt)) * res;
+    track.rotation_score = memory * track.rotation_score + (1.0 - memory) * res.squaredNorm();
+  }
+}
+
+void PoseFilter::set_maneuver(const ManeuverGains& maneuver) {
+  if (maneuver.enabled && !maneuver_.enabled) fast_ = steady_;
+  maneuver_ = maneuver;
+  if (!maneuver_.enabled) use_fast_position_ = use_fast_rotation_ = false;
+}
+
 bool PoseFilter::update(double t_s, const kin::Vec3& p, const kin::Mat3& r) {
   if (!std::isfinite(t_s) || !p.allFinite() || !r.allFinite()) return false;
   if (count_ > 0 && !(t_s - state_.t_s >= kMinUpdateIntervalS)) return false;
-  PoseEstimate& s = state_;
+  PoseEstimate& s = steady_.estimate;
   if (count_ == 0) {
-    s = PoseEstimate{};
+    steady_ = Track{};
     s.t_s = t_s;
     s.position_lab = p;
     s.lab_from_tool = r;
+    fast_ = steady_;
+    state_ = s;
     count_ = 1;
     return true;
   }
@@ -82,34 +121,37 @@ bool PoseFilter::update(double t_s, const kin::Vec3& p, const kin::Mat3& r) {
     s.t_s = t_s;
     s.position_lab = p;
     s.lab_from_tool = r;
+    fast_ = steady_;
+    state_ = s;
     count_ = 2;
     return true;
   }
-  // Position.
-  {
-    const AbgGains g = start_of_track(position_gains_, count_);
-    const kin::Vec3 x_pred = s.position_lab + s.velocity_lab * dt + 0.5 * dt * dt * s.acceleration_lab;
-    const kin::Vec3 v_pred = s.velocity_lab + s.acceleration_lab * dt;
-    const kin::Vec3 res = p - x_pred;
-    s.position_lab = x_pred + g.alpha * res;
-    s.velocity_lab = v_pred + (g.beta / dt) * res;
-    s.acceleration_lab += (2.0 * g.gamma / (dt * dt)) * res;
-  }
-  // Orientation, on the tangent space at the prediction.
-  {
-    const AbgGains g = start_of_track(rotation_gains_, count_);
-    const kin::Mat3 r_pred =
-        so3_exp(s.angular_velocity_lab * dt + 0.5 * dt * dt * s.angular_acceleration_lab) *
-        s.lab_from_tool;
-    const kin::Vec3 w_pred = s.angular_velocity_lab + s.angular_acceleration_lab * dt;
-    const kin::Vec3 res = so3_log(r * r_pred.transpose());
-    s.lab_from_tool = reorthonormalize(so3_exp(g.alpha * res) * r_pred);
-    s.angular_velocity_lab = w_pred + (g.beta / dt) * res;
-    s.angular_acceleration_lab += (2.0 * g.gamma / (dt * dt)) * res;
-  }
+  // Both filters see every sample; the scores only decide which one's estimate is used, so the
+  // memory is that of the maneuver filter's setting even for the steady one.
+  const double memory = maneuver_.enabled ? maneuver_.memory : 0.0;
+  correct(steady_, dt, p, r, position_gains_, rotation_gains_, memory);
   s.t_s = t_s;
+  state_ = s;
+  if (maneuver_.enabled) {
+    correct(fast_, dt, p, r, maneuver_.position, maneuver_.rotation, memory);
+    fast_.estimate.t_s = t_s;
+    // The start of a track gives both the same gains: their scores tie, and a tie is steady's.
+    use_fast_position_ = fast_.position_score < steady_.position_score;
+    use_fast_rotation_ = fast_.rotation_score < steady_.rotation_score;
+    const PoseEstimate& f = fast_.estimate;
+    if (use_fast_position_) {
+      state_.position_lab = f.position_lab;
+      state_.velocity_lab = f.velocity_lab;
+      state_.acceleration_lab = f.acceleration_lab;
+    }
+    if (use_fast_rotation_) {
+      state_.lab_from_tool = f.lab_from_tool;
+      state_.angular_velocity_lab = f.angular_velocity_lab;
+      state_.angular_acceleration_lab = f.angular_acceleration_lab;
+    }
+  }
   ++count_;
-  if (!finite(s)) {
+  if (!finite(steady_.estimate) || !finite(fast_.estimate)) {
     count_ = 0;
     return update(t_s, p, r);
   }

@@ -38,6 +38,15 @@ ConfigError check_config(const StabilizerConfig& c) {
     return {"predictive.position", "alpha-beta-gamma gains are not a stable filter"};
   if (!c.predictive.rotation.valid())
     return {"predictive.rotation", "alpha-beta-gamma gains are not a stable filter"};
+  if (c.predictive.maneuver.enabled) {
+    if (!c.predictive.maneuver.position.valid())
+      return {"predictive.maneuver.position", "alpha-beta-gamma gains are not a stable filter"};
+    if (!c.predictive.maneuver.rotation.valid())
+      return {"predictive.maneuver.rotation", "alpha-beta-gamma gains are not a stable filter"};
+    const double m = c.predictive.maneuver.memory;
+    if (!(std::isfinite(m) && m >= 0 && m < 1))
+      return {"predictive.maneuver.memory", "must be within [0, 1)"};
+  }
   if (!(std::isfinite(c.predictive.feedback_gain_per_s) && c.predictive.feedback_gain_per_s >= 0))
     return {"predictive.feedback_gain_per_s", "must be finite and >= 0"};
   if (!(std::isfinite(c.predictive.readback_gain) && c.predictive.readback_gain >= 0 &&
@@ -78,6 +87,7 @@ Stabilizer::Stabilizer(const kin::HeadModel& head, const StabilizerConfig& confi
               AxisModel(config.motor_lag_s, config.controller_pan_range.min,
                         config.controller_pan_range.max)},
       method_(config.method) {
+  if (config_error_.ok()) filter_.set_maneuver(config.predictive.maneuver);
   result_.method = method_;
   result_.status = config_error_.ok() ? Status::no_data : Status::invalid_config;
 }
@@ -98,6 +108,7 @@ ConfigError Stabilizer::reconfigure(const StabilizerConfig& next_in) {
     history_ = std::move(grown);
   }
   filter_.set_gains(next.predictive.position, next.predictive.rotation);
+  filter_.set_maneuver(next.predictive.maneuver);
   pids_[0].set_gains(next.tilt_pid);
   pids_[1].set_gains(next.pan_pid);
   pids_[2].set_gains(next.pan_pid);

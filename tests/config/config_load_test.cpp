@@ -85,9 +85,15 @@ TEST(ConfigDefaults, AreTheReportsAndProtocolsNumbers) {
   EXPECT_EQ(c.stabilization.pid.pan, (control::PidGains{1.0, 0.1, 0.5, 0.46, 0.58}));
   EXPECT_EQ(c.stabilization.pid_input, control::PidInput::desired_velocity);
   // Fading-memory g-h-k gains (docs/config.md): theta 0.6 for the position, 0.7 for the
-  // orientation (docs/stabilization.md "Tuning").
+  // orientation (docs/stabilization.md "Tuning"), 0.35 for both of the maneuver filter
+  // ("Changes of motion"), which is on with memory 0.9.
   const std::pair<control::AbgGains, double> filters[] = {
-      {c.stabilization.predictive.position, 0.6}, {c.stabilization.predictive.rotation, 0.7}};
+      {c.stabilization.predictive.position, 0.6},
+      {c.stabilization.predictive.rotation, 0.7},
+      {c.stabilization.predictive.maneuver.position, 0.35},
+      {c.stabilization.predictive.maneuver.rotation, 0.35}};
+  EXPECT_TRUE(c.stabilization.predictive.maneuver.enabled);
+  EXPECT_EQ(c.stabilization.predictive.maneuver.memory, 0.9);
   for (const auto& [f, theta] : filters) {
     EXPECT_NEAR(f.alpha, 1 - std::pow(theta, 3), 1e-12);
     EXPECT_NEAR(f.beta, 1.5 * std::pow(1 - theta, 2) * (1 + theta), 1e-12);
@@ -196,6 +202,11 @@ stabilization:
     feedback_gain_per_s: 3
     readback_gain: 0.5
     send_every: 2
+    maneuver:
+      enabled: false
+      position: {alpha: 0.9, beta: 0.7, gamma: 0.1}
+      rotation: {alpha: 0.95, beta: 0.8, gamma: 0.12}
+      memory: 0.5
 watchdog: {stream_timeout_ms: 400}
 control:
   socket: /tmp/gazed.sock
@@ -266,6 +277,10 @@ TEST(ConfigLoad, EveryKeyReachesItsOwnField) {
   EXPECT_EQ(c.stabilization.predictive.feedback_gain_per_s, 3.0);
   EXPECT_EQ(c.stabilization.predictive.readback_gain, 0.5);
   EXPECT_EQ(c.stabilization.predictive.send_every, 2);
+  EXPECT_FALSE(c.stabilization.predictive.maneuver.enabled);
+  EXPECT_EQ(c.stabilization.predictive.maneuver.position, (control::AbgGains{0.9, 0.7, 0.1}));
+  EXPECT_EQ(c.stabilization.predictive.maneuver.rotation, (control::AbgGains{0.95, 0.8, 0.12}));
+  EXPECT_EQ(c.stabilization.predictive.maneuver.memory, 0.5);
   EXPECT_EQ(c.watchdog.stream_timeout_ms, 400);
   EXPECT_EQ(c.control.socket, "/tmp/gazed.sock");
   EXPECT_EQ(c.control.socket_mode, 6 * 64);  // 0600

@@ -69,6 +69,7 @@ bool apply_overrides(const Options& o, config::Config& c, std::string& error) {
   if (o.filter_theta) c.stabilization.predictive.position = fading_memory(*o.filter_theta);
   if (o.rotation_theta) c.stabilization.predictive.rotation = fading_memory(*o.rotation_theta);
   if (o.feedback_gain) c.stabilization.predictive.feedback_gain_per_s = *o.feedback_gain;
+  if (o.maneuver) c.stabilization.predictive.maneuver.enabled = *o.maneuver;
   return true;
 }
 
@@ -97,6 +98,7 @@ std::string option_of(const Options& o, const std::string& key) {
       {o.feedback_gain.has_value(), "--feedback-gain",
        "stabilization.predictive.feedback_gain_per_s"},
       {o.pid_input.has_value(), "--pid-input", "stabilization.pid_input"},
+      {o.maneuver.has_value(), "--maneuver", "stabilization.predictive.maneuver.enabled"},
   };
   for (const Override& v : overrides)
     if (v.given && key.rfind(v.key, 0) == 0) return v.option;
@@ -233,6 +235,11 @@ int parse(int argc, char** argv, Options& o) {
       ->check(cli::number(0.0, 1.0, false, true));  // AbgGains::fading_memory: [0, 1)
   app.add_option("--feedback-gain", feedback, "stabilization.predictive.feedback_gain_per_s, 1/s")
       ->check(cli::number());
+  std::string maneuver;
+  app.add_option("--maneuver", maneuver,
+                 "stabilization.predictive.maneuver.enabled: on or off (the second, faster "
+                 "filter for changes of motion)")
+      ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--switch", o.switches,
                  "switch stabilization.mode during the run: SECONDS:METHOD (repeatable)");
   app.add_option(
@@ -259,6 +266,7 @@ int parse(int argc, char** argv, Options& o) {
   given(app, "--rotation-theta", rotation_theta, o.rotation_theta);
   given(app, "--feedback-gain", feedback, o.feedback_gain);
   given(app, "--truth-from", truth_from, o.truth_from_s);
+  if (app.count("--maneuver") > 0) o.maneuver = maneuver == "on";
   return -1;
 }
 

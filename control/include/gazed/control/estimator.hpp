@@ -24,7 +24,8 @@ struct AbgGains {
   double beta = kNotSet;
   double gamma = kNotSet;
   /// The critically damped (fading-memory) gains of discount theta in [0, 1): alpha = 1 - th^3,
-  /// beta = 1.5 (1 - th)^2 (1 + th), gamma = 0.5 (1 - th)^3. Larger theta: more smoothing, more lag.
+  /// beta = 1.5 (1 - th)^2 (1 + th), gamma = 0.5 (1 - th)^3. Larger theta: more smoothing, more
+  /// lag.
   static AbgGains fading_memory(double theta);
   /// Finite, alpha in (0, 1], beta > 0, gamma >= 0, and a stable filter: every eigenvalue of
   /// the error transition (I - K H) F at a constant interval inside the unit circle.
@@ -32,14 +33,31 @@ struct AbgGains {
   bool operator==(const AbgGains&) const = default;
 };
 
+/// A second filter on the same samples for when the arm changes its motion (Bar-Shalom and
+/// Fortmann's "maneuvering target"): a start from rest, a sweep's turn, a stop. The fading-memory
+/// gains that smooth VAL's rounding and a late host's stamps best (theta 0.6) lag such a change
+/// by several samples: 0.098 deg at the start of TR394's circle where a faster filter (theta
+/// 0.35) lags 0.053 deg, but the faster one is the noisier on a steady motion. Both run; the
+/// estimate of each part (position, orientation) is the one of the filter whose one-step
+/// predictions were the closer to the samples lately: the score is the mean squared residual
+/// with this memory, s = memory s + (1 - memory) |r|^2. Nothing to tune on a line's noise: the
+/// residuals say which filter is right.
+struct ManeuverGains {
+  bool enabled = false;
+  AbgGains position;
+  AbgGains rotation;
+  double memory = kNotSet;  ///< in [0, 1)
+  bool operator==(const ManeuverGains&) const = default;
+};
+
 /// The estimated pose and its rates at a time.
 struct PoseEstimate {
   double t_s = 0;
-  kin::Vec3 position_lab = kin::Vec3::Zero();          ///< mm
-  kin::Vec3 velocity_lab = kin::Vec3::Zero();          ///< mm/s
-  kin::Vec3 acceleration_lab = kin::Vec3::Zero();      ///< mm/s^2
+  kin::Vec3 position_lab = kin::Vec3::Zero();      ///< mm
+  kin::Vec3 velocity_lab = kin::Vec3::Zero();      ///< mm/s
+  kin::Vec3 acceleration_lab = kin::Vec3::Zero();  ///< mm/s^2
   kin::Mat3 lab_from_tool = kin::Mat3::Identity();
-  kin::Vec3 angular_velocity_lab = kin::Vec3::Zero();  ///< rad/s, R' = [w]x R
+  kin::Vec3 angular_velocity_lab = kin::Vec3::Zero();      ///< rad/s, R' = [w]x R
   kin::Vec3 angular_acceleration_lab = kin::Vec3::Zero();  ///< rad/s^2
 };
 
@@ -54,7 +72,10 @@ class PoseFilter {
   PoseFilter(const AbgGains& position, const AbgGains& rotation)
       : position_gains_(position), rotation_gains_(rotation) {}
 
-  void reset() { count_ = 0; }
+  void reset() {
+    count_ = 0;
+    use_fast_position_ = use_fast_rotation_ = false;
+  }
   /// Incorporates a pose measured at t_s. The first sample sets the pose (rates zero), the
   /// second the velocities by a two-point difference; filtering starts with the third.
   /// Returns false and changes nothing when t_s is not at least kMinUpdateIntervalS after the
@@ -72,10 +93,31 @@ class PoseFilter {
     position_gains_ = position;
     rotation_gains_ = rotation;
   }
+  /// Turns the maneuver filter on or off (ManeuverGains). Switched on, it starts from the
+  /// present estimate with the present one's score.
+  void set_maneuver(const ManeuverGains& maneuver);
+  /// Whether the estimate's position and orientation are, since the last sample, the maneuver
+  /// filter's.
+  bool position_maneuvering() const { return use_fast_position_; }
+  bool rotation_maneuvering() const { return use_fast_rotation_; }
 
  private:
+  /// One filter's state and how well its last predictions met the samples.
+  struct Track {
+    PoseEstimate estimate;
+    double position_score = 0;  ///< mm^2
+    double rotation_score = 0;  ///< rad^2
+  };
+  void correct(Track& track, double dt, const kin::Vec3& p, const kin::Mat3& r,
+               const AbgGains& position, const AbgGains& rotation, double memory) const;
+
   AbgGains position_gains_;
   AbgGains rotation_gains_;
+  ManeuverGains maneuver_;
+  Track steady_;
+  Track fast_;
+  bool use_fast_position_ = false;
+  bool use_fast_rotation_ = false;
   PoseEstimate state_;
   std::size_t count_ = 0;
 };

@@ -14,6 +14,8 @@ struct PredictiveTuning {
   AbgGains position;
   /// The same on the orientation (the residual taken as a rotation vector).
   AbgGains rotation;
+  /// The second, faster filter for changes of motion, and its score's memory (estimator.hpp).
+  ManeuverGains maneuver;
   /// Feedback on the angle error (aim at the predicted pose minus the motor's angle), 1/s: the
   /// commanded rate is the feed-forward rate plus this times the error.
   double feedback_gain_per_s = kNotSet;
