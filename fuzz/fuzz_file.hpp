@@ -16,7 +16,10 @@ namespace gazed::fuzz {
 class ScratchDir {
  public:
   ScratchDir() {
-    std::string tmpl = "/tmp/gazed-fuzz-XXXXXX";
+    // Under $TMPDIR when it is set, as mkdtemp(1) does.
+    const char* parent = std::getenv("TMPDIR");
+    std::string tmpl =
+        std::string(parent != nullptr && *parent != 0 ? parent : "/tmp") + "/gazed-fuzz-XXXXXX";
     if (::mkdtemp(tmpl.data()) == nullptr) std::abort();
     path_ = tmpl;
   }

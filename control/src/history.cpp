@@ -10,7 +10,7 @@ void PoseHistory::push(double t_s, const kin::Loc& loc) {
   StampedPose p;
   p.t_s = t_s;
   p.loc = loc;
-  p.position_lab = kin::Vec3(loc.x, loc.y, loc.z);
+  p.position_lab = kin::lab_position(loc);
   p.lab_from_tool = kin::lab_from_tool_rotation(loc.o, loc.a, loc.t);
   ring_.push(p);
 }

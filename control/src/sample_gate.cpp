@@ -9,7 +9,6 @@ namespace gazed::control {
 
 namespace {
 
-kin::Vec3 position_of(const kin::Loc& l) { return {l.x, l.y, l.z}; }
 kin::Mat3 rotation_of(const kin::Loc& l) { return kin::lab_from_tool_rotation(l.o, l.a, l.t); }
 /// The angle of the rotation from `from` to `to` (not the O, A, T differences, which are
 /// meaningless at A = -90°, ERRATA 3), deg.
@@ -21,7 +20,7 @@ double turn_deg(const kin::Mat3& from, const kin::Mat3& to) {
 
 bool implausible_motion(const kin::Loc& a, double t_a, const kin::Loc& b, double t_b) {
   const double dt = std::abs(t_b - t_a);
-  const double moved_mm = (position_of(b) - position_of(a)).norm();
+  const double moved_mm = (kin::lab_position(b) - kin::lab_position(a)).norm();
   const double turned_deg = turn_deg(rotation_of(a), rotation_of(b));
   return moved_mm > kMaxArmSpeedMmS * dt + kGateSlackMm ||
          turned_deg > kMaxArmRateDegS * dt + kGateSlackDeg;
@@ -37,11 +36,12 @@ bool implausible_acceleration(const kin::Loc& a0, double t0, const kin::Loc& a1,
   // O, A, T each off by up to 0.05 deg turn the frame by up to 0.05 sqrt(3) deg; X, Y, Z each
   // off by 0.05 mm move it by up to 0.05 sqrt(3) mm.
   const double rounding = 0.05 * std::sqrt(3.0);
-  const kin::Vec3 p0 = position_of(a0), p1 = position_of(a1);
+  const kin::Vec3 p0 = kin::lab_position(a0), p1 = kin::lab_position(a1);
   const kin::Vec3 predicted = p1 + (p1 - p0) * r;
   const double speed_mm_s = (p1 - p0).norm() / dt1;
   const double slack_mm = kAccelSlackMm + (rounding + speed_mm_s * kStampJitterS) * spread;
-  if ((position_of(b) - predicted).norm() > kMaxArmAccelMmS2 * allowed + slack_mm) return true;
+  if ((kin::lab_position(b) - predicted).norm() > kMaxArmAccelMmS2 * allowed + slack_mm)
+    return true;
   // Orientation: the last turn (in the TOOL frame), continued for r of its length.
   const kin::Mat3 r0 = rotation_of(a0), r1 = rotation_of(a1);
   const kin::Vec3 turn = so3_log(r0.transpose() * r1);
@@ -52,7 +52,7 @@ bool implausible_acceleration(const kin::Loc& a0, double t0, const kin::Loc& a1,
 }
 
 PoseResidual pose_residual(const PoseEstimate& predicted, const kin::Loc& measured) {
-  return PoseResidual{position_of(measured) - predicted.position_lab,
+  return PoseResidual{kin::lab_position(measured) - predicted.position_lab,
                       so3_log(rotation_of(measured) * predicted.lab_from_tool.transpose())};
 }
 
@@ -152,16 +152,16 @@ SampleGate::Admission SampleGate::admit(const GatedSample& sample, double restar
   if (held_ && sample.pose_t_s() > held_->pose_t_s() + kMinUpdateIntervalS) {
     // Both off the prediction: does the held one explain the new one?
     PoseFilter with_held = *f;
-    with_held.update(held_->pose_t_s(), position_of(held_->loc), rotation_of(held_->loc));
+    with_held.update(held_->pose_t_s(), kin::lab_position(held_->loc), rotation_of(held_->loc));
     const PoseResidual after_held = pose_residual(with_held.predict(sample.pose_t_s()), sample.loc);
     if (gaze_deg(after_held, check.lever_mm) < off_deg) {
       ++confirmed_late_;
       const GatedSample held = *held_;
       held_.reset();
       consecutive_held_ = 0;
-      const PoseResidual held_residual = pose_residual(f->predict(held.pose_t_s()), held.loc);
-      note(gaze_deg(held_residual, check.lever_mm));  // a manoeuvre: the bound opens
-      take(held, held_residual);
+      // Its residual as it was held: the filter has taken no sample since.
+      note(gaze_deg(held_residual_, check.lever_mm));  // a manoeuvre: the bound opens
+      take(held, held_residual_);
       release(held);
       take(sample, after_held);
       release(sample);
@@ -179,6 +179,7 @@ SampleGate::Admission SampleGate::admit(const GatedSample& sample, double restar
     return out;
   }
   held_ = sample;
+  held_residual_ = residual;
   out.verdict = Verdict::held;
   return out;
 }

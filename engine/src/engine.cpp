@@ -62,9 +62,8 @@ void Engine::handle_frame(const ValFrame& frame, double t_now_s) {
   control::ResidualCheck check{&stabilizer_.filter(), 0.0,
                                ingest_.polled() ? 0.0 : st.residual_gate_deg};
   if (gate_.last())
-    check.lever_mm = (stabilizer_.target_at(frame.t_s) -
-                      kin::Vec3(gate_.last()->loc.x, gate_.last()->loc.y, gate_.last()->loc.z))
-                         .norm();
+    check.lever_mm =
+        (stabilizer_.target_at(frame.t_s) - kin::lab_position(gate_.last()->loc)).norm();
   const control::SampleGate::Admission admitted =
       gate_.admit(candidate, st.restart_gap_ms / 1000.0, check);
   if (admitted.count == 0 && observer_)

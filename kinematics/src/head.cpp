@@ -145,7 +145,7 @@ AimResult HeadModel::aim(const Loc& loc, const Vec3& target_lab) const {
     return AimResult{{}, AimStatus::non_finite_input};
   // The same arithmetic as aim_and_jacobian, so that both give bit-identical angles.
   const Mat3 r = lab_from_tool_rotation(loc.o, loc.a, loc.t);
-  const Vec3 u = r.transpose() * (target_lab - Vec3(loc.x, loc.y, loc.z));
+  const Vec3 u = r.transpose() * (target_lab - lab_position(loc));
   const Vec3 e = tool_from_eye_left_.linear().transpose() * (u - tool_from_eye_left_.translation());
   return aim_from_eye_left(e);
 }
@@ -161,7 +161,7 @@ AimWithJacobian HeadModel::aim_and_jacobian(const Loc& loc, const Vec3& target_l
   const Mat3 ry = rot_y_matrix(loc.a), rz = rot_z_matrix(loc.t);
   const Mat3 ryz = ry * rz;
   const Mat3 r = lab_from_tool_rotation(loc.o, loc.a, loc.t);
-  const Vec3 d = target_lab - Vec3(loc.x, loc.y, loc.z);
+  const Vec3 d = target_lab - lab_position(loc);
   const Vec3 u = r.transpose() * d;
   const Mat3 qt = tool_from_eye_left_.linear().transpose();
   const Vec3 e = qt * (u - tool_from_eye_left_.translation());

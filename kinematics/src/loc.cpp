@@ -4,8 +4,7 @@
 
 namespace gazed::kin {
 
-Loc Loc::from_val(double x_mm, double y_mm, double z_mm, double o_deg, double a_deg,
-                  double t_deg) {
+Loc Loc::from_val(double x_mm, double y_mm, double z_mm, double o_deg, double a_deg, double t_deg) {
   return Loc{x_mm, y_mm, z_mm, deg_to_rad(o_deg), deg_to_rad(a_deg), deg_to_rad(t_deg)};
 }
 
@@ -42,7 +41,7 @@ Mat3 lab_from_tool_rotation(double o, double a, double t) {
 Transform lab_from_tool(const Loc& loc) {
   Transform lab_from_tool = Transform::Identity();
   lab_from_tool.linear() = lab_from_tool_rotation(loc.o, loc.a, loc.t);
-  lab_from_tool.translation() = Vec3(loc.x, loc.y, loc.z);
+  lab_from_tool.translation() = lab_position(loc);
   return lab_from_tool;
 }
 

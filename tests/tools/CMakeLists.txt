@@ -7,14 +7,15 @@ if(TARGET gazekin)
 endif()
 
 # The one rule for bad command lines (docs/command-lines.md): a table of bad lines across the
-# five programs, each exit 2 with one line naming the culprit; --help exits 0.
-if(TARGET gazed AND TARGET gazectl AND TARGET gazesim AND TARGET gazereplay AND TARGET gazekin)
+# six programs, each exit 2 with one line naming the culprit; --help exits 0.
+if(TARGET gazed AND TARGET gazectl AND TARGET gazesim AND TARGET gazereplay AND TARGET gazekin
+   AND TARGET gazeplot)
   gazed_add_gtest(cli_rule_test SOURCES cli_rule_test.cpp)
   target_compile_definitions(cli_rule_test PRIVATE
     GAZED_PATH="$<TARGET_FILE:gazed>" GAZECTL_PATH="$<TARGET_FILE:gazectl>"
     GAZESIM_PATH="$<TARGET_FILE:gazesim>" GAZEREPLAY_PATH="$<TARGET_FILE:gazereplay>"
-    GAZEKIN_PATH="$<TARGET_FILE:gazekin>")
-  add_dependencies(cli_rule_test gazed gazectl gazesim gazereplay gazekin)
+    GAZEKIN_PATH="$<TARGET_FILE:gazekin>" GAZEPLOT_PATH="$<TARGET_FILE:gazeplot>")
+  add_dependencies(cli_rule_test gazed gazectl gazesim gazereplay gazekin gazeplot)
 endif()
 if(TARGET gazeplot)
   gazed_add_gtest(gazeplot_test SOURCES gazeplot_test.cpp LIBS gazed::plot gazed::closed_loop)

@@ -32,9 +32,10 @@ using ToolRun = gazed::test::ProgramRun;
 /// A folder of its own for each test: "config" in it is a folder, "gazed.yaml" a file.
 const std::string& scratch() {
   static const std::string dir = [] {
-    char name[] = "/tmp/cli_rule_testXXXXXX";
-    const char* d = mkdtemp(name);
-    const std::string path = d != nullptr ? d : "/tmp";
+    // Under $TMPDIR (std::filesystem::temp_directory_path), as every other test's scratch.
+    std::string name = (std::filesystem::temp_directory_path() / "cli_rule_testXXXXXX").string();
+    const char* d = mkdtemp(name.data());
+    const std::string path = d != nullptr ? d : std::filesystem::temp_directory_path().string();
     std::filesystem::create_directories(path + "/config");
     std::ofstream(path + "/gazed.yaml") << "log:\n  level: info\n";
     return path;
@@ -49,7 +50,7 @@ ToolRun run(const std::string& program, const std::vector<std::string>& args) {
       "cd " + gazed::test::shell_quote(scratch()) + " && GAZED_SOCKET=/nonexistent/gazed.sock ");
 }
 
-enum class Tool { gazed, gazectl, gazesim, gazereplay, gazekin };
+enum class Tool { gazed, gazectl, gazesim, gazereplay, gazekin, gazeplot };
 
 std::string path_of(Tool t) {
   switch (t) {
@@ -58,6 +59,7 @@ std::string path_of(Tool t) {
     case Tool::gazesim: return GAZESIM_PATH;
     case Tool::gazereplay: return GAZEREPLAY_PATH;
     case Tool::gazekin: return GAZEKIN_PATH;
+    case Tool::gazeplot: return GAZEPLOT_PATH;
   }
   return "";
 }
@@ -69,6 +71,7 @@ std::string name_of(Tool t) {
     case Tool::gazesim: return "gazesim";
     case Tool::gazereplay: return "gazereplay";
     case Tool::gazekin: return "gazekin";
+    case Tool::gazeplot: return "gazeplot";
   }
   return "";
 }
@@ -163,6 +166,13 @@ const std::vector<BadLine>& bad_lines() {
       {Tool::gazekin, {"mat2loc", "--matrix", "1", "--tolerance", "-1"}, "--tolerance"},
       {Tool::gazekin, {"mat2loc", "--matrix", "1", "--tolerance", "nan"}, "--tolerance"},
       {Tool::gazekin, {"triangulate", "--loc", kLoc, "--method", "svd"}, "--method"},
+      // gazeplot (the record is read before the figure is looked up)
+      {Tool::gazeplot, {}, "record"},
+      {Tool::gazeplot, {"--width", "100", "r.csv"}, "--width"},
+      {Tool::gazeplot, {"--width", "abc", "r.csv"}, "--width"},
+      {Tool::gazeplot, {"--panel-height", "nan", "r.csv"}, "--panel-height"},
+      {Tool::gazeplot, {"--frobnicate"}, "--frobnicate"},
+      {Tool::gazeplot, {"absent.csv", "--figure", "error", "--out", "e.png"}, "absent.csv"},
   };
   return lines;
 }
@@ -206,7 +216,8 @@ INSTANTIATE_TEST_SUITE_P(Table, BadCommandLine, ::testing::ValuesIn(bad_lines())
 
 TEST(BadCommandLineTable, CoversEveryToolWithAtLeastFortyLines) {
   EXPECT_GE(bad_lines().size(), 40u);
-  for (Tool t : {Tool::gazed, Tool::gazectl, Tool::gazesim, Tool::gazereplay, Tool::gazekin}) {
+  for (Tool t : {Tool::gazed, Tool::gazectl, Tool::gazesim, Tool::gazereplay, Tool::gazekin,
+                 Tool::gazeplot}) {
     std::size_t n = 0;
     for (const BadLine& l : bad_lines()) n += l.tool == t ? 1 : 0;
     EXPECT_GE(n, 5u) << name_of(t);
@@ -242,7 +253,8 @@ INSTANTIATE_TEST_SUITE_P(EveryTool, HelpExitsZero,
                                            HelpLine{Tool::gazesim, {"serve", "--help"}},
                                            HelpLine{Tool::gazereplay, {"--help"}},
                                            HelpLine{Tool::gazekin, {"--help"}},
-                                           HelpLine{Tool::gazekin, {"aim", "--help"}}),
+                                           HelpLine{Tool::gazekin, {"aim", "--help"}},
+                                           HelpLine{Tool::gazeplot, {"--help"}}),
                          help_name);
 
 }  // namespace

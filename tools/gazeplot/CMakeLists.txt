@@ -8,5 +8,5 @@ target_include_directories(gazed_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(gazed_plot PRIVATE gazed_warnings)
 
 add_executable(gazeplot src/main.cpp)
-target_link_libraries(gazeplot PRIVATE gazed::plot CLI11::CLI11 gazed_warnings)
+target_link_libraries(gazeplot PRIVATE gazed::plot gazed::cli CLI11::CLI11 gazed_warnings)
 install(TARGETS gazeplot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -12,6 +12,8 @@
 
 #include "gazed/plot/plot.hpp"
 
+#include "gazed/common/cli.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <spawn.h>
@@ -74,23 +76,20 @@ int main(int argc, char** argv) {
                "print the record's measured numbers (send share, PID lead by cross-correlation, "
                "gaze error)");
   cli.add_option("--gnuplot", gnuplot, "the gnuplot program")->capture_default_str();
-  cli.add_option("--width", width, "pixels")->check(CLI::Range(200, 4000))->capture_default_str();
-  cli.add_option("--panel-height", panel_height, "pixels per panel")
-      ->check(CLI::Range(100, 3000))
+  cli.add_option("--width", width, "pixels")
+      ->check(gazed::cli::whole(200, 4000))
       ->capture_default_str();
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int rc = cli.exit(e);
-    return rc == 0 ? 0 : 2;
-  }
+  cli.add_option("--panel-height", panel_height, "pixels per panel")
+      ->check(gazed::cli::whole(100, 3000))
+      ->capture_default_str();
+  // The one rule for bad command lines (common/cli, docs/command-lines.md).
+  if (const int rc = gazed::cli::parse(cli, argc, argv); rc >= 0) return rc;
   if (list) {
     for (const Figure& f : figures()) std::printf("%-12s %s\n", f.name.c_str(), f.what.c_str());
     return 0;
   }
   const auto usage = [](const std::string& what) {
-    std::cerr << "gazeplot: " << what << " (gazeplot --help)\n";
-    return 2;
+    return gazed::cli::usage_error("gazeplot", what);
   };
   if (paths.empty())
     return usage("give a record (gazesim --record FILE, gazereplay --record FILE)");
@@ -133,8 +132,11 @@ int main(int argc, char** argv) {
         "gnuplot '" + gnuplot +
         "' not found: install Debian's gnuplot-nox (scripts/install-deps) or give --gnuplot PATH");
 
-  char tmpl[] = "/tmp/gazeplot.XXXXXX";
-  if (!::mkdtemp(tmpl)) return usage("cannot make a scratch folder in /tmp");
+  std::string tmpl = (fs::temp_directory_path() / "gazeplot.XXXXXX").string();
+  if (!::mkdtemp(tmpl.data())) {
+    std::cerr << "gazeplot: cannot make a scratch folder in " << fs::temp_directory_path() << "\n";
+    return 1;
+  }
   const fs::path scratch(tmpl);
   std::string script;
   int failures = 0;

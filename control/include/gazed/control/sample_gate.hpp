@@ -159,6 +159,7 @@ class SampleGate {
   /// restart gap or a sample taken because the gate refused kImplausibleRun in a row.
   std::optional<GatedSample> previous_;
   std::optional<GatedSample> held_;
+  PoseResidual held_residual_;  ///< held_'s residual against the filter when it was held
   /// The residual of last_ against the prediction it was judged by (zero when not judged).
   PoseResidual innovation_;
   int consecutive_refusals_ = 0;

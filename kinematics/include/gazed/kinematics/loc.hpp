@@ -30,7 +30,11 @@ struct Loc {
   bool all_finite() const;
 };
 
-/// TOOL's orientation in LAB: Rot_z(-90) Rot_y(90) Rot_x(-O) Rot_y(A) Rot_z(T) (ERRATA conventions).
+/// TOOL's origin in LAB: (X, Y, Z), mm.
+inline Vec3 lab_position(const Loc& loc) { return Vec3(loc.x, loc.y, loc.z); }
+
+/// TOOL's orientation in LAB: Rot_z(-90) Rot_y(90) Rot_x(-O) Rot_y(A) Rot_z(T) (ERRATA
+/// conventions).
 Mat3 lab_from_tool_rotation(double o, double a, double t);
 
 /// TOOL(Loc): maps TOOL coordinates to LAB (TR259 7, ERRATA 1-2).

@@ -1,6 +1,6 @@
 #pragma once
 // The one rule for bad command lines, shared by gazed, gazectl, gazesim (and gazesim serve),
-// gazereplay and gazekin (docs/command-lines.md):
+// gazereplay, gazekin and gazeplot (docs/command-lines.md):
 //
 //   - a usage error exits 2 with ONE line on stderr, "PROGRAM: WHAT (see PROGRAM --help)", that
 //     names the option or word and says what is accepted (never an internal limit such as the
