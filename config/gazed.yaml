@@ -45,6 +45,10 @@ motors:
     velocity_dps: 90         # |velocity| of any axis
     acceleration_dps2: 1000  # |change of commanded velocity| per second
   delay_ms: 20               # motor delay used in the prediction horizon (TR394 8)
+  dead_time_ms: 0            # from a command's execution to the axis following it
+  timing: learned            # learned (identified online, delay_ms and dead_time_ms the prior) | configured
+  dead_time_range_ms: [0, 60]  # [min, max] of the identified dead time
+  lag_range_ms: [2, 80]      # [min, max] of the identified lag
 
 # Head geometry and the TOOL that VAL reports locations of.
 head:
@@ -112,3 +116,7 @@ simulator:
   scenario: circle           # restart. circle (TR394 7) | circle-swing | sweep-y | sweep-o | step | random | moving-target
   seed: 1                    # restart. same seed, same run
   motor_lag_ms: 20           # restart. simulated motors' first-order velocity lag
+  motor_dead_time_ms: 0      # restart. simulated motors' dead time after an execution
+  motor_warmup_s: 0          # restart. lag and dead time drift to the warm values; 0 = no drift
+  motor_warm_lag_ms: 20      # restart
+  motor_warm_dead_time_ms: 0  # restart

@@ -24,6 +24,7 @@ const std::vector<int> kBaudRates{
     576000, 921600, 1000000, 1152000, 1500000, 2000000, 2500000, 3000000, 3500000, 4000000};
 
 constexpr std::array kProtocols{Protocol::robotalk, Protocol::probocom};
+constexpr std::array kMotorTimings{MotorTiming::configured, MotorTiming::learned};
 constexpr std::array kParities{Parity::none, Parity::even, Parity::odd};
 constexpr std::array kFlowControls{FlowControl::none, FlowControl::rtscts, FlowControl::xonxoff};
 constexpr std::array kModes{control::Method::predictive, control::Method::differencing,
@@ -199,6 +200,26 @@ std::vector<Decl> build_table() {
       "motor delay (TR394 8): the axes' first-order velocity-lag time constant "
       "that prediction compensates",
       [](auto& c) -> auto& { return c.motors.delay_ms; }));
+  // Issue 16: the loop's timing identified online (control/timing_identifier.hpp).
+  t.push_back(real(
+      "motors.dead_time_ms", 0, {0, 500}, "ms", kStabilizer,
+      "dead time from a command's execution at the controller to the axis starting to follow "
+      "it; the prior of the identified one",
+      [](auto& c) -> auto& { return c.motors.dead_time_ms; }));
+  t.push_back(choice(
+      "motors.timing", MotorTiming::learned, kMotorTimings, kStabilizer,
+      "configured: prediction over delay_ms and dead_time_ms; learned: over the values "
+      "identified online from replies and read-backs, once confident (docs/stabilization.md "
+      "\"Timing, learned\")",
+      [](auto& c) -> auto& { return c.motors.timing; }));
+  t.push_back(interval(
+      "motors.dead_time_range_ms", {0, 60}, {0, 500}, true, {"min", "max"}, "ms", kStabilizer,
+      "the identified dead time never leaves this range",
+      [](auto& c) -> auto& { return c.motors.dead_time_range_ms; }));
+  t.push_back(interval(
+      "motors.lag_range_ms", {2, 80}, {0, 500}, true, {"min", "max"}, "ms", kStabilizer,
+      "the identified lag never leaves this range",
+      [](auto& c) -> auto& { return c.motors.lag_range_ms; }));
 
   // --- head: geometry and TOOL
   t.push_back(head_profile("head.profile", "tr394", kRestart,
@@ -378,6 +399,23 @@ std::vector<Decl> build_table() {
       "simulator.motor_lag_ms", 20, {0, 1000}, "ms", kRestart,
       "time constant of the simulated motors' first-order velocity lag",
       [](auto& c) -> auto& { return c.simulator.motor_lag_ms; }));
+  t.push_back(real(
+      "simulator.motor_dead_time_ms", 0, {0, 500}, "ms", kRestart,
+      "the simulated motors' dead time from a command's execution to its effect",
+      [](auto& c) -> auto& { return c.simulator.motor_dead_time_ms; }));
+  t.push_back(real(
+      "simulator.motor_warmup_s", 0, {0, 86400}, "s", kRestart,
+      "the simulated motors warm up: lag and dead time drift to the warm values with this "
+      "time constant; 0: no drift",
+      [](auto& c) -> auto& { return c.simulator.motor_warmup_s; }));
+  t.push_back(real(
+      "simulator.motor_warm_lag_ms", 20, {0, 1000}, "ms", kRestart,
+      "the warm motors' lag (with motor_warmup_s)",
+      [](auto& c) -> auto& { return c.simulator.motor_warm_lag_ms; }));
+  t.push_back(real(
+      "simulator.motor_warm_dead_time_ms", 0, {0, 500}, "ms", kRestart,
+      "the warm motors' dead time (with motor_warmup_s)",
+      [](auto& c) -> auto& { return c.simulator.motor_warm_dead_time_ms; }));
 
   // The defaults as YAML text, for the docs, from the bindings themselves.
   Config d{};

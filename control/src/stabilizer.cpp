@@ -57,6 +57,11 @@ ConfigError check_config(const StabilizerConfig& c) {
     return {"motor_delay_s", "must be finite and >= 0"};
   if (!(std::isfinite(c.motor_lag_s) && c.motor_lag_s >= 0))
     return {"motor_lag_s", "must be finite and >= 0"};
+  if (!(std::isfinite(c.motor_dead_time_s) && c.motor_dead_time_s >= 0))
+    return {"motor_dead_time_s", "must be finite and >= 0"};
+  if (!(c.timing.min_dead_time_s >= 0 && c.timing.min_dead_time_s <= c.timing.max_dead_time_s &&
+        c.timing.min_lag_s >= 0 && c.timing.min_lag_s <= c.timing.max_lag_s))
+    return {"timing", "needs 0 <= min <= max for the dead time and the lag"};
   if (!finite_positive(c.stale_after_s)) return {"stale_after_s", "must be positive"};
   if (!finite_positive(c.restart_gap_s)) return {"restart_gap_s", "must be positive"};
   if (!(std::isfinite(c.bumpless_tau_s) && c.bumpless_tau_s >= 0))
@@ -78,6 +83,8 @@ Stabilizer::Stabilizer(const kin::HeadModel& head, const StabilizerConfig& confi
               AxisModel(config.motor_lag_s, config.controller_pan_range.min,
                         config.controller_pan_range.max)},
       method_(config.method) {
+  learner_.configure(config.timing);
+  for (std::size_t i = 0; i < 3; ++i) refresh_timing(i);
   result_.method = method_;
   result_.status = config_error_.ok() ? Status::no_data : Status::invalid_config;
 }
@@ -102,9 +109,10 @@ ConfigError Stabilizer::reconfigure(const StabilizerConfig& next_in) {
   pids_[1].set_gains(next.pan_pid);
   pids_[2].set_gains(next.pan_pid);
   if (next.pid_input != config_.pid_input) prime_pids_ = method_ != Method::predictive;
-  for (AxisModel& m : models_) m.set_lag(next.motor_lag_s);
+  learner_.configure(next.timing);
   if (next.method != (pending_method_ ? *pending_method_ : method_)) pending_method_ = next.method;
   config_ = next;
+  for (std::size_t i = 0; i < 3; ++i) refresh_timing(i);
   config_error_ = ConfigError{};
   method_samples_ = 0;  // the next sample sends (and iterates the PIDs)
   retuned_ = true;
@@ -127,14 +135,29 @@ kin::Vec3 Stabilizer::target_at(double t_s) const {
   return target_lab_ + target_velocity_ * (t_s - target_t_s_);
 }
 
+void Stabilizer::refresh_timing(std::size_t i) {
+  const TimingEstimate& e = learner_.axes[i].estimate();
+  const bool learned = config_.learn_timing && e.confident;
+  dead_s_[i] = learned ? e.dead_time_s : config_.motor_dead_time_s;
+  lag_s_[i] = learned ? e.lag_s : config_.motor_lag_s;
+  models_[i].set_lag(lag_s_[i]);
+}
+
 void Stabilizer::observe_motor_angle(Axis axis, double angle_rad, double t_s) {
   if (!std::isfinite(angle_rad) || !std::isfinite(t_s)) return;
-  models_[axis_index(axis)].observe(t_s, angle_rad, config_.predictive.readback_gain);
+  const std::size_t i = axis_index(axis);
+  learner_.axes[i].readback(t_s, angle_rad);
+  learner_.lag_behind_aim[i].readback(t_s, angle_rad);
+  refresh_timing(i);
+  models_[i].observe(t_s, angle_rad, config_.predictive.readback_gain);
 }
 
 void Stabilizer::on_command_executed(Axis axis, double velocity_rad_s, double t_s) {
   if (!std::isfinite(t_s) || !std::isfinite(velocity_rad_s)) return;
-  models_[axis_index(axis)].executed(t_s, velocity_rad_s);
+  const std::size_t i = axis_index(axis);
+  learner_.axes[i].executed(t_s, velocity_rad_s);
+  // The axis follows the command a dead time after the controller ran it.
+  models_[i].executed(t_s + dead_s_[i], velocity_rad_s);
 }
 
 void Stabilizer::set_motor_angles(const kin::HeadAngles& angles, double t_s) {
@@ -142,6 +165,7 @@ void Stabilizer::set_motor_angles(const kin::HeadAngles& angles, double t_s) {
   for (std::size_t i = 0; i < 3; ++i) {
     if (!std::isfinite(a[i]) || !std::isfinite(t_s)) continue;
     models_[i].reset(t_s, a[i], 0.0);
+    learner_.axes[i].restart(t_s);
     last_command_[i] = 0;
   }
 }
@@ -149,6 +173,7 @@ void Stabilizer::set_motor_angles(const kin::HeadAngles& angles, double t_s) {
 void Stabilizer::on_motors_stopped(double t_s) {
   for (std::size_t i = 0; i < 3; ++i) {
     if (models_[i].known()) models_[i].command(t_s, 0.0);
+    learner_.axes[i].stopped(t_s);
     last_command_[i] = 0;
     last_sent_t_[i] = t_s;
   }
@@ -168,10 +193,12 @@ MotorLineTiming Stabilizer::immediate_line(double t_now_s) const {
 Stabilizer::Timing Stabilizer::timing(double t_now, const MotorLineTiming& line) const {
   // Each axis's command takes effect when the host expects the controller to run it (never
   // before now: a stale or missing expectation counts as now plus the tick's delay).
+  // Plus the axis's dead time: it follows the command that long after the controller ran it.
   Timing tm;
   for (std::size_t i = 0; i < 3; ++i) {
     const double e = line.execution_s[i];
-    tm.t_effect[i] = std::isfinite(e) && e >= t_now ? e : t_now + config_.motor_delay_s;
+    tm.t_effect[i] =
+        (std::isfinite(e) && e >= t_now ? e : t_now + config_.motor_delay_s) + dead_s_[i];
   }
   const int every =
       method_ == Method::predictive ? config_.predictive.send_every : config_.send_every;
@@ -179,7 +206,8 @@ Stabilizer::Timing Stabilizer::timing(double t_now, const MotorLineTiming& line)
   // The axis keeps the command for a hold interval, then decelerates through the lag: the
   // range approach allows for both, plus half an interval for the discrete deceleration and
   // the uncertainty of when the controller executes a command (up to twice the mean delay).
-  tm.reaction_s = 1.5 * tm.hold_s + config_.motor_lag_s + 2.0 * config_.motor_delay_s;
+  const double lag = std::max({lag_s_[0], lag_s_[1], lag_s_[2]});
+  tm.reaction_s = 1.5 * tm.hold_s + lag + 2.0 * config_.motor_delay_s;
   return tm;
 }
 
@@ -228,7 +256,6 @@ bool Stabilizer::predictive(const Timing& tm, AxisArray& desired) {
     result_.status = Status::target_unreachable;
     return false;
   }
-  const double tau = config_.motor_lag_s;
   const double k_fb = config_.predictive.feedback_gain_per_s;
   for (std::size_t i = 0; i < 3; ++i) {
     // Over the hold interval the aim is taken as quadratic in time: its rate at the end is
@@ -244,11 +271,12 @@ bool Stabilizer::predictive(const Timing& tm, AxisArray& desired) {
     const double mean_rate = (aim_end - aim_start) / h;
     // Feed-forward: the input of a first-order lag whose output follows the aim rate is
     // rate + tau rate'. Feedback: on the angle error where the command takes effect.
-    const double feed_forward = mean_rate + tau * rate_change;
+    const double feed_forward = mean_rate + lag_s_[i] * rate_change;
     const double error = aim_start - motion_[i].angle_rad;
     desired[i] = feed_forward + k_fb * error;
     result_.method_rate_rad_s[i] = feed_forward;
     result_.aim_rad[i] = aim_start;
+    learner_.lag_behind_aim[i].aim(te, aim_start);
   }
   return true;
 }
@@ -362,8 +390,8 @@ void Stabilizer::finish(const Timing& tm, const AxisArray& desired, double t_now
     AxisLimits inner = limits(i);
     inner.min_rad += config_.range_margin_rad;
     inner.max_rad -= config_.range_margin_rad;
-    const LimitedVelocity lv = limit_velocity(desired[i], inner, motion, config_.motor_lag_s,
-                                              tm.reaction_s, last_command_[i], since);
+    const LimitedVelocity lv = limit_velocity(desired[i], inner, motion, lag_s_[i], tm.reaction_s,
+                                              last_command_[i], since);
     // As the wire carries it: degrees per second to three fraction digits, then back, so that
     // the dead-reckoned model integrates exactly what the controller will.
     double dps = round_velocity_dps(kin::rad_to_deg(lv.velocity_rad_s));

@@ -43,6 +43,15 @@ control::StabilizerConfig stabilizer_config(const config::Config& c) {
   // motors.delay_ms is the motor's velocity lag (first-order time constant,
   // PROTOCOLS.md).
   s.motor_lag_s = c.motors.delay_ms / 1000.0;
+  // Issue 16: the configured values are the identifiers' prior; learned: used once confident.
+  s.motor_dead_time_s = c.motors.dead_time_ms / 1000.0;
+  s.learn_timing = c.motors.timing == config::MotorTiming::learned;
+  s.timing.prior_dead_time_s = s.motor_dead_time_s;
+  s.timing.prior_lag_s = s.motor_lag_s;
+  s.timing.min_dead_time_s = c.motors.dead_time_range_ms.min / 1000.0;
+  s.timing.max_dead_time_s = c.motors.dead_time_range_ms.max / 1000.0;
+  s.timing.min_lag_s = c.motors.lag_range_ms.min / 1000.0;
+  s.timing.max_lag_s = c.motors.lag_range_ms.max / 1000.0;
   s.stale_after_s = c.watchdog.stream_timeout_ms / 1000.0;
   s.restart_gap_s = st.restart_gap_ms / 1000.0;
   s.bumpless_tau_s = st.bumpless_tau_ms / 1000.0;

@@ -55,6 +55,7 @@ void MotorController::advance(double t_s, std::vector<TimedReply>& replies) {
 }
 
 void MotorController::stop_all() {
+  pending_.clear();
   for (AxisState& a : axes_) {
     a.slewing = false;
     a.command = 0.0;
@@ -78,7 +79,11 @@ MotorReply MotorController::execute(const MotorCommand& c) {
         return r;
       }
       axes_[i].slewing = false;
-      axes_[i].command = c.value;
+      if (const double dead = dead_time_at(t_); dead > 0) {
+        pending_.push_back({t_ + dead, i, c.value});  // issue 16: the motor's dead time
+      } else {
+        axes_[i].command = c.value;
+      }
       r.kind = MotorReply::Kind::ack;
       return r;
     case MotorCommand::Kind::slew:
@@ -113,11 +118,39 @@ MotorReply MotorController::execute(const MotorCommand& c) {
   return r;
 }
 
+double MotorController::lag_at(double t_s) const {
+  if (!(config_.warmup_s > 0)) return config_.lag_s;
+  const double w = 1.0 - std::exp(-std::max(0.0, t_s) / config_.warmup_s);
+  return config_.lag_s + (config_.warm_lag_s - config_.lag_s) * w;
+}
+
+double MotorController::dead_time_at(double t_s) const {
+  if (!(config_.warmup_s > 0)) return config_.dead_time_s;
+  const double w = 1.0 - std::exp(-std::max(0.0, t_s) / config_.warmup_s);
+  return config_.dead_time_s + (config_.warm_dead_time_s - config_.dead_time_s) * w;
+}
+
 void MotorController::move(double t_s) {
+  // Commands inside their dead time start at their moment, in order (a slew or a stop since
+  // took them out).
+  while (!pending_.empty() && pending_.front().t_s <= t_s) {
+    const Pending p = pending_.front();
+    pending_.pop_front();
+    move_to(p.t_s);
+    if (!axes_[p.axis].slewing) axes_[p.axis].command = p.dps;
+  }
+  move_to(t_s);
+}
+
+void MotorController::move_to(double t_s) {
   const double dt = t_s - t_;
   if (dt > 0) {
     // The lag's decay over dt is the same for every axis.
-    if (dt != decay_dt_) {
+    if (config_.warmup_s > 0) {
+      const double lag = lag_at(t_);
+      decay_dt_ = -1;
+      decay_ = lag > 0 ? std::exp(-dt / lag) : 0.0;
+    } else if (dt != decay_dt_) {
       decay_dt_ = dt;
       decay_ = config_.lag_s > 0 ? std::exp(-dt / config_.lag_s) : 0.0;
     }
@@ -151,7 +184,8 @@ void MotorController::move_axis(std::size_t i, double dt, double decay) {
     }
     a.held = false;
   }
-  const double tau = config_.lag_s, vc = a.command, v0 = a.velocity, x0 = a.angle;
+  const double tau = config_.warmup_s > 0 ? lag_at(t_) : config_.lag_s, vc = a.command,
+               v0 = a.velocity, x0 = a.angle;
   auto angle_at = [&](double s) {
     if (tau <= 0) return x0 + vc * s;
     return x0 + vc * s + (v0 - vc) * tau * (1.0 - std::exp(-s / tau));

@@ -19,6 +19,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -74,6 +75,23 @@ Json result_json(const gazesim::Run& run, const sim::LoopResult& r) {
   j["fault_errors"] = r.controller.fault_errors;
   j["limit_stops"] = r.controller.limit_stops;
   j["max_unanswered"] = h.max_unanswered;
+  Json timing = Json::object();
+  for (std::size_t i = 0; i < 3; ++i) {
+    const control::TimingEstimate& e = r.timing[i];
+    static constexpr const char* kNames[3] = {"tilt", "left", "right"};
+    timing[kNames[i]] = {
+        {"dead_time_ms", e.dead_time_s * 1e3},
+        {"lag_ms", e.lag_s * 1e3},
+        {"sigma_dead_time_ms", e.sigma_dead_time_s * 1e3},
+        {"sigma_lag_ms", e.sigma_lag_s * 1e3},
+        {"sigma_delay_ms", e.sigma_delay_s * 1e3},
+        {"confident", e.confident},
+        {"updates", e.updates},
+        {"outliers", e.outliers},
+        {"lag_behind_aim_ms",
+         std::isfinite(r.lag_behind_aim_s[i]) ? Json(r.lag_behind_aim_s[i] * 1e3) : Json()}};
+  }
+  j["timing"] = timing;
   Json status = Json::object();
   for (std::size_t i = 0; i < h.status_counts.size(); ++i) {
     if (h.status_counts[i] == 0) continue;

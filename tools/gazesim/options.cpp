@@ -53,7 +53,8 @@ bool apply_overrides(const Options& o, config::Config& c, std::string& error) {
   if (!set_named(o.scenario, "--scenario", c.simulator.scenario, error) ||
       !set_named(o.method, "--method", c.stabilization.mode, error) ||
       !set_named(o.protocol, "--protocol", c.val.protocol, error) ||
-      !set_named(pid_input, "--pid-input", c.stabilization.pid_input, error))
+      !set_named(pid_input, "--pid-input", c.stabilization.pid_input, error) ||
+      !set_named(o.timing, "--timing", c.motors.timing, error))
     return false;
   if (o.profile) c.head.profile = *o.profile;
   if (o.seed) c.simulator.seed = *o.seed;
@@ -66,6 +67,11 @@ bool apply_overrides(const Options& o, config::Config& c, std::string& error) {
   if (o.motor_lag_ms) c.simulator.motor_lag_ms = *o.motor_lag_ms;
   if (o.model_lag_ms) c.motors.delay_ms = *o.model_lag_ms;
   if (o.readback_hz) c.motors.readback_hz = *o.readback_hz;
+  if (o.motor_dead_time_ms) c.simulator.motor_dead_time_ms = *o.motor_dead_time_ms;
+  if (o.model_dead_time_ms) c.motors.dead_time_ms = *o.model_dead_time_ms;
+  if (o.motor_warmup_s) c.simulator.motor_warmup_s = *o.motor_warmup_s;
+  if (o.motor_warm_lag_ms) c.simulator.motor_warm_lag_ms = *o.motor_warm_lag_ms;
+  if (o.motor_warm_dead_time_ms) c.simulator.motor_warm_dead_time_ms = *o.motor_warm_dead_time_ms;
   if (o.filter_theta) c.stabilization.predictive.position = fading_memory(*o.filter_theta);
   if (o.rotation_theta) c.stabilization.predictive.rotation = fading_memory(*o.rotation_theta);
   if (o.feedback_gain) c.stabilization.predictive.feedback_gain_per_s = *o.feedback_gain;
@@ -92,6 +98,12 @@ std::string option_of(const Options& o, const std::string& key) {
       {o.motor_lag_ms.has_value(), "--motor-lag-ms", "simulator.motor_lag_ms"},
       {o.model_lag_ms.has_value(), "--model-lag-ms", "motors.delay_ms"},
       {o.readback_hz.has_value(), "--readback-hz", "motors.readback_hz"},
+      {o.motor_dead_time_ms.has_value(), "--motor-dead-time-ms", "simulator.motor_dead_time_ms"},
+      {o.model_dead_time_ms.has_value(), "--model-dead-time-ms", "motors.dead_time_ms"},
+      {o.motor_warmup_s.has_value(), "--motor-warmup-s", "simulator.motor_warmup_s"},
+      {o.motor_warm_lag_ms.has_value(), "--motor-warm-lag-ms", "simulator.motor_warm_lag_ms"},
+      {o.motor_warm_dead_time_ms.has_value(), "--motor-warm-dead-time-ms",
+       "simulator.motor_warm_dead_time_ms"},
       {o.filter_theta.has_value(), "--filter-theta", "stabilization.predictive.position"},
       {o.rotation_theta.has_value(), "--rotation-theta", "stabilization.predictive.rotation"},
       {o.feedback_gain.has_value(), "--feedback-gain",
@@ -190,6 +202,23 @@ int parse(int argc, char** argv, Options& o) {
       ->check(cli::number());
   app.add_option("--model-lag-ms", model_lag_ms, "motors.delay_ms: the lag gazed assumes")
       ->check(cli::number());
+  double dead_ms = 0, model_dead_ms = 0, warmup_s = 0, warm_lag_ms = 0, warm_dead_ms = 0;
+  std::string timing;
+  app.add_option("--motor-dead-time-ms", dead_ms,
+                 "simulator.motor_dead_time_ms: the simulated motors' dead time")
+      ->check(cli::number());
+  app.add_option("--model-dead-time-ms", model_dead_ms,
+                 "motors.dead_time_ms: the dead time gazed assumes")
+      ->check(cli::number());
+  app.add_option("--motor-warmup-s", warmup_s,
+                 "simulator.motor_warmup_s: the motors drift to the warm values with this time "
+                 "constant")
+      ->check(cli::number());
+  app.add_option("--motor-warm-lag-ms", warm_lag_ms, "simulator.motor_warm_lag_ms")
+      ->check(cli::number());
+  app.add_option("--motor-warm-dead-time-ms", warm_dead_ms, "simulator.motor_warm_dead_time_ms")
+      ->check(cli::number());
+  app.add_option("--timing", timing, "motors.timing: configured or learned");
   app.add_option("--readback-hz", readback_hz,
                  "motors.readback_hz: P read-backs per axis per second; 0: none")
       ->check(cli::number());
@@ -255,6 +284,12 @@ int parse(int argc, char** argv, Options& o) {
   given(app, "--motor-lag-ms", motor_lag_ms, o.motor_lag_ms);
   given(app, "--model-lag-ms", model_lag_ms, o.model_lag_ms);
   given(app, "--readback-hz", readback_hz, o.readback_hz);
+  given(app, "--motor-dead-time-ms", dead_ms, o.motor_dead_time_ms);
+  given(app, "--model-dead-time-ms", model_dead_ms, o.model_dead_time_ms);
+  given(app, "--motor-warmup-s", warmup_s, o.motor_warmup_s);
+  given(app, "--motor-warm-lag-ms", warm_lag_ms, o.motor_warm_lag_ms);
+  given(app, "--motor-warm-dead-time-ms", warm_dead_ms, o.motor_warm_dead_time_ms);
+  given(app, "--timing", timing, o.timing);
   given(app, "--filter-theta", theta, o.filter_theta);
   given(app, "--rotation-theta", rotation_theta, o.rotation_theta);
   given(app, "--feedback-gain", feedback, o.feedback_gain);

@@ -23,6 +23,10 @@ struct Options {
   std::optional<int> baud, val_baud, motor_baud, window, send_every, in_flight;
   std::optional<double> motor_lag_ms, model_lag_ms, readback_hz, filter_theta, rotation_theta,
       feedback_gain;
+  // Issue 16: a world whose timing gazed's configuration does not know, and gazed's timing.
+  std::optional<double> motor_dead_time_ms, model_dead_time_ms, motor_warmup_s, motor_warm_lag_ms,
+      motor_warm_dead_time_ms;
+  std::optional<std::string> timing;
   std::vector<std::string> switches;  ///< SECONDS:METHOD
   // The world and the run (not gazed's settings).
   double jitter_ms = 0, noise_mm = 0, noise_deg = 0, val_gap_ms = 0, bitflip = 0, garbage_per_s = 0;

@@ -330,6 +330,11 @@ LoopResult run_closed_loop(const LoopOptions& options, double duration_s, const 
       h.samples > 1 ? (h.last_sample_s - h.first_sample_s) / static_cast<double>(h.samples - 1)
                     : 0.0;
   r.truth_from_s = loop.world().truth_from_s();
+  const control::TimingLearner& learner = loop.engine().stabilizer().timing_learner();
+  for (std::size_t i = 0; i < 3; ++i) {
+    r.timing[i] = learner.axes[i].estimate();
+    r.lag_behind_aim_s[i] = learner.lag_behind_aim[i].lag_s();
+  }
   return r;
 }
 

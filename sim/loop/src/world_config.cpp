@@ -12,6 +12,10 @@ DeviceWorldConfig world_config(const config::Config& c, const kin::HeadGeometry&
   w.seed = static_cast<std::uint64_t>(c.simulator.seed);
   w.geometry = geometry;
   w.motor.lag_s = c.simulator.motor_lag_ms / 1000.0;
+  w.motor.dead_time_s = c.simulator.motor_dead_time_ms / 1000.0;
+  w.motor.warmup_s = c.simulator.motor_warmup_s;
+  w.motor.warm_lag_s = c.simulator.motor_warm_lag_ms / 1000.0;
+  w.motor.warm_dead_time_s = c.simulator.motor_warm_dead_time_ms / 1000.0;
   w.motor.buffer_size = c.motors.buffer_size;
   w.val.protocol =
       c.val.protocol == config::Protocol::probocom ? ValProtocol::probocom : ValProtocol::robotalk;

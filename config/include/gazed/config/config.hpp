@@ -37,6 +37,8 @@ struct Interval {
 // --- Enumerations (each with its YAML spelling; to_string and the table agree by construction)
 
 enum class Protocol : std::uint8_t { robotalk, probocom };  ///< PROTOCOLS.md
+/// motors.timing: the prediction's dead time and lag as configured, or as identified (issue 16).
+enum class MotorTiming : std::uint8_t { configured, learned };
 enum class Parity : std::uint8_t { none, even, odd };
 enum class FlowControl : std::uint8_t { none, rtscts, xonxoff };
 enum class LogLevel : std::uint8_t {
@@ -64,6 +66,7 @@ enum class Scenario : std::uint8_t {
 };
 
 std::string_view to_string(Protocol v);
+std::string_view to_string(MotorTiming v);
 std::string_view to_string(Parity v);
 std::string_view to_string(FlowControl v);
 std::string_view to_string(LogLevel v);
@@ -115,7 +118,11 @@ struct MotorsConfig : SerialSettings {
   double readback_hz;    ///< `P` angle read-back rate; 0: no read-back (dead reckoning)
   int reply_timeout_ms;  ///< a command unanswered this long: the window is resynchronised
   MotorLimits limits;
-  double delay_ms;  ///< configured motor delay: command sent to velocity reached
+  double delay_ms;      ///< configured motor delay: command sent to velocity reached
+  double dead_time_ms;  ///< configured dead time from a command's execution to its effect
+  MotorTiming timing;   ///< configured: delay_ms and dead_time_ms; learned: identified online
+  Interval<double> dead_time_range_ms;  ///< where the identified dead time may go
+  Interval<double> lag_range_ms;        ///< where the identified lag may go
   bool per_axis() const { return !tilt.empty() || !left.empty() || !right.empty(); }
   bool simulated() const { return device.empty() && !per_axis(); }
 };
@@ -230,7 +237,11 @@ struct RealtimeConfig {
 struct SimulatorConfig {
   Scenario scenario;
   std::int64_t seed;
-  double motor_lag_ms;  ///< first-order velocity lag of the simulated motors
+  double motor_lag_ms;        ///< first-order velocity lag of the simulated motors
+  double motor_dead_time_ms;  ///< the simulated motors' dead time after an execution
+  double motor_warmup_s;      ///< the drift's time constant towards the warm values; 0: none
+  double motor_warm_lag_ms;
+  double motor_warm_dead_time_ms;
 };
 
 struct Config {

@@ -25,6 +25,7 @@
 #include "gazed/control/method.hpp"
 #include "gazed/control/not_set.hpp"
 #include "gazed/control/pid.hpp"
+#include "gazed/control/timing_identifier.hpp"
 #include "gazed/control/tuning.hpp"
 #include "gazed/kinematics/axis.hpp"
 #include "gazed/kinematics/head.hpp"
@@ -79,6 +80,12 @@ struct StabilizerConfig {
   double motor_delay_s = 0.0025;
   /// The controller's first-order velocity lag time constant (motors.delay_ms).
   double motor_lag_s = kNotSet;
+  /// From a command's execution to the axis starting to follow it (motors.dead_time_ms).
+  double motor_dead_time_s = 0;
+  /// Issue 16: the dead time and the lag identified online (timing_identifier.hpp) replace
+  /// the two above per axis once confident (motors.timing learned); they are its prior.
+  bool learn_timing = false;
+  TimingIdentifierConfig timing;
 
   /// No sample for this long: the head is stopped (tick()) and the status is no_data.
   double stale_after_s = kNotSet;
@@ -224,6 +231,11 @@ class Stabilizer {
   const PoseHistory& history() const { return history_; }
   const PoseFilter& filter() const { return filter_; }
   const AxisModel& axis_model(Axis a) const { return models_[axis_index(a)]; }
+  /// Issue 16: what the timing identifiers found and the head's lag behind the aim.
+  const TimingLearner& timing_learner() const { return learner_; }
+  /// The dead time and the lag in force for an axis (configured, or learned once confident).
+  double dead_time_s(Axis a) const { return dead_s_[axis_index(a)]; }
+  double lag_s(Axis a) const { return lag_s_[axis_index(a)]; }
   const kin::HeadModel& head() const { return head_; }
 
  private:
@@ -238,6 +250,8 @@ class Stabilizer {
     return axis == 0 ? config_.tilt_limits : config_.pan_limits;
   }
   bool in_range(const AxisArray& aim) const;
+  /// The dead time and the lag of axis i from the configuration or its identifier.
+  void refresh_timing(std::size_t i);
   /// The method's desired velocities; false with result_.status set when there are none.
   bool predictive(const Timing& tm, AxisArray& desired);
   bool differencing(AxisArray& desired, bool iterate_pid);
@@ -258,6 +272,9 @@ class Stabilizer {
   PoseFilter filter_;
   std::array<Pid, 3> pids_;
   std::array<AxisModel, 3> models_;
+  TimingLearner learner_;
+  AxisArray dead_s_{};  // in force, per axis
+  AxisArray lag_s_{};
 
   Method method_;
   std::optional<Method> pending_method_;

@@ -10,7 +10,10 @@
 //    still executed in turn and answered E3, except S, which clears the fault (and every
 //    command gets exactly one reply, so a host counting its unanswered commands stays right).
 //  - V: absolute velocity (|v| <= 90 °/s, else E2 and nothing changes); the axis velocity
-//    follows the command through a first-order lag (time constant lag_s, default 20 ms).
+//    follows the command through a first-order lag (time constant lag_s, default 20 ms),
+//    dead_time_s after the controller executed it (0: at once; issue 16's worlds whose timing
+//    gazed's configuration does not know). A warm-up (warmup_s > 0) moves the lag and the dead
+//    time from these values towards warm_lag_s and warm_dead_time_s as 1 - e^(-t / warmup_s).
 //  - A: slew to an absolute angle at 30 °/s, then hold there.
 //  - P: the axis's angle to 0.001°. Q: state and free buffer places (answered even in FAULT,
 //    since reporting FAULT is what it is for). S: every axis to velocity 0, fault cleared.
@@ -32,7 +35,11 @@ struct MotorControllerConfig {
   std::array<double, 3> max_deg{40.0, 60.0, 60.0};
   double max_velocity_dps = 90.0;
   double slew_dps = 30.0;
-  double lag_s = 0.020;  ///< velocity time constant, 0: none
+  double lag_s = 0.020;    ///< velocity time constant, 0: none
+  double dead_time_s = 0;  ///< from a V's execution to the velocity starting to follow it
+  double warmup_s = 0;     ///< time constant of the drift to the warm values; 0: no drift
+  double warm_lag_s = 0.020;
+  double warm_dead_time_s = 0;
   int buffer_size = drivers::kMotorBufferSize;
   double period_s = drivers::kMotorCommandPeriodS;
   double phase_s = 0.0;  ///< ticks at phase_s + k period_s
@@ -65,6 +72,9 @@ class MotorController {
   bool fault() const { return fault_; }
   int queued() const { return static_cast<int>(queue_.size()); }
   const MotorControllerConfig& config() const { return config_; }
+  /// The lag and the dead time in force at t_s (the warm-up's drift).
+  double lag_at(double t_s) const;
+  double dead_time_at(double t_s) const;
 
   struct Counters {
     std::uint64_t executed = 0;
@@ -85,6 +95,7 @@ class MotorController {
     bool held = false;  // stopped at a limit
   };
   void move(double t_s);
+  void move_to(double t_s);
   void move_axis(std::size_t i, double dt, double decay);
   drivers::MotorReply execute(const drivers::MotorCommand& c);
   void stop_all();
@@ -100,6 +111,12 @@ class MotorController {
   Counters counters_;
   // exp(-dt / lag) of the last dt (most moves are one truth period long).
   double decay_dt_ = -1, decay_ = 0;
+  struct Pending {
+    double t_s;  // when the velocity starts to follow
+    std::size_t axis;
+    double dps;
+  };
+  std::deque<Pending> pending_;  // velocity commands executed, inside their dead time
 };
 
 }  // namespace gazed::sim

@@ -177,6 +177,10 @@ struct LoopResult {
   engine::Phase final_phase = engine::Phase::starting;
   double mean_sample_interval_s = 0;
   double truth_from_s = 0;  ///< where the truth window began
+  /// Issue 16: each axis's identified timing at the end, and its lag behind the aim (s, NaN:
+  /// not determined).
+  std::array<control::TimingEstimate, 3> timing{};
+  std::array<double, 3> lag_behind_aim_s{};
 };
 
 /// Runs `options` for duration_s of simulated time. `sink` gets every truth sample (with the
