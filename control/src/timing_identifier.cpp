@@ -146,6 +146,12 @@ void AxisTimingIdentifier::readback(double t_s, double angle_rad) {
   const double w = std::fabs(nu) > config_.huber_sigma ? config_.huber_sigma / std::fabs(nu) : 1.0;
   // Forgetting, then the uncertainty capped at the prior's.
   p_ /= std::exp(-(b - a) / config_.memory_s);
+  // And the drift (a motor warming up): a random walk of drift_per_sqrt_s in the effective
+  // delay d + tau, shared by both (a tenth of it apart): smooth motion determines only the sum,
+  // and a walk of their split would have it wander where no data says otherwise.
+  const double walk = config_.drift_per_sqrt_s * config_.drift_per_sqrt_s * (b - a);
+  p_ += 0.25 * walk * Eigen::Matrix2d::Ones();
+  p_.diagonal().array() += 0.01 * walk;
   for (int i = 0; i < 2; ++i) {
     if (p_(i, i) > p0_(i, i)) {
       const double k = std::sqrt(p0_(i, i) / p_(i, i));
@@ -153,13 +159,31 @@ void AxisTimingIdentifier::readback(double t_s, double angle_rad) {
       p_.col(i) *= k;
     }
   }
+  // The update; one that would take a value out of its bounds is made with that value held
+  // at the bound (the fit constrained there), so that the uncertainty stays the fit's.
+  const Eigen::Vector2d lo(config_.min_dead_time_s, config_.min_lag_s);
+  const Eigen::Vector2d hi(config_.max_dead_time_s, config_.max_lag_s);
   const Eigen::Vector2d pj = p_ * j;
   const Eigen::Vector2d gain = pj / (noise / w + j.dot(pj));
-  theta_ += gain * r;
-  p_ -= gain * pj.transpose();
+  const Eigen::Vector2d next = theta_ + gain * r;
+  int held = -1;
+  for (int i = 0; i < 2 && held < 0; ++i)
+    if (next(i) < lo(i) || next(i) > hi(i)) held = i;
+  if (held < 0) {
+    theta_ = next;
+    p_ -= gain * pj.transpose();
+  } else {
+    // Held at the bound: only the other value moves, on the residual left there.
+    const int o = 1 - held;
+    const double at_bound = std::clamp(next(held), lo(held), hi(held));
+    const double r_left = r - j(held) * (at_bound - theta_(held));
+    theta_(held) = at_bound;
+    const double s_o = noise / w + p_(o, o) * j(o) * j(o);
+    theta_(o) += p_(o, o) * j(o) * r_left / s_o;
+    p_(o, o) -= p_(o, o) * p_(o, o) * j(o) * j(o) / s_o;
+  }
+  theta_ = theta_.cwiseMax(lo).cwiseMin(hi);
   p_ = 0.5 * (p_ + p_.transpose());
-  theta_(0) = std::clamp(theta_(0), config_.min_dead_time_s, config_.max_dead_time_s);
-  theta_(1) = std::clamp(theta_(1), config_.min_lag_s, config_.max_lag_s);
   ++published_.updates;
   ref_t_ = t_s;
   ref_angle_ = angle_rad;
@@ -182,12 +206,10 @@ void AxisTimingIdentifier::publish(double t_s) {
   published_.sigma_dead_time_s = std::sqrt(std::max(0.0, p_(0, 0)));
   published_.sigma_lag_s = std::sqrt(std::max(0.0, p_(1, 1)));
   published_.sigma_delay_s = std::sqrt(std::max(0.0, p_.sum()));
-  // Confident: the effective delay known to confident_sigma_s, and what is used within that
-  // of the estimate (the rate limit has caught up).
-  const double behind = std::fabs(published_.dead_time_s + published_.lag_s - theta_.sum());
-  published_.confident = published_.updates > 0 &&
-                         published_.sigma_delay_s <= config_.confident_sigma_s &&
-                         behind <= config_.confident_sigma_s;
+  // Confident: the effective delay known to confident_sigma_s. What is used is the published
+  // value, which starts at the prior (the configured values) and moves at the limited rate.
+  published_.confident =
+      published_.updates > 0 && published_.sigma_delay_s <= config_.confident_sigma_s;
 }
 
 // --- AimLagMeter -------------------------------------------------------------------------------

@@ -13,6 +13,7 @@
 // ptys in real time for a real daemon; it takes its own flags.
 
 #include "options.hpp"
+#include "timing_table.hpp"
 
 #include "gazed/config/params.hpp"
 #include "gazed/sim/serve_cli.hpp"
@@ -192,6 +193,7 @@ int main(int argc, char** argv) {
   gazesim::Options options;
   if (const int rc = gazesim::parse(argc, argv, options); rc >= 0) return rc;
   if (options.table) return run_table(options, options.json);
+  if (options.timing_table) return gazesim::run_timing_table(options);
 
   std::string error;
   const auto run = gazesim::make_run(options, error);

@@ -190,6 +190,9 @@ int parse(int argc, char** argv, Options& o) {
   app.add_flag("--table", o.table,
                "every method on every scenario, or on the --scenario / with the --method given "
                "(Markdown, or JSON with --json)");
+  app.add_flag("--timing-table", o.timing_table,
+               "issue 16: worlds with dead time 0-40 ms and lag 5-40 ms, gazed configured, "
+               "learned and matched, and a drifting world (Markdown; exit 1 if a bound fails)");
   app.add_option("--protocol", protocol, "val.protocol: robotalk or probocom");
   auto* both_baud = app.add_option("--baud", baud, "val.baud and motors.baud (both lines)")
                         ->check(cli::whole<int>());

@@ -16,6 +16,7 @@ namespace gazesim {
 struct Options {
   std::string config_path;  ///< --config; empty: config::defaults()
   bool print_config = false, json = false, table = false;
+  bool timing_table = false;  ///< --timing-table (timing_table.hpp)
   double duration_s = 60.0;
   // Overrides of gazed's configuration (absent: the configuration's value).
   std::optional<std::string> scenario, method, protocol, pid_input, profile;

@@ -13,8 +13,9 @@
 // Each pair of consecutive read-backs is one measurement of dtheta; the estimate (d, tau) is
 // a recursive least-squares fit of it (linearised at the present estimate: an extended Kalman
 // filter on two constants), with
-//  - forgetting: the information decays with time constant memory_s, but only when a
-//    measurement comes (no excitation, no forgetting: the estimate and its uncertainty stay);
+//  - forgetting: the information decays with time constant memory_s and the values may walk
+//    by drift_per_sqrt_s, but only when a measurement comes (no excitation, no forgetting: the
+//    estimate and its uncertainty stay);
 //  - no update without excitation: a measurement whose sensitivity to (d, tau) could not move
 //    the prior by one noise sigma is skipped;
 //  - robustness: a measurement more than outlier_sigma off its prediction is refused (three in a
@@ -48,8 +49,9 @@ struct TimingIdentifierConfig {
   // Not parameters: properties of the data (PROTOCOLS.md) and of the fit, named here.
   double prior_sigma_dead_time_s = 0.015;
   double prior_sigma_lag_s = 0.015;
-  double memory_s = 30;                                           ///< forgetting time constant
-  double max_rate = 0.002;                                        ///< s per s, of what is published
+  double memory_s = 30;              ///< forgetting time constant
+  double drift_per_sqrt_s = 0.0003;  ///< the values' random walk, s per sqrt(s)
+  double max_rate = 0.004;           ///< s per s, of what is published
   double readback_resolution_rad = 0.001 * 0.017453292519943295;  ///< P's 0.001°
   double readback_time_sigma_s = 0.0005;  ///< how well a read-back's moment is known
   double confident_sigma_s = 0.002;       ///< on the effective delay d + tau
