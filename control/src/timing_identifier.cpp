@@ -181,6 +181,7 @@ void AxisTimingIdentifier::readback(double t_s, double angle_rad) {
     const double s_o = noise / w + p_(o, o) * j(o) * j(o);
     theta_(o) += p_(o, o) * j(o) * r_left / s_o;
     p_(o, o) -= p_(o, o) * p_(o, o) * j(o) * j(o) / s_o;
+    p_(0, 1) = p_(1, 0) = 0;  // the held value is the bound's, not the fit's: no correlation
   }
   theta_ = theta_.cwiseMax(lo).cwiseMin(hi);
   p_ = 0.5 * (p_ + p_.transpose());
