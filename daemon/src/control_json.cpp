@@ -179,6 +179,31 @@ json to_json(const engine::LatencyHistogram& h, bool with_histogram) {
   return j;
 }
 
+/// Issue 16: each axis's identified dead time and lag (ms), their uncertainty (one sigma), what
+/// the prediction uses, and the head's lag behind the aim.
+json timing_json(const engine::Status& st) {
+  static constexpr const char* kNames[3] = {"tilt", "left", "right"};
+  json t;
+  t["mode"] = st.timing_learned ? "learned" : "configured";
+  for (std::size_t i = 0; i < 3; ++i) {
+    const engine::AxisTimingStatus& a = st.timing[i];
+    const control::TimingEstimate& e = a.identified;
+    t[kNames[i]] = {{"dead_time_ms", e.dead_time_s * 1e3},
+                    {"lag_ms", e.lag_s * 1e3},
+                    {"sigma_dead_time_ms", e.sigma_dead_time_s * 1e3},
+                    {"sigma_lag_ms", e.sigma_lag_s * 1e3},
+                    {"sigma_delay_ms", e.sigma_delay_s * 1e3},
+                    {"confident", e.confident},
+                    {"updates", e.updates},
+                    {"outliers", e.outliers},
+                    {"dead_time_used_ms", a.dead_time_used_s * 1e3},
+                    {"lag_used_ms", a.lag_used_s * 1e3},
+                    {"lag_behind_aim_ms", a.lag_behind_aim_s ? json(*a.lag_behind_aim_s * 1e3)
+                                                             : json(nullptr)}};
+  }
+  return t;
+}
+
 json to_json(const engine::Status& st) {
   json s;
   s["state"] = engine::to_string(st.phase);
@@ -199,6 +224,7 @@ json to_json(const engine::Status& st) {
   s["commanded_dps"] = axes_json(st.commanded_dps);
   s["calibration_offsets_deg"] = axes_json(st.calibration_offsets_deg);
   s["stabilizer_status"] = control::to_string(st.stabilizer_status);
+  s["timing"] = timing_json(st);
   json counters;
   counters["val"] = val_json(st.val);
   for (const auto& m : st.motor_lines) counters[m.name] = motor_line_json(m);

@@ -30,6 +30,16 @@ Status Engine::status(double t_s) const {
                                             kin::rad_to_deg(r.aim_rad[2] - r.motor_rad[2])};
   s.commanded_dps = supervisor_.commanded_dps();
   s.calibration_offsets_deg = offsets;
+  s.timing_learned = stabilizer_.config().learn_timing;
+  for (kin::Axis a : kin::kAxes) {
+    const std::size_t i = kin::axis_index(a);
+    AxisTimingStatus& t = s.timing[i];
+    t.identified = stabilizer_.timing_learner().axes[i].estimate();
+    t.dead_time_used_s = stabilizer_.dead_time_s(a);
+    t.lag_used_s = stabilizer_.lag_s(a);
+    if (const double l = stabilizer_.timing_learner().lag_behind_aim[i].lag_s(); std::isfinite(l))
+      t.lag_behind_aim_s = l;
+  }
   s.stabilizer_status = stabilizer_.last().status;
   s.val.frames = gate_.accepted();
   s.val.ignored_non_finite = samples_ignored_;

@@ -139,6 +139,25 @@ void print_watch_line(const json& s) {
             << axes(s.value("commanded_dps", json()), 3, "°/s") << "\n";
 }
 
+/// Issue 16: per axis the identified dead time and lag with one sigma, and the head's lag
+/// behind the aim (docs/daemon.md "gazectl status").
+template <class Row>
+void print_timing(const json& t, const Row& row) {
+  if (!t.is_object()) return;
+  for (const char* axis : {"tilt", "left", "right"}) {
+    const json& a = t.value(axis, json());
+    if (!a.is_object()) continue;
+    const std::string name = std::string("timing ") + axis[0];
+    row(name.c_str(), "dead " + fixed(a.value("dead_time_ms", json()), 1) + " ± " +
+                          fixed(a.value("sigma_dead_time_ms", json()), 1) + " ms, lag " +
+                          fixed(a.value("lag_ms", json()), 1) + " ± " +
+                          fixed(a.value("sigma_lag_ms", json()), 1) + " ms" +
+                          (a.value("confident", false) ? "" : " (not confident)") + ", " +
+                          t.value("mode", std::string("?")) + "; behind aim " +
+                          fixed(a.value("lag_behind_aim_ms", json()), 1) + " ms");
+  }
+}
+
 void print_status(const json& s) {
   auto row = [](const char* name, const std::string& value) {
     std::cout << "  " << name << std::string(13 - std::strlen(name), ' ') << value << "\n";
@@ -163,6 +182,7 @@ void print_status(const json& s) {
     row("last sample", "none yet");
   row("head", axes(s.value("head_deg", json()), 3, "°"));
   row("commanded", axes(s.value("commanded_dps", json()), 3, "°/s"));
+  print_timing(s.value("timing", json()), row);
   if (const auto& c = s.value("counters", json()); c.is_object())
     for (const auto& [line, counters] : c.items())
       row(("line " + line).c_str(), counters_line(counters));

@@ -50,6 +50,17 @@ struct MotorLineStatus {
   }
 };
 
+/// Issue 16: one axis's timing as identified (control/timing_identifier.hpp), and what the
+/// prediction uses.
+struct AxisTimingStatus {
+  control::TimingEstimate identified;
+  double dead_time_used_s = 0;  ///< in force (configured, or learned once confident)
+  double lag_used_s = 0;
+  /// The head's lag behind the aim: the least-squares fit of the error against the aim's rate
+  /// over the last seconds at the read-backs, s; none while undetermined.
+  std::optional<double> lag_behind_aim_s;
+};
+
 struct Status {
   Phase phase = Phase::starting;
   std::string phase_reason;  ///< may be empty
@@ -66,6 +77,8 @@ struct Status {
   std::optional<std::array<double, 3>> aim_error_deg;
   std::array<double, 3> commanded_dps{};  ///< tilt, left, right
   std::array<double, 3> calibration_offsets_deg{};
+  std::array<AxisTimingStatus, 3> timing{};  ///< tilt, left, right
+  bool timing_learned = false;               ///< motors.timing
   control::Status stabilizer_status = control::Status::no_data;
   ValStatus val;
   std::vector<MotorLineStatus> motor_lines;
