@@ -198,8 +198,8 @@ json timing_json(const engine::Status& st) {
                     {"outliers", e.outliers},
                     {"dead_time_used_ms", a.dead_time_used_s * 1e3},
                     {"lag_used_ms", a.lag_used_s * 1e3},
-                    {"lag_behind_aim_ms", a.lag_behind_aim_s ? json(*a.lag_behind_aim_s * 1e3)
-                                                             : json(nullptr)}};
+                    {"lag_behind_aim_ms",
+                     a.lag_behind_aim_s ? json(*a.lag_behind_aim_s * 1e3) : json(nullptr)}};
   }
   return t;
 }

@@ -162,6 +162,10 @@ motors:
     velocity_dps: 45
     acceleration_dps2: 500
   delay_ms: 30
+  dead_time_ms: 4
+  timing: configured
+  dead_time_range_ms: [1, 50]
+  lag_range_ms: [3, 70]
 head:
   profile: tr259
   tool: [1, 2, 3, 4, 5, 6]
@@ -207,7 +211,8 @@ record: {path: /var/log/gazed/run.gazecap}
 log: {level: debug, status_interval_s: 0}
 calibration: {path: ""}
 realtime: {sched_fifo_priority: 40, lock_memory: true}
-simulator: {scenario: sweep-o, seed: 7, motor_lag_ms: 15}
+simulator: {scenario: sweep-o, seed: 7, motor_lag_ms: 15, motor_dead_time_ms: 3, motor_warmup_s: 9,
+            motor_warm_lag_ms: 12, motor_warm_dead_time_ms: 2}
 )";
 
 TEST(ConfigLoad, EveryKeyReachesItsOwnField) {
@@ -281,6 +286,14 @@ TEST(ConfigLoad, EveryKeyReachesItsOwnField) {
   EXPECT_EQ(c.simulator.scenario, Scenario::sweep_o);
   EXPECT_EQ(c.simulator.seed, 7);
   EXPECT_EQ(c.simulator.motor_lag_ms, 15.0);
+  EXPECT_EQ(c.simulator.motor_dead_time_ms, 3.0);
+  EXPECT_EQ(c.simulator.motor_warmup_s, 9.0);
+  EXPECT_EQ(c.simulator.motor_warm_lag_ms, 12.0);
+  EXPECT_EQ(c.simulator.motor_warm_dead_time_ms, 2.0);
+  EXPECT_EQ(c.motors.dead_time_ms, 4.0);
+  EXPECT_EQ(c.motors.timing, MotorTiming::configured);
+  EXPECT_EQ(c.motors.dead_time_range_ms.min, 1.0);
+  EXPECT_EQ(c.motors.lag_range_ms.max, 70.0);
   // Every declared key but the three per-axis motor lines (left empty here) changed.
   EXPECT_EQ(diff(defaults(), c).size(), parameters().size() - 3);
 }

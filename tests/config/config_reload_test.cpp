@@ -130,7 +130,11 @@ TEST(ConfigReload, ThePolicyIsAsDocumented) {
                                       "realtime.lock_memory",
                                       "simulator.scenario",
                                       "simulator.seed",
-                                      "simulator.motor_lag_ms"};
+                                      "simulator.motor_lag_ms",
+                                      "simulator.motor_dead_time_ms",
+                                      "simulator.motor_warmup_s",
+                                      "simulator.motor_warm_lag_ms",
+                                      "simulator.motor_warm_dead_time_ms"};
   std::set<std::string> seen;
   for (const ParamInfo& p : parameters()) {
     EXPECT_EQ(p.reloadable, !restart.contains(p.path)) << p.path;
@@ -169,6 +173,10 @@ TEST(ConfigReload, EveryDeclaredFieldTakesPartInTheDiff) {
       {"motors.limits.velocity_dps", "89.5"},
       {"motors.limits.acceleration_dps2", "200"},
       {"motors.delay_ms", "0"},
+      {"motors.dead_time_ms", "5"},
+      {"motors.timing", "configured"},
+      {"motors.dead_time_range_ms", "[1, 40]"},
+      {"motors.lag_range_ms", "[1, 40]"},
       {"head.profile", "tr394-text"},
       {"head.tool", "flange_tool"},
       {"arm.model", "puma560"},
@@ -217,7 +225,11 @@ TEST(ConfigReload, EveryDeclaredFieldTakesPartInTheDiff) {
       {"realtime.lock_memory", "true"},
       {"simulator.scenario", "random"},
       {"simulator.seed", "0"},
-      {"simulator.motor_lag_ms", "0"}};
+      {"simulator.motor_lag_ms", "0"},
+      {"simulator.motor_dead_time_ms", "1"},
+      {"simulator.motor_warmup_s", "1"},
+      {"simulator.motor_warm_lag_ms", "1"},
+      {"simulator.motor_warm_dead_time_ms", "1"}};
   for (const ParamInfo& p : parameters()) {
     if (p.path == "motors.tilt" || p.path == "motors.left" || p.path == "motors.right" ||
         p.path == "arm.dh")
