@@ -182,7 +182,7 @@ json to_json(const engine::LatencyHistogram& h, bool with_histogram) {
 /// Issue 16: each axis's identified dead time and lag (ms), their uncertainty (one sigma), what
 /// the prediction uses, and the head's lag behind the aim.
 json timing_json(const engine::Status& st) {
-  static constexpr const char* kNames[3] = {"tilt", "left", "right"};
+  static constexpr const char* kNames[3] = {"tilt", "pan_left", "pan_right"};
   json t;
   t["mode"] = st.timing_learned ? "learned" : "configured";
   for (std::size_t i = 0; i < 3; ++i) {

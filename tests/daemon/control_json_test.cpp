@@ -123,8 +123,26 @@ TEST(ControlJson, TheStatusCarriesTheKeysAndValueKindsOfTheSocket) {
                                    "target_velocity_lab_mm_s", "last_sample", "head_deg",
                                    "aim_error_deg", "commanded_dps", "calibration_offsets_deg",
                                    "stabilizer_status", "counters", "motor_faults", "aims",
-                                   "last_error", "latency_us", "motor_wait_us"}));
+                                   "last_error", "latency_us", "motor_wait_us", "timing"}));
   EXPECT_EQ(s["state"], "starting");
+  // Issue 16: nothing identified yet: each axis at the prior, the configured values, not
+  // confident, no lag behind the aim determined.
+  const config::Config defaults = config::defaults();
+  EXPECT_EQ(keys(s["timing"]), (std::set<std::string>{"mode", "tilt", "pan_left", "pan_right"}));
+  EXPECT_EQ(s["timing"]["mode"], "learned");
+  for (const char* axis : {"tilt", "pan_left", "pan_right"}) {
+    const json& t = s["timing"][axis];
+    EXPECT_EQ(keys(t),
+              (std::set<std::string>{"dead_time_ms", "lag_ms", "sigma_dead_time_ms", "sigma_lag_ms",
+                                     "sigma_delay_ms", "confident", "updates", "outliers",
+                                     "dead_time_used_ms", "lag_used_ms", "lag_behind_aim_ms"}));
+    EXPECT_DOUBLE_EQ(t["dead_time_ms"].get<double>(), defaults.motors.dead_time_ms);
+    EXPECT_DOUBLE_EQ(t["lag_ms"].get<double>(), defaults.motors.delay_ms);
+    EXPECT_DOUBLE_EQ(t["lag_used_ms"].get<double>(), defaults.motors.delay_ms);
+    EXPECT_FALSE(t["confident"].get<bool>());
+    EXPECT_EQ(t["updates"].get<std::uint64_t>(), 0u);
+    EXPECT_TRUE(t["lag_behind_aim_ms"].is_null());
+  }
   EXPECT_EQ(s["mode"], "predictive");
   ASSERT_TRUE(s["target_lab_mm"].is_array());
   EXPECT_EQ(s["target_lab_mm"].size(), 3u);

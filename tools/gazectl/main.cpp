@@ -144,10 +144,12 @@ void print_watch_line(const json& s) {
 template <class Row>
 void print_timing(const json& t, const Row& row) {
   if (!t.is_object()) return;
-  for (const char* axis : {"tilt", "left", "right"}) {
+  for (const char* axis : {"tilt", "pan_left", "pan_right"}) {
     const json& a = t.value(axis, json());
     if (!a.is_object()) continue;
-    const std::string name = std::string("timing ") + axis[0];
+    const std::string name = std::string("timing ") + (axis[0] == 't'   ? "T"
+                                                       : axis[4] == 'l' ? "L"
+                                                                        : "R");
     row(name.c_str(), "dead " + fixed(a.value("dead_time_ms", json()), 1) + " ± " +
                           fixed(a.value("sigma_dead_time_ms", json()), 1) + " ms, lag " +
                           fixed(a.value("lag_ms", json()), 1) + " ± " +

@@ -79,7 +79,7 @@ Json result_json(const gazesim::Run& run, const sim::LoopResult& r) {
   Json timing = Json::object();
   for (std::size_t i = 0; i < 3; ++i) {
     const control::TimingEstimate& e = r.timing[i];
-    static constexpr const char* kNames[3] = {"tilt", "left", "right"};
+    static constexpr const char* kNames[3] = {"tilt", "pan_left", "pan_right"};
     timing[kNames[i]] = {
         {"dead_time_ms", e.dead_time_s * 1e3},
         {"lag_ms", e.lag_s * 1e3},
