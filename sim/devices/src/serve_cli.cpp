@@ -124,6 +124,18 @@ int serve_main(int argc, char** argv) {
   double motor_lag_ms = 0;
   app.add_option("--motor-lag-ms", motor_lag_ms, "motor velocity lag, ms")
       ->check(cli::non_negative());
+  double motor_dead_ms = 0;
+  app.add_option("--motor-dead-time-ms", motor_dead_ms,
+                 "motor dead time from a command's execution to its effect, ms (issue 16)")
+      ->check(cli::non_negative());
+  app.add_option("--motor-warmup-s", c.world.motor.warmup_s,
+                 "the motors warm up: lag and dead time drift to the warm values, s (0: none)")
+      ->check(cli::non_negative());
+  double warm_lag_ms = -1, warm_dead_ms = 0;
+  app.add_option("--motor-warm-lag-ms", warm_lag_ms, "the warm motors' lag, ms")
+      ->check(cli::non_negative());
+  app.add_option("--motor-warm-dead-time-ms", warm_dead_ms, "the warm motors' dead time, ms")
+      ->check(cli::non_negative());
   app.add_option("--truth-from", c.world.truth_from_s,
                  "count the gaze error from this time on, s (after the start-up slew)")
       ->check(cli::non_negative());
@@ -194,6 +206,9 @@ int serve_main(int argc, char** argv) {
       "(lines: t_s axis from_dps to_dps; axis 0 tilt, 1 left, 2 right)");
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   if (app.count("--motor-lag-ms") > 0) c.world.motor.lag_s = motor_lag_ms / 1000.0;
+  c.world.motor.dead_time_s = motor_dead_ms / 1000.0;
+  c.world.motor.warm_lag_s = warm_lag_ms >= 0 ? warm_lag_ms / 1000.0 : c.world.motor.lag_s;
+  c.world.motor.warm_dead_time_s = warm_dead_ms / 1000.0;
   c.world.val.protocol =
       *gazed::common::enum_from_name<gazed::sim::ValProtocol>(protocol);  // checked above
   c.world.keep_command_log = !command_log_path.empty();
