@@ -1,7 +1,7 @@
 // Issue 16 over ptys: gazesim-serve's motors follow each command 10 ms after the controller ran
 // it, which gazed's default configuration (motors.dead_time_ms 0) does not know. Learning its
 // timing, gazed's error must come within 1.3x of a gazed configured with the world's true dead
-// time, measured in the same test run (the same load) right before it.
+// time, run at the same time on the same machine (the same load).
 #include "harness.hpp"
 
 #include <gtest/gtest.h>
@@ -19,13 +19,22 @@ const std::string kTarget =
 // most 4 ms/s (control/timing_identifier.hpp): counted from 12 s.
 constexpr double kFromS = 12.0, kUntilS = 30.0;
 
-/// One run against the world with 10 ms of dead time: its status at the end and the truth.
-std::pair<json, json> dead_time_run(const std::string& motors_yaml) {
-  Rig run({"--scenario", "circle", "--seed", "1", "--duration", "34", "--motor-dead-time-ms", "10",
-           "--truth-from", std::to_string(kFromS), "--truth-until", std::to_string(kUntilS)},
-          kTarget + motors_yaml);
+const std::vector<std::string> kWorld{"--scenario",
+                                      "circle",
+                                      "--seed",
+                                      "1",
+                                      "--duration",
+                                      "34",
+                                      "--motor-dead-time-ms",
+                                      "10",
+                                      "--truth-from",
+                                      std::to_string(kFromS),
+                                      "--truth-until",
+                                      std::to_string(kUntilS)};
+
+/// A run's status at the end and the truth.
+std::pair<json, json> finish(Rig& run) {
   auto& [dir, sim, gazed] = run;
-  sim.wait_until(kUntilS + 0.5);
   const json st = gazed.status();
   EXPECT_TRUE(gazed.process().running()) << "gazed exited: " << gazed.process().err();
   EXPECT_EQ(st.value("state", ""), "stabilizing") << st.dump();
@@ -34,9 +43,13 @@ std::pair<json, json> dead_time_run(const std::string& motors_yaml) {
 }
 
 TEST(E2E, ADeadTimeTheConfigurationDoesNotKnowIsLearned) {
-  const auto [matched_st, matched] =
-      dead_time_run("motors:\n  timing: configured\n  dead_time_ms: 10\n");
-  const auto [learned_st, learned] = dead_time_run("motors:\n  timing: learned\n");
+  // Both at once, so that the machine's load (a stall of the host makes a spike of the error
+  // in whichever run it hits) falls on both alike.
+  Rig matched_run(kWorld, kTarget + "motors:\n  timing: configured\n  dead_time_ms: 10\n");
+  Rig learned_run(kWorld, kTarget + "motors:\n  timing: learned\n");
+  learned_run.sim.wait_until(kUntilS + 0.5);  // started last
+  const auto [matched_st, matched] = finish(matched_run);
+  const auto [learned_st, learned] = finish(learned_run);
   const double m = matched["rms_deg"].get<double>(), l = learned["rms_deg"].get<double>();
   RecordProperty("matched_rms_deg", std::to_string(m));
   RecordProperty("learned_rms_deg", std::to_string(l));

@@ -47,6 +47,7 @@ int digits(Col c) {
   if (i >= static_cast<std::size_t>(Col::sent_tilt) &&
       i <= static_cast<std::size_t>(Col::sent_right))
     return 0;
+  if (i >= static_cast<std::size_t>(Col::dead_time_tilt)) return 3;  // ms
   if (i >= static_cast<std::size_t>(Col::val_frames)) return 0;
   if (i >= static_cast<std::size_t>(Col::gaze_left) &&
       i <= static_cast<std::size_t>(Col::true_gaze_right))
@@ -92,6 +93,12 @@ RecordRow RunRecorder::row_at(double t_s, double t_pose_s) const {
   r[Col::motor_commands] = commands;
   r[Col::motor_replies] = replies;
   r[Col::motor_faults] = static_cast<double>(s.motor_faults);
+  for (std::size_t a = 0; a < 3; ++a) {
+    const engine::AxisTimingStatus& t = s.timing[a];
+    r[col(Col::dead_time_tilt, a)] = t.dead_time_used_s * 1e3;
+    r[col(Col::lag_tilt, a)] = t.lag_used_s * 1e3;
+    if (t.lag_behind_aim_s) r[col(Col::behind_aim_tilt, a)] = *t.lag_behind_aim_s * 1e3;
+  }
   if (truth_) {
     const TruthAt t = truth_(t_s, std::isfinite(t_pose_s) ? t_pose_s : t_s);
     const std::array<double, 6> loc = t.loc.to_val();

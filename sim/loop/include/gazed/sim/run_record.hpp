@@ -76,6 +76,15 @@ enum class Col : std::size_t {
   motor_commands,
   motor_replies,
   motor_faults,
+  dead_time_tilt,
+  dead_time_left,
+  dead_time_right,  ///< issue 16: the dead time in use, ms (configured or learned)
+  lag_tilt,
+  lag_left,
+  lag_right,  ///< the lag in use, ms
+  behind_aim_tilt,
+  behind_aim_left,
+  behind_aim_right,  ///< the head's lag behind the aim (fit over the last 10 s), ms
   count
 };
 inline constexpr std::size_t kNumCols = static_cast<std::size_t>(Col::count);
@@ -130,7 +139,16 @@ inline constexpr std::array<std::string_view, kNumCols> kColNames{"val_x_mm",
                                                                   "val_rejected",
                                                                   "motor_commands",
                                                                   "motor_replies",
-                                                                  "motor_faults"};
+                                                                  "motor_faults",
+                                                                  "dead_time_tilt_ms",
+                                                                  "dead_time_left_ms",
+                                                                  "dead_time_right_ms",
+                                                                  "lag_tilt_ms",
+                                                                  "lag_left_ms",
+                                                                  "lag_right_ms",
+                                                                  "behind_aim_tilt_ms",
+                                                                  "behind_aim_left_ms",
+                                                                  "behind_aim_right_ms"};
 
 /// Column `first` plus `offset` (an axis 0..2, or a VAL component 0..5).
 constexpr Col col(Col first, std::size_t offset) {
