@@ -179,6 +179,19 @@ json to_json(const engine::LatencyHistogram& h, bool with_histogram) {
   return j;
 }
 
+json to_json(const control::TimingEstimate& e, double lag_behind_aim_s) {
+  return {{"dead_time_ms", e.dead_time_s * 1e3},
+          {"lag_ms", e.lag_s * 1e3},
+          {"sigma_dead_time_ms", e.sigma_dead_time_s * 1e3},
+          {"sigma_lag_ms", e.sigma_lag_s * 1e3},
+          {"sigma_delay_ms", e.sigma_delay_s * 1e3},
+          {"confident", e.confident},
+          {"updates", e.updates},
+          {"outliers", e.outliers},
+          {"lag_behind_aim_ms",
+           std::isfinite(lag_behind_aim_s) ? json(lag_behind_aim_s * 1e3) : json(nullptr)}};
+}
+
 /// Issue 16: each axis's identified dead time and lag (ms), their uncertainty (one sigma), what
 /// the prediction uses, and the head's lag behind the aim.
 json timing_json(const engine::Status& st) {
@@ -187,19 +200,9 @@ json timing_json(const engine::Status& st) {
   t["mode"] = st.timing_learned ? "learned" : "configured";
   for (std::size_t i = 0; i < 3; ++i) {
     const engine::AxisTimingStatus& a = st.timing[i];
-    const control::TimingEstimate& e = a.identified;
-    t[kNames[i]] = {{"dead_time_ms", e.dead_time_s * 1e3},
-                    {"lag_ms", e.lag_s * 1e3},
-                    {"sigma_dead_time_ms", e.sigma_dead_time_s * 1e3},
-                    {"sigma_lag_ms", e.sigma_lag_s * 1e3},
-                    {"sigma_delay_ms", e.sigma_delay_s * 1e3},
-                    {"confident", e.confident},
-                    {"updates", e.updates},
-                    {"outliers", e.outliers},
-                    {"dead_time_used_ms", a.dead_time_used_s * 1e3},
-                    {"lag_used_ms", a.lag_used_s * 1e3},
-                    {"lag_behind_aim_ms",
-                     a.lag_behind_aim_s ? json(*a.lag_behind_aim_s * 1e3) : json(nullptr)}};
+    json& j = t[kNames[i]] = to_json(a.identified, a.lag_behind_aim_s.value_or(NAN));
+    j["dead_time_used_ms"] = a.dead_time_used_s * 1e3;
+    j["lag_used_ms"] = a.lag_used_s * 1e3;
   }
   return t;
 }

@@ -16,6 +16,7 @@
 #include "timing_table.hpp"
 
 #include "gazed/config/params.hpp"
+#include "gazed/daemon/control_json.hpp"
 #include "gazed/sim/serve_cli.hpp"
 
 #include <nlohmann/json.hpp>
@@ -77,21 +78,9 @@ Json result_json(const gazesim::Run& run, const sim::LoopResult& r) {
   j["limit_stops"] = r.controller.limit_stops;
   j["max_unanswered"] = h.max_unanswered;
   Json timing = Json::object();
-  for (std::size_t i = 0; i < 3; ++i) {
-    const control::TimingEstimate& e = r.timing[i];
-    static constexpr const char* kNames[3] = {"tilt", "pan_left", "pan_right"};
-    timing[kNames[i]] = {
-        {"dead_time_ms", e.dead_time_s * 1e3},
-        {"lag_ms", e.lag_s * 1e3},
-        {"sigma_dead_time_ms", e.sigma_dead_time_s * 1e3},
-        {"sigma_lag_ms", e.sigma_lag_s * 1e3},
-        {"sigma_delay_ms", e.sigma_delay_s * 1e3},
-        {"confident", e.confident},
-        {"updates", e.updates},
-        {"outliers", e.outliers},
-        {"lag_behind_aim_ms",
-         std::isfinite(r.lag_behind_aim_s[i]) ? Json(r.lag_behind_aim_s[i] * 1e3) : Json()}};
-  }
+  static constexpr const char* kNames[3] = {"tilt", "pan_left", "pan_right"};
+  for (std::size_t i = 0; i < 3; ++i)
+    timing[kNames[i]] = daemon::to_json(r.timing[i], r.lag_behind_aim_s[i]);
   j["timing"] = timing;
   Json status = Json::object();
   for (std::size_t i = 0; i < h.status_counts.size(); ++i) {

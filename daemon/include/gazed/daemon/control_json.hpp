@@ -55,5 +55,8 @@ nlohmann::json to_json(const engine::Status& status);
 /// A latency figure: {"p50", "p99", "max", "count"} in µs, and the non-empty buckets as
 /// [[upper edge µs, count], ...] under "histogram" when `with_histogram`.
 nlohmann::json to_json(const engine::LatencyHistogram& h, bool with_histogram);
+/// Issue 16: one axis's identified timing (ms, one sigma) and its lag behind the aim (ms, null
+/// when `lag_behind_aim_s` is not finite): the status's and gazesim's `timing` per axis.
+nlohmann::json to_json(const control::TimingEstimate& e, double lag_behind_aim_s);
 
 }  // namespace gazed::daemon
