@@ -72,8 +72,10 @@ struct Faults {
   bool still = false;          // no motion at all
 };
 
-/// Velocity steps every 50 ms (a random walk within ±6°/s, as identify drives) for `seconds`,
-/// read back every 200 ms; returns the last time.
+/// Velocity steps 40 to 60 ms apart (a random walk within ±6°/s) for `seconds`, read back every
+/// 200 ms, so that the read-backs fall at every phase of the steps' responses (read back in
+/// step with the commands, a lag shorter than their interval would show only its settled
+/// effect, the sum of dead time and lag); returns the last time.
 double drive(AxisTimingIdentifier& id, TrueAxis& axis, double t0, double seconds,
              std::uint32_t seed, const Faults& f = {}) {
   std::mt19937 rng(seed);
@@ -82,7 +84,7 @@ double drive(AxisTimingIdentifier& id, TrueAxis& axis, double t0, double seconds
   const double end = t0 + seconds;
   double next_readback = t0 + 0.2;
   while (t < end) {
-    t += 0.05;
+    t += 0.04 + 0.02 * u(rng);
     if (!f.still) {
       v = std::clamp(v + step(rng), -6.0, 6.0);
       axis.command(t, v * kDeg);
@@ -120,19 +122,25 @@ TEST(TimingIdentifier, IncrementIsTheIntegralOfTheDelayedLaggedVelocity) {
   EXPECT_NEAR(id.increment(0.12, 0.31, 0.012, 0.025), b - a, 1.5e-6);
 }
 
-class Worlds : public ::testing::TestWithParam<std::pair<double, double>> {};
+struct World {
+  double dead_s, lag_s, seconds;
+};
+class Worlds : public ::testing::TestWithParam<World> {};
 
 TEST_P(Worlds, StepsIdentifyDeadTimeAndLag) {
-  const auto [dead, lag] = GetParam();
+  const World w = GetParam();
   AxisTimingIdentifier id(config());
-  TrueAxis axis(dead, lag);
-  drive(id, axis, 0.0, 60.0, 7);
-  expect_identified(id.estimate(), dead, lag);
+  TrueAxis axis(w.dead_s, w.lag_s);
+  drive(id, axis, 0.0, w.seconds, 7);
+  expect_identified(id.estimate(), w.dead_s, w.lag_s);
 }
 
+// 25 s: under the 30 s issue 16 gives identify. A lag of 5 ms (a tick) takes longer: at 25 s
+// the fit had it at 6.9 ms with a sigma of 0.9 ms (not covering the truth); at 60 s it holds.
 INSTANTIATE_TEST_SUITE_P(TimingIdentifier, Worlds,
-                         ::testing::Values(std::pair{0.0, 0.020}, std::pair{0.010, 0.020},
-                                           std::pair{0.025, 0.040}, std::pair{0.040, 0.010}));
+                         ::testing::Values(World{0.0, 0.020, 25}, World{0.010, 0.020, 25},
+                                           World{0.025, 0.040, 25}, World{0.040, 0.010, 25},
+                                           World{0.010, 0.005, 60}));
 
 TEST(TimingIdentifier, NeverLeavesItsBounds) {
   AxisTimingIdentifier id(config());
