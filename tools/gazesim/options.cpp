@@ -222,6 +222,10 @@ int parse(int argc, char** argv, Options& o) {
   app.add_option("--motor-warm-dead-time-ms", warm_dead_ms, "simulator.motor_warm_dead_time_ms")
       ->check(cli::number());
   app.add_option("--timing", timing, "motors.timing: configured or learned");
+  app.add_option("--controller-tick-ms", o.controller_tick_ms,
+                 "the simulated controller executes a command every N ms (gazed assumes "
+                 "PROTOCOLS.md's 5; 0: 5)")
+      ->check(cli::non_negative());
   app.add_option("--readback-hz", readback_hz,
                  "motors.readback_hz: P read-backs per axis per second; 0: none")
       ->check(cli::number());
@@ -326,6 +330,7 @@ std::optional<Run> make_run(const Options& o, std::string& error) {
   w.val.noise_deg = o.noise_deg;
   w.val.frame_gap_s = o.val_gap_ms / 1000.0;
   w.val.field_width = o.val_field_width;
+  if (o.controller_tick_ms > 0) w.motor.period_s = o.controller_tick_ms / 1000.0;
   if (!(o.bitflip >= 0 && o.bitflip <= 1)) {
     error = "--bitflip must be a probability, 0 to 1";
     return std::nullopt;

@@ -32,6 +32,7 @@ struct Options {
   // The world and the run (not gazed's settings).
   double jitter_ms = 0, noise_mm = 0, noise_deg = 0, val_gap_ms = 0, bitflip = 0, garbage_per_s = 0;
   int val_field_width = 0;
+  double controller_tick_ms = 0;       ///< --controller-tick-ms; 0: PROTOCOLS.md's 5 ms
   std::optional<double> truth_from_s;  ///< absent: from when gazed is first on target
   std::string csv_path, command_log_path;
   std::string record_path;  ///< --record: the run's record (docs/figures.md)

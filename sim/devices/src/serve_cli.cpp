@@ -131,6 +131,10 @@ int serve_main(int argc, char** argv) {
   app.add_option("--motor-warmup-s", c.world.motor.warmup_s,
                  "the motors warm up: lag and dead time drift to the warm values, s (0: none)")
       ->check(cli::non_negative());
+  double tick_ms = 0;
+  app.add_option("--controller-tick-ms", tick_ms,
+                 "the controller executes a command every N ms (0: PROTOCOLS.md's 5)")
+      ->check(cli::non_negative());
   double warm_lag_ms = -1, warm_dead_ms = 0;
   app.add_option("--motor-warm-lag-ms", warm_lag_ms, "the warm motors' lag, ms")
       ->check(cli::non_negative());
@@ -207,6 +211,7 @@ int serve_main(int argc, char** argv) {
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   if (app.count("--motor-lag-ms") > 0) c.world.motor.lag_s = motor_lag_ms / 1000.0;
   c.world.motor.dead_time_s = motor_dead_ms / 1000.0;
+  if (tick_ms > 0) c.world.motor.period_s = tick_ms / 1000.0;
   c.world.motor.warm_lag_s = warm_lag_ms >= 0 ? warm_lag_ms / 1000.0 : c.world.motor.lag_s;
   c.world.motor.warm_dead_time_s = warm_dead_ms / 1000.0;
   c.world.val.protocol =
