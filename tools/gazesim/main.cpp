@@ -13,12 +13,15 @@
 // ptys in real time for a real daemon; it takes its own flags.
 
 #include "options.hpp"
+#include "timing_table.hpp"
 
 #include "gazed/config/params.hpp"
+#include "gazed/daemon/control_json.hpp"
 #include "gazed/sim/serve_cli.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -74,6 +77,11 @@ Json result_json(const gazesim::Run& run, const sim::LoopResult& r) {
   j["fault_errors"] = r.controller.fault_errors;
   j["limit_stops"] = r.controller.limit_stops;
   j["max_unanswered"] = h.max_unanswered;
+  Json timing = Json::object();
+  static constexpr const char* kNames[3] = {"tilt", "pan_left", "pan_right"};
+  for (std::size_t i = 0; i < 3; ++i)
+    timing[kNames[i]] = daemon::to_json(r.timing[i], r.lag_behind_aim_s[i]);
+  j["timing"] = timing;
   Json status = Json::object();
   for (std::size_t i = 0; i < h.status_counts.size(); ++i) {
     if (h.status_counts[i] == 0) continue;
@@ -174,6 +182,7 @@ int main(int argc, char** argv) {
   gazesim::Options options;
   if (const int rc = gazesim::parse(argc, argv, options); rc >= 0) return rc;
   if (options.table) return run_table(options, options.json);
+  if (options.timing_table) return gazesim::run_timing_table(options);
 
   std::string error;
   const auto run = gazesim::make_run(options, error);

@@ -16,6 +16,7 @@ namespace gazesim {
 struct Options {
   std::string config_path;  ///< --config; empty: config::defaults()
   bool print_config = false, json = false, table = false;
+  bool timing_table = false;  ///< --timing-table (timing_table.hpp)
   double duration_s = 60.0;
   // Overrides of gazed's configuration (absent: the configuration's value).
   std::optional<std::string> scenario, method, protocol, pid_input, profile;
@@ -24,10 +25,15 @@ struct Options {
   std::optional<double> motor_lag_ms, model_lag_ms, readback_hz, filter_theta, rotation_theta,
       feedback_gain;
   std::optional<bool> maneuver;       ///< --maneuver on|off
+  // Issue 16: a world whose timing gazed's configuration does not know, and gazed's timing.
+  std::optional<double> motor_dead_time_ms, model_dead_time_ms, motor_warmup_s, motor_warm_lag_ms,
+      motor_warm_dead_time_ms;
+  std::optional<std::string> timing;
   std::vector<std::string> switches;  ///< SECONDS:METHOD
   // The world and the run (not gazed's settings).
   double jitter_ms = 0, noise_mm = 0, noise_deg = 0, val_gap_ms = 0, bitflip = 0, garbage_per_s = 0;
   int val_field_width = 0;
+  double controller_tick_ms = 0;       ///< --controller-tick-ms; 0: PROTOCOLS.md's 5 ms
   std::optional<double> truth_from_s;  ///< absent: from when gazed is first on target
   std::string csv_path, command_log_path;
   std::string record_path;  ///< --record: the run's record (docs/figures.md)
