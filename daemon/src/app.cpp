@@ -76,7 +76,9 @@ class Recorder final : public serial::ChunkRecorder {
     const double ts = seconds(t);
     if (dir == serial::Direction::tx) on_tx_(port, ts);
     if (!writer_) return;
-    const auto p = port == "val" ? drivers::CapturePort::val : drivers::CapturePort::motor;
+    // The line names are the capture's port names (engine::port_name: val, motor, motor.T ...).
+    const auto p =
+        common::enum_from_name<drivers::CapturePort>(port).value_or(drivers::CapturePort::motor);
     const auto d = dir == serial::Direction::rx ? drivers::CaptureDirection::rx
                                                 : drivers::CaptureDirection::tx;
     if (auto err = writer_->record(ts, p, d, bytes); err && !failed_) {
@@ -177,6 +179,7 @@ App::App(asio::io_context& io, AppOptions options, LogSink log)
       exit_timer_(io),
       signals_(io, SIGINT, SIGTERM, SIGHUP) {
   start_s_ = now_s();
+  options_.config = with_device_overrides(options_, options_.config);
   std::string warning;
   const EngineSetup setup = engine_setup(options_.config, options_.geometry, warning);
   // this->: the parameter `log`, moved from above, hides App::log here.
@@ -214,15 +217,8 @@ std::string App::start() {
       [this](Level level, const std::string& message) { log(level, message); });
 
   // Port 0: VAL; ports 1..n: the motor line(s), named as the engine names them.
-  std::vector<std::string> paths{options_.val_device.value_or(c.val.device)};
-  if (options_.motor_devices) {
-    const auto& m = *options_.motor_devices;
-    paths.push_back(m[0]);
-    if (engine_->motor_ports() == 3) {
-      paths.push_back(m[1]);
-      paths.push_back(m[2]);
-    }
-  } else if (engine_->motor_ports() == 1) {
+  std::vector<std::string> paths{c.val.device};  // with_device_overrides() applied
+  if (engine_->motor_ports() == 1) {
     paths.push_back(c.motors.device);
   } else {
     paths.insert(paths.end(), {c.motors.tilt, c.motors.left, c.motors.right});
@@ -489,8 +485,9 @@ nlohmann::json App::reload() {
   notifier_.reloading();
   const double t = now_s();
   nlohmann::json reply;
-  const config::LoadResult loaded =
+  config::LoadResult loaded =
       load_for_instance(options_.config_path, options_.instance ? &*options_.instance : nullptr);
+  if (loaded.ok()) loaded.config = with_device_overrides(options_, *loaded.config);
   if (!loaded.ok()) {
     std::string all;
     for (const auto& m : loaded.messages()) {

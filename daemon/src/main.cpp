@@ -52,6 +52,12 @@ int main(int argc, char** argv) {
   cli.add_option("--val-device", val_device, "VAL line device, instead of val.device");
   cli.add_option("--motor-device", motor_device,
                  "motor line device (shared line), instead of motors.device");
+  std::array<std::string, 3> axis_devices;  // tilt, left, right
+  cli.add_option("--motor-tilt", axis_devices[0],
+                 "the tilt controller's line (one controller per axis, with --motor-left and "
+                 "--motor-right), instead of motors.tilt");
+  cli.add_option("--motor-left", axis_devices[1], "the left pan controller's line");
+  cli.add_option("--motor-right", axis_devices[2], "the right pan controller's line");
   cli.add_option("--instance", instance_name,
                  "run as instance NAME (gazed@NAME.service): socket, calibration and captures in "
                  "the instance's own folders");
@@ -102,8 +108,17 @@ int main(int argc, char** argv) {
   options.instance = instance;
   options.geometry = *geometry.geometry;
   if (!val_device.empty()) options.val_device = val_device;
+  const int axis_given = static_cast<int>(!axis_devices[0].empty()) +
+                         static_cast<int>(!axis_devices[1].empty()) +
+                         static_cast<int>(!axis_devices[2].empty());
+  if (axis_given > 0 && (axis_given < 3 || !motor_device.empty()))
+    return gazed::cli::usage_error(
+        "gazed",
+        "--motor-tilt, --motor-left and --motor-right go together (one controller per "
+        "axis), without --motor-device");
   if (!motor_device.empty())
     options.motor_devices = std::array<std::string, 3>{motor_device, "", ""};
+  if (axis_given == 3) options.motor_devices = axis_devices;
   // No hardware configured: the embedded simulator (docs/daemon.md "The simulator"), the
   // simulated Puma and motor controller on ptys, run on their own thread. gazed opens the ptys
   // exactly as it would open serial ports.

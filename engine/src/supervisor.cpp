@@ -51,7 +51,7 @@ const char* to_string(Phase p) {
 std::string port_name(const drivers::MotorLinks& links, Port port) {
   if (port == kValPort) return "val";
   if (links.topology() == drivers::MotorTopology::shared_line) return "motor";
-  return std::string("motor-") + drivers::axis_letter(kin::kAxes[port - 1]);
+  return std::string("motor.") + drivers::axis_letter(kin::kAxes[port - 1]);
 }
 
 Supervisor::Supervisor(const Parts& parts, const std::array<double, 3>& calibration_offsets_deg)

@@ -6,10 +6,7 @@
 namespace gazed::serial {
 
 std::optional<drivers::CapturePort> capture_port(std::string_view line_name) {
-  for (auto port : {drivers::CapturePort::val, drivers::CapturePort::motor}) {
-    if (line_name == drivers::name(port)) return port;
-  }
-  return std::nullopt;
+  return common::enum_from_name<drivers::CapturePort>(line_name);
 }
 
 double seconds_between(Clock::time_point start, Clock::time_point t) {
@@ -27,11 +24,11 @@ void CaptureRecorder::on_chunk(Clock::time_point t, std::string_view port, Direc
                                std::string_view bytes) {
   const auto capture = capture_port(port);
   if (!capture) {
-    fail("port \"" + std::string(port) + "\" is neither val nor motor");
+    fail("port \"" + std::string(port) + "\" is none of val, motor, motor.T, motor.L, motor.R");
     return;
   }
-  const auto direction = dir == Direction::rx ? drivers::CaptureDirection::rx
-                                              : drivers::CaptureDirection::tx;
+  const auto direction =
+      dir == Direction::rx ? drivers::CaptureDirection::rx : drivers::CaptureDirection::tx;
   if (auto error = writer_.record(seconds_between(start_, t), *capture, direction, bytes)) {
     fail(std::move(*error));
     return;

@@ -18,7 +18,7 @@ namespace gazed::replay {
 
 bool val_only(const Input& input) {
   for (const auto& r : input.capture.records)
-    if (r.port == drivers::CapturePort::motor) return false;
+    if (drivers::is_motor_port(r.port)) return false;
   return true;
 }
 

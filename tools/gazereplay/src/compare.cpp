@@ -45,7 +45,7 @@ std::array<std::vector<State>, 3> motion(const std::vector<Command>& cmds, doubl
   std::array<std::vector<State>, 3> f;
   for (auto& a : f) a.push_back(State{});
   for (const auto& c : cmds) {
-    if (c.port != drivers::CapturePort::motor || c.t_s > until_s) continue;
+    if (!drivers::is_motor_port(c.port) || c.t_s > until_s) continue;
     if (c.code == 'V' || c.code == 'A')
       f[static_cast<std::size_t>(c.axis)].push_back(State{c.t_s, c.code == 'A', c.value});
     else if (c.code == 'S')
@@ -56,7 +56,8 @@ std::array<std::vector<State>, 3> motion(const std::vector<Command>& cmds, doubl
 
 /// The state of f at time t (the last change at or before it).
 const State& at(const std::vector<State>& f, double t) {
-  auto it = std::upper_bound(f.begin(), f.end(), t, [](double x, const State& s) { return x < s.t_s; });
+  auto it =
+      std::upper_bound(f.begin(), f.end(), t, [](double x, const State& s) { return x < s.t_s; });
   return *std::prev(it);
 }
 
@@ -86,9 +87,9 @@ std::vector<TimedChunk> tx_of(const drivers::Capture& capture) {
 
 std::vector<Command> commands_of(const std::vector<TimedChunk>& chunks) {
   std::vector<Command> out;
-  std::string line[2];
+  std::string line[5];  // one per capture port (a line per axis splits on its own)
   for (const auto& ch : chunks) {
-    const std::size_t p = ch.port == drivers::CapturePort::val ? 0 : 1;
+    const auto p = static_cast<std::size_t>(ch.port);
     for (const char b : ch.bytes) {
       if (b != '\r' && b != '\n') {
         line[p] += b;
@@ -100,7 +101,7 @@ std::vector<Command> commands_of(const std::vector<TimedChunk>& chunks) {
       c.port = ch.port;
       c.text = line[p];
       line[p].clear();
-      if (p == 0) {
+      if (ch.port == drivers::CapturePort::val) {
         c.code = c.text == "L" || c.text == "J" ? c.text[0] : '?';
       } else {
         const auto m = drivers::parse_motor_command(c.text, drivers::AxisSet::all());
@@ -109,8 +110,11 @@ std::vector<Command> commands_of(const std::vector<TimedChunk>& chunks) {
         } else {
           using K = drivers::MotorCommand::Kind;
           const auto& mc = *m.command;
-          c.code = mc.kind == K::velocity ? 'V' : mc.kind == K::slew ? 'A' : mc.kind == K::position ? 'P'
-                   : mc.kind == K::stop   ? 'S' : 'Q';
+          c.code = mc.kind == K::velocity   ? 'V'
+                   : mc.kind == K::slew     ? 'A'
+                   : mc.kind == K::position ? 'P'
+                   : mc.kind == K::stop     ? 'S'
+                                            : 'Q';
           if (mc.kind == K::velocity || mc.kind == K::slew || mc.kind == K::position)
             c.axis = static_cast<int>(drivers::axis_index(mc.axis));
           c.value = mc.value;
@@ -152,11 +156,17 @@ Comparison compare(const std::vector<Command>& expected, const std::vector<Comma
         if (d <= limit || s.t_s - last_reported <= w) continue;
         last_reported = s.t_s;
         const State& o = at(other, s.t_s);
-        Difference diff{s.t_s, kAxisNames[a], side == 0 ? s.text() : o.text(), side == 0 ? o.text() : s.text(), {}};
-        diff.note = std::isfinite(d) ? "differs by " + fmt("%.3f", d) + " °/s within ±" + fmt("%g", tol.time_ms) + " ms (> " +
-                                           fmt("%g", tol.velocity_dps) + ")"
-                                     : std::string(side == 0 ? "the replay never commands this" : "the capture never commands this") +
-                                           " within ±" + fmt("%g", tol.time_ms) + " ms";
+        Difference diff{s.t_s,
+                        kAxisNames[a],
+                        side == 0 ? s.text() : o.text(),
+                        side == 0 ? o.text() : s.text(),
+                        {}};
+        diff.note = std::isfinite(d)
+                        ? "differs by " + fmt("%.3f", d) + " °/s within ±" +
+                              fmt("%g", tol.time_ms) + " ms (> " + fmt("%g", tol.velocity_dps) + ")"
+                        : std::string(side == 0 ? "the replay never commands this"
+                                                : "the capture never commands this") +
+                              " within ±" + fmt("%g", tol.time_ms) + " ms";
         r.differences.push_back(std::move(diff));
       }
     }
@@ -176,16 +186,22 @@ Comparison compare(const std::vector<Command>& expected, const std::vector<Comma
         r.max_time_diff_ms = std::max(r.max_time_diff_ms, 1000.0 * std::abs(e[i]->t_s - g[j]->t_s));
         if (e[i]->code == 'A' && std::abs(e[i]->value - g[j]->value) > tol.angle_deg)
           r.differences.push_back({e[i]->t_s, key, e[i]->text, g[j]->text,
-                                   "slew targets differ by " + fmt("%.3f", std::abs(e[i]->value - g[j]->value)) + "° (> " +
+                                   "slew targets differ by " +
+                                       fmt("%.3f", std::abs(e[i]->value - g[j]->value)) + "° (> " +
                                        fmt("%g", tol.angle_deg) + ")"});
         else if (e[i]->code == 'E' && e[i]->text != g[j]->text)
-          r.differences.push_back({e[i]->t_s, key, e[i]->text, g[j]->text, "unparsable lines differ"});
+          r.differences.push_back(
+              {e[i]->t_s, key, e[i]->text, g[j]->text, "unparsable lines differ"});
         ++i, ++j;
       } else if (j >= g.size() || (i < e.size() && e[i]->t_s < g[j]->t_s)) {
-        r.differences.push_back({e[i]->t_s, key, e[i]->text, "-", "missing from the replay (none within ±" + fmt("%g", tol.time_ms) + " ms)"});
+        r.differences.push_back(
+            {e[i]->t_s, key, e[i]->text, "-",
+             "missing from the replay (none within ±" + fmt("%g", tol.time_ms) + " ms)"});
         ++i;
       } else {
-        r.differences.push_back({g[j]->t_s, key, "-", g[j]->text, "extra in the replay (none in the capture within ±" + fmt("%g", tol.time_ms) + " ms)"});
+        r.differences.push_back({g[j]->t_s, key, "-", g[j]->text,
+                                 "extra in the replay (none in the capture within ±" +
+                                     fmt("%g", tol.time_ms) + " ms)"});
         ++j;
       }
     }

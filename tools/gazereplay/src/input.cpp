@@ -152,6 +152,24 @@ std::optional<LoadError> load_input(const SocatInput& first, const std::vector<S
         break;
       }
     }
+    // A line per axis: each up from its own first tx (transcripts have no per-axis form, but a
+    // gazecap by another recorder may).
+    for (const auto p : {drivers::CapturePort::motor_tilt, drivers::CapturePort::motor_left,
+                         drivers::CapturePort::motor_right})
+      for (std::size_t i = 0; i < out.capture.records.size(); ++i) {
+        const auto& r = out.capture.records[i];
+        if (r.port != p) continue;
+        const bool tx = r.dir == drivers::CaptureDirection::tx;
+        events.push_back({tx ? i : 0,
+                          {.t_s = tx ? r.t_s : 0.0,
+                           .kind = CaptureEventKind::up,
+                           .port = drivers::capture_port_number(p),
+                           .line = std::string(drivers::name(p))}});
+        break;
+      }
+    std::stable_sort(events.begin(), events.end(), [](const auto& a, const auto& b) {
+      return a.records_before < b.records_before;
+    });
   }
   if (shutdown_at_s >= 0) {
     std::size_t before = 0;

@@ -141,8 +141,8 @@ int main(int argc, char** argv) {
   if (shutdown_at_last_stop) {
     double at = -1;
     for (const auto& r : input.capture.records)
-      if (r.port == gazed::drivers::CapturePort::motor &&
-          r.dir == gazed::drivers::CaptureDirection::tx && r.bytes.find("S\r") != std::string::npos)
+      if (gazed::drivers::is_motor_port(r.port) && r.dir == gazed::drivers::CaptureDirection::tx &&
+          r.bytes.find("S\r") != std::string::npos)
         at = r.t_s;
     if (at < 0) {
       std::cerr << "gazereplay: --shutdown-at-last-stop: " << capture_path

@@ -31,14 +31,17 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+double since(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
 
 class TempDir {
  public:
   TempDir() {
     const char* base = std::getenv("TMPDIR");
     std::string tmpl = std::string(base && *base ? base : "/tmp") + "/gazereplay-XXXXXX";
-    if (!::mkdtemp(tmpl.data())) throw std::runtime_error("mkdtemp: " + std::string(std::strerror(errno)));
+    if (!::mkdtemp(tmpl.data()))
+      throw std::runtime_error("mkdtemp: " + std::string(std::strerror(errno)));
     path_ = tmpl;
   }
   ~TempDir() {
@@ -61,7 +64,8 @@ std::string private_config(const std::string& path, const TempDir& dir) {
   if (root["head"] && root["head"]["profile"]) {
     const fs::path p(root["head"]["profile"].as<std::string>());
     const fs::path beside = fs::path(path).parent_path() / p;
-    if (p.is_relative() && fs::exists(beside)) root["head"]["profile"] = fs::absolute(beside).string();
+    if (p.is_relative() && fs::exists(beside))
+      root["head"]["profile"] = fs::absolute(beside).string();
   }
   const std::string out = dir.path() + "/config.yaml";
   std::ofstream f(out);
@@ -86,12 +90,25 @@ void write_all(int fd, std::string_view bytes) {
 
 }  // namespace
 
-std::vector<TimedChunk> replay_realtime(const Input& input, const RealtimeOptions& options, const Progress& progress) {
+std::vector<TimedChunk> replay_realtime(const Input& input, const RealtimeOptions& options,
+                                        const Progress& progress) {
   TempDir dir;
   const std::string config = private_config(options.config_path, dir);
-  serial::PtyDevice val(dir.path() + "/val"), motor(dir.path() + "/motor");
-  val.plug();
-  motor.plug();
+  // ptys[0] VAL, then the motor line(s): `motor`, or motor.T, motor.L, motor.R when the
+  // capture has a line per axis (gazed then gets --motor-tilt/left/right).
+  bool per_axis = false;
+  for (const auto& r : input.capture.records)
+    per_axis |= drivers::is_motor_port(r.port) && r.port != drivers::CapturePort::motor;
+  std::vector<std::unique_ptr<serial::PtyDevice>> ptys;
+  ptys.push_back(std::make_unique<serial::PtyDevice>(dir.path() + "/val"));
+  for (std::size_t p = 1; p <= (per_axis ? 3u : 1u); ++p)
+    ptys.push_back(std::make_unique<serial::PtyDevice>(
+        dir.path() + "/" + std::string(drivers::name(drivers::capture_port_of(p, per_axis)))));
+  for (auto& d : ptys) d->plug();
+  serial::PtyDevice& val = *ptys[0];
+  const auto pty_of = [&](drivers::CapturePort port) -> serial::PtyDevice& {
+    return *ptys[std::min(drivers::capture_port_number(port), ptys.size() - 1)];
+  };
   const std::string log_path = dir.path() + "/gazed.log";
 
   const pid_t pid = ::fork();
@@ -104,10 +121,18 @@ std::vector<TimedChunk> replay_realtime(const Input& input, const RealtimeOption
         ::dup2(fd, 2);
       }
     }
-    const std::string v = val.link(), m = motor.link();
-    ::execl(options.gazed.c_str(), options.gazed.c_str(), "--config", config.c_str(), "--val-device", v.c_str(),
-            "--motor-device", m.c_str(), static_cast<char*>(nullptr));
-    std::fprintf(stderr, "gazereplay: cannot run %s: %s\n", options.gazed.c_str(), std::strerror(errno));
+    std::vector<std::string> args{options.gazed, "--config", config, "--val-device", val.link()};
+    if (per_axis)
+      args.insert(args.end(), {"--motor-tilt", ptys[1]->link(), "--motor-left", ptys[2]->link(),
+                               "--motor-right", ptys[3]->link()});
+    else
+      args.insert(args.end(), {"--motor-device", ptys[1]->link()});
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(options.gazed.c_str(), argv.data());
+    std::fprintf(stderr, "gazereplay: cannot run %s: %s\n", options.gazed.c_str(),
+                 std::strerror(errno));
     ::_exit(127);
   }
   int status = 0;
@@ -134,7 +159,7 @@ std::vector<TimedChunk> replay_realtime(const Input& input, const RealtimeOption
   // replay's clock is set so that its first motor write lands at the same capture time.
   double first_motor_tx = 0;
   for (const auto& r : input.capture.records)
-    if (r.port == drivers::CapturePort::motor && r.dir == drivers::CaptureDirection::tx) {
+    if (drivers::is_motor_port(r.port) && r.dir == drivers::CaptureDirection::tx) {
       first_motor_tx = r.t_s;
       break;
     }
@@ -144,21 +169,27 @@ std::vector<TimedChunk> replay_realtime(const Input& input, const RealtimeOption
   const auto pump = [&](Clock::time_point until) {
     while (true) {
       reap(false);
-      pollfd fds[2] = {{val.master_fd(), POLLIN, 0}, {motor.master_fd(), POLLIN, 0}};
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
-      const int n = ::poll(fds, 2, static_cast<int>(std::max<long long>(0, std::min<long long>(left, 50))));
+      pollfd fds[4];
+      const nfds_t nfds = ptys.size();
+      for (std::size_t i = 0; i < nfds; ++i) fds[i] = {ptys[i]->master_fd(), POLLIN, 0};
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
+      const int n = ::poll(fds, nfds,
+                           static_cast<int>(std::max<long long>(0, std::min<long long>(left, 50))));
       if (n > 0) {
-        for (int i = 0; i < 2; ++i) {
+        for (std::size_t i = 0; i < nfds; ++i) {
           if (fds[i].fd < 0 || !(fds[i].revents & POLLIN)) continue;
           const ssize_t k = ::read(fds[i].fd, buf, sizeof buf);
           if (k <= 0) continue;
           const auto now = Clock::now();
-          const auto port = i == 0 ? drivers::CapturePort::val : drivers::CapturePort::motor;
-          if (!aligned && port == drivers::CapturePort::motor) {
+          const auto port = drivers::capture_port_of(i, per_axis);
+          if (!aligned && drivers::is_motor_port(port)) {
             aligned = true;
-            origin = now - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(first_motor_tx));
+            origin = now - std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(first_motor_tx));
           }
-          out.push_back(TimedChunk{aligned ? since(origin, now) : 0.0, port, std::string(buf, static_cast<std::size_t>(k))});
+          out.push_back(TimedChunk{aligned ? since(origin, now) : 0.0, port,
+                                   std::string(buf, static_cast<std::size_t>(k))});
         }
       }
       if (exited || Clock::now() >= until) return;
@@ -169,9 +200,11 @@ std::vector<TimedChunk> replay_realtime(const Input& input, const RealtimeOption
   const auto t_start = Clock::now();
   while (!aligned) {
     pump(Clock::now() + std::chrono::milliseconds(20));
-    if (exited) fail("gazed exited before it opened the motor line (status " + std::to_string(status) + ")");
+    if (exited)
+      fail("gazed exited before it opened the motor line (status " + std::to_string(status) + ")");
     if (since(t_start, Clock::now()) > options.startup_timeout_s)
-      fail("gazed wrote nothing to the motor line within " + std::to_string(options.startup_timeout_s) + " s");
+      fail("gazed wrote nothing to the motor line within " +
+           std::to_string(options.startup_timeout_s) + " s");
   }
   const auto wall = [&](double t) {
     return origin + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t));
@@ -191,9 +224,10 @@ std::vector<TimedChunk> replay_realtime(const Input& input, const RealtimeOption
     // After the capture's shutdown gazed stops once its S is answered; what the capture holds
     // after that (a VAL frame already on its way) has nobody to read it.
     if (exited && stopped) break;
-    if (exited) fail("gazed exited at " + std::to_string(since(origin, Clock::now())) + " s of the capture");
+    if (exited)
+      fail("gazed exited at " + std::to_string(since(origin, Clock::now())) + " s of the capture");
     if (s.record) {
-      write_all(s.record->port == drivers::CapturePort::val ? val.master_fd() : motor.master_fd(), s.record->bytes);
+      write_all(pty_of(s.record->port).master_fd(), s.record->bytes);
     } else {
       const drivers::CaptureEvent& e = *s.event;
       if (e.kind == drivers::CaptureEventKind::tick) {
@@ -201,14 +235,11 @@ std::vector<TimedChunk> replay_realtime(const Input& input, const RealtimeOption
       } else if (e.kind == drivers::CaptureEventKind::shutdown) {
         ::kill(pid, SIGTERM);
         stopped = true;
-      } else if (e.port == 0 && e.kind == drivers::CaptureEventKind::down) {
-        val.unplug();
-      } else if (e.port == 0 && e.kind == drivers::CaptureEventKind::up && !val.plugged()) {
-        val.plug();
-      } else if (e.port == 1 && e.kind == drivers::CaptureEventKind::down) {
-        motor.unplug();
-      } else if (e.port == 1 && e.kind == drivers::CaptureEventKind::up && !motor.plugged()) {
-        motor.plug();
+      } else if (e.port < ptys.size() && e.kind == drivers::CaptureEventKind::down) {
+        ptys[e.port]->unplug();
+      } else if (e.port < ptys.size() && e.kind == drivers::CaptureEventKind::up &&
+                 !ptys[e.port]->plugged()) {
+        ptys[e.port]->plug();
       }
     }
     if (progress.report && Clock::now() >= next_report) {
@@ -219,7 +250,8 @@ std::vector<TimedChunk> replay_realtime(const Input& input, const RealtimeOption
   pump(wall(input.end_s));
   if (!stopped) ::kill(pid, SIGTERM);
   const auto give_up = Clock::now() + std::chrono::seconds(3);
-  while (!exited && Clock::now() < give_up) pump(std::min(give_up, Clock::now() + std::chrono::milliseconds(50)));
+  while (!exited && Clock::now() < give_up)
+    pump(std::min(give_up, Clock::now() + std::chrono::milliseconds(50)));
   if (!exited) fail("gazed did not exit within 3 s of SIGTERM");
   if (progress.report) progress.report(input.end_s, input.end_s);
   return out;

@@ -49,10 +49,15 @@ std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config&
     return static_cast<double>(std::llround(t_abs * 1e6) - start_us) / 1e6;
   };
   engine::Engine engine(setup, abs_of(0.0));
-  if (engine.motor_ports() != 1)
-    throw std::runtime_error(
-        "the configuration has one motor line per axis; gazecap 1 has a single motor port, so such "
-        "a capture cannot be replayed (docs/protocols.md)");
+  // The capture's motor lines must be the configuration's: `motor` for a shared line,
+  // motor.T/L/R for a line per axis (docs/replay.md "Captures").
+  const bool per_axis = engine.motor_ports() == 3;
+  for (const auto& r : input.capture.records)
+    if (drivers::is_motor_port(r.port) && (r.port == drivers::CapturePort::motor) == per_axis)
+      throw std::runtime_error(std::string("the capture has a record of line ") +
+                               std::string(drivers::name(r.port)) + " but the configuration has " +
+                               (per_axis ? "one motor line per axis (motor.T, motor.L, motor.R)"
+                                         : "one shared motor line (motor)"));
 
   std::unique_ptr<sim::RunRecorder> recorder;
   if (record) {
@@ -63,10 +68,8 @@ std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config&
   const auto flush = [&](double t) {
     for (auto& w : engine.take_writes()) {
       if (w.bytes.empty()) continue;
-      out.push_back(TimedChunk{
-          rel_of(t),
-          w.port == engine::kValPort ? drivers::CapturePort::val : drivers::CapturePort::motor,
-          std::move(w.bytes)});
+      out.push_back(
+          TimedChunk{rel_of(t), drivers::capture_port_of(w.port, per_axis), std::move(w.bytes)});
       engine.on_written(w.port, t);
     }
     const std::vector<engine::LogEvent> events = engine.take_events();
@@ -116,7 +119,7 @@ std::vector<TimedChunk> replay_virtual(const Input& input, const config::Config&
       if (s.record->port == drivers::CapturePort::val)
         engine.on_val_bytes(now, s.record->bytes);
       else
-        engine.on_motor_bytes(1, now, s.record->bytes);
+        engine.on_motor_bytes(drivers::capture_port_number(s.record->port), now, s.record->bytes);
     } else {
       const drivers::CaptureEvent& e = *s.event;
       switch (e.kind) {

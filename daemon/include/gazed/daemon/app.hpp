@@ -40,10 +40,17 @@ struct AppOptions {
   kin::HeadGeometry geometry;
   /// Device paths to use instead of the config's (the embedded simulator's ptys).
   std::optional<std::string> val_device;
-  std::optional<std::array<std::string, 3>> motor_devices;  ///< [0] for a shared line
+  /// [0] alone: the shared line; all three: tilt, left, right (a line per axis).
+  std::optional<std::array<std::string, 3>> motor_devices;
   /// `--instance NAME`: its paths replace the plain defaults, on start and on every reload.
   std::optional<Instance> instance;
 };
+
+/// `config` with the options' device paths in place of its own (val_device: val.device;
+/// motor_devices [0] alone: motors.device, the per-axis lines cleared; all three:
+/// motors.tilt/left/right, motors.device cleared). Applied on start and to every reloaded file,
+/// so that a reload compares like with like.
+config::Config with_device_overrides(const AppOptions& options, config::Config config);
 
 /// The engine's setup as gazed starts it: the calibration file (calibration.path) read, a
 /// refused one named in `warning` (offsets 0; the file is left as it is), and `zero`'s saver

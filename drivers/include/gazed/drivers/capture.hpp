@@ -22,10 +22,24 @@
 
 namespace gazed::drivers {
 
-enum class CapturePort : std::uint8_t { val, motor };
+/// The lines of a capture (PROTOCOLS.md "Captures"): `val`, `motor` (the shared motor line),
+/// or `motor.T`, `motor.L`, `motor.R` (a head with one controller per axis, docs/replay.md).
+enum class CapturePort : std::uint8_t { val, motor, motor_tilt, motor_left, motor_right };
 constexpr auto enum_names(CapturePort) {
-  return common::make_enum_names<CapturePort>({"val", "motor"});
+  return common::make_enum_names<CapturePort>({"val", "motor", "motor.T", "motor.L", "motor.R"});
 }
+
+/// The engine's port number of a capture port (0 VAL, 1 the shared or tilt line, 2 left, 3
+/// right), and back (`per_axis`: ports 1..3 are motor.T/L/R, else port 1 is `motor`).
+constexpr std::size_t capture_port_number(CapturePort p) {
+  return p == CapturePort::val ? 0 : p == CapturePort::motor ? 1 : static_cast<std::size_t>(p) - 1;
+}
+constexpr CapturePort capture_port_of(std::size_t port, bool per_axis) {
+  if (port == 0) return CapturePort::val;
+  if (!per_axis) return CapturePort::motor;
+  return static_cast<CapturePort>(port + 1);
+}
+constexpr bool is_motor_port(CapturePort p) { return p != CapturePort::val; }
 
 enum class CaptureDirection : std::uint8_t {
   rx,  ///< bytes the daemon received from the device

@@ -100,7 +100,8 @@ class Engine {
 
   Status status(double t_s) const;
   std::size_t motor_ports() const { return links_.line_count(); }
-  /// "val", "motor" (shared line) or "motor-T", "motor-L", "motor-R" (a line per axis).
+  /// "val", "motor" (shared line) or "motor.T", "motor.L", "motor.R" (a line per axis, as in
+  /// captures).
   std::string port_name(Port port) const { return engine::port_name(links_, port); }
   const config::Config& config() const { return config_; }
   const control::Stabilizer& stabilizer() const { return stabilizer_; }

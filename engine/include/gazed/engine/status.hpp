@@ -38,7 +38,7 @@ struct ValStatus {
 
 /// One motor line.
 struct MotorLineStatus {
-  std::string name;  ///< port_name(): "motor", or "motor-T" ...
+  std::string name;  ///< port_name(): "motor", or "motor.T" ...
   drivers::MotorLinkState state = drivers::MotorLinkState::ok;
   int unanswered = 0;
   drivers::MotorLinkEventCounters events;

@@ -46,7 +46,8 @@ struct Slew {
   bool clamped = false;  ///< requested_deg was beyond the axis limit: to_deg is the limit
 };
 
-/// "val", "motor" (shared line) or "motor-T", "motor-L", "motor-R" (a line per axis).
+/// "val", "motor" (shared line) or "motor.T", "motor.L", "motor.R" (a line per axis, as in
+/// captures).
 std::string port_name(const drivers::MotorLinks& links, Port port);
 
 class Supervisor {
