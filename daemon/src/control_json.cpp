@@ -59,6 +59,7 @@ json val_json(const engine::ValStatus& v) {
 json motor_line_json(const engine::MotorLineStatus& m) {
   json j{{"frames", m.frames()},
          {"state", std::string(drivers::name(m.state))},
+         {"up", m.up},
          {"unanswered", m.unanswered}};
   json rejects;
   for (std::size_t i = 0; i < drivers::kMotorReplyRejectCount; ++i)

@@ -41,7 +41,8 @@ Status Engine::status(double t_s) const {
   for (std::size_t i = 0; i < links_.line_count(); ++i) {
     const drivers::MotorLink& link = links_.line(i);
     s.motor_lines.push_back(MotorLineStatus{port_name(i + 1), link.state(), link.unanswered(),
-                                            link.events(), link.reply_rejections()});
+                                            link.events(), link.reply_rejections(),
+                                            supervisor_.line_up(i + 1)});
   }
   s.motor_faults = supervisor_.motor_faults();
   s.aims = supervisor_.aims();

@@ -203,7 +203,11 @@ void Supervisor::after_motor_bytes(double t_s) {
 }
 
 void Supervisor::stop_motors(double t_s) {
-  if (motors_up()) parts_.links.stop();
+  // S on every motor line that is up: with a line per axis, a lost line's axis cannot be told,
+  // but the others stop (the gaze is binocular: a frozen axis with the others moving is worse
+  // than a stop; issue 13). The lost line gets its S when it returns (on_line_up).
+  for (std::size_t i = 0; i < parts_.links.line_count(); ++i)
+    if (line_up_[i + 1]) parts_.links.line(i).stop();
   jog_goal_deg_ = {};
   parts_.stabilizer.on_motors_stopped(t_s);
   commanded_dps_ = {};

@@ -124,6 +124,10 @@ std::string counters_line(const json& c) {
   // Non-zero counters only: a healthy line prints a short row (--json shows them all).
   for (const auto& [name, n] : c.items()) {
     if (name == "frames" || name == "rejects" || !n.is_primitive()) continue;
+    if (name == "up") {  // a motor line: said only when it is lost
+      if (n.is_boolean() && !n.get<bool>()) out << ", line down";
+      continue;
+    }
     if (n.is_number() && n.get<double>() == 0) continue;
     out << ", " << name << " " << (n.is_string() ? n.get<std::string>() : n.dump());
   }

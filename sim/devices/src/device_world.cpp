@@ -51,10 +51,21 @@ DeviceWorld::DeviceWorld(const DeviceWorldConfig& config, double t0_s)
       head_(config.geometry),
       truth_(head_),
       sensor_(config.val, *scenario_, config.seed, t0_s),
-      controller_(config.motor, config.initial_motor_deg, t0_s),
       fault_rng_(Rng::derived(config.seed, 0x6661756c74ULL)),
       t_(t0_s) {
-  motor_in_free_s_ = motor_out_free_s_ = t0_s;
+  for (std::size_t i = 0; i < (config.motor_per_axis ? 3u : 1u); ++i) {
+    // One controller per axis: the same model, given only its own letter (another: E1).
+    const auto axes =
+        config.motor_per_axis ? drivers::AxisSet::only(drivers::kAxes[i]) : drivers::AxisSet::all();
+    lines_.push_back(MotorLine{MotorController(config.motor, config.initial_motor_deg, t0_s),
+                               drivers::MotorCommandDecoder(axes),
+                               {},
+                               t0_s,
+                               t0_s,
+                               {},
+                               {},
+                               false});
+  }
   next_truth_s_ = t0_s;
   if (config_.faults.garbage_per_s > 0)
     next_garbage_s_ = t0_s - std::log(1.0 - fault_rng_.uniform()) / config_.faults.garbage_per_s;
@@ -72,8 +83,10 @@ DeviceWorld::DeviceWorld(const DeviceWorldConfig& config, double t0_s)
                            ? (f.val_close_at_s >= 0 ? f.val_close_at_s : f.val_close_every_s)
                            : -1,
                        f.val_close_ms, f.val_close_every_s, f.jitter_s, config.seed, 5);
+  motor_close_ = windows(f.motor_close_ms > 0 ? f.motor_close_at_s : -1, f.motor_close_ms, 0, 0,
+                         config.seed, 6);
   if (val_flood_.at_s >= 0) next_val_flood_s_ = val_flood_.at_s;
-  for (std::size_t i = 0; i < 3; ++i) seen_dps_[i] = controller_.commanded_dps(drivers::kAxes[i]);
+  for (std::size_t i = 0; i < 3; ++i) seen_dps_[i] = commanded_dps(drivers::kAxes[i]);
 }
 
 kin::Loc DeviceWorld::true_loc(double t_s) const {
@@ -85,6 +98,32 @@ kin::Loc DeviceWorld::true_loc(double t_s) const {
 }
 
 bool DeviceWorld::motor_silent(double t_s) const { return silence_.window_at(t_s) >= 0; }
+
+bool DeviceWorld::motor_closed(std::size_t line) const {
+  return static_cast<int>(line) == config_.faults.motor_close_line &&
+         motor_close_.window_at(t_) >= 0;
+}
+
+double DeviceWorld::next_motor_close_edge_s() const {
+  if (motor_close_.at_s < 0) return kNever;
+  if (t_ < motor_close_.at_s) return motor_close_.at_s;
+  return t_ < motor_close_.end(0) ? motor_close_.end(0) : kNever;
+}
+
+std::pair<double, std::size_t> DeviceWorld::next_motor_byte() const {
+  std::pair<double, std::size_t> next{kNever, 0};
+  for (std::size_t i = 0; i < lines_.size(); ++i)
+    if (!lines_[i].in.empty() && lines_[i].in.front().first < next.first)
+      next = {lines_[i].in.front().first, i};
+  return next;
+}
+
+std::pair<double, std::size_t> DeviceWorld::next_motor_tick() const {
+  std::pair<double, std::size_t> next{kNever, 0};
+  for (std::size_t i = 0; i < lines_.size(); ++i)
+    if (const double t = lines_[i].controller.next_event_s(); t < next.first) next = {t, i};
+  return next;
+}
 
 double DeviceWorld::val_next_close_s() const {
   const FaultConfig& f = config_.faults;
@@ -115,80 +154,102 @@ void DeviceWorld::host_to_val(double t_s, std::string_view bytes) {
   }
 }
 
-void DeviceWorld::host_to_motor(double t_s, std::string_view bytes) {
+void DeviceWorld::host_to_motor(std::size_t line, double t_s, std::string_view bytes) {
+  if (line >= lines_.size()) return;
+  if (motor_closed(line)) {  // unplugged: nothing reaches the controller
+    stats_.motor_close_lost_bytes += bytes.size();
+    return;
+  }
+  MotorLine& m = lines_[line];
   const double byte_s = config_.motor_bits_per_byte / config_.motor_baud;
-  double t = std::max(t_s, motor_in_free_s_);
+  double t = std::max(t_s, m.in_free_s);
   for (char c : bytes) {
     t += byte_s;
-    motor_in_.emplace_back(t, c);
+    m.in.emplace_back(t, c);
   }
-  motor_in_free_s_ = t;
+  m.in_free_s = t;
 }
 
-void DeviceWorld::flood_controller(double t_s, int n) {
+void DeviceWorld::flood_controller(double t_s, int n, std::size_t line) {
   advance(t_s);
-  flood_now(t_s, n);
-  deliver_replies(replies_);
+  flood_now(lines_[std::min(line, lines_.size() - 1)], t_s, n);
+  deliver_all_replies();
   observe_commands(t_s);
-  stats_.faults = controller_.counters().overflows;
+  count_faults();
 }
 
-void DeviceWorld::flood_now(double t_s, int n) {
-  const std::uint64_t overflows = controller_.counters().overflows;
+void DeviceWorld::count_faults() {
+  stats_.faults = 0;
+  for (std::size_t i = 0; i < lines_.size(); ++i) {
+    stats_.line_faults[i] = lines_[i].controller.counters().overflows;
+    stats_.faults += stats_.line_faults[i];
+  }
+}
+
+void DeviceWorld::flood_now(MotorLine& line, double t_s, int n) {
+  MotorController& controller = line.controller;
+  const std::uint64_t overflows = controller.counters().overflows;
   stats_.flooded_commands += static_cast<std::uint64_t>(std::max(n, 0));
   drivers::MotorCommand c;
   c.kind = drivers::MotorCommand::Kind::velocity;
-  c.axis = drivers::Axis::tilt;
+  // The flooded controller's own axis (a per-axis one accepts no other).
+  c.axis = lines_.size() == 1 ? drivers::Axis::tilt
+                              : drivers::kAxes[static_cast<std::size_t>(&line - lines_.data())];
   c.value = 0;
   // The replies go to whoever flooded the line, not to the host.
   std::vector<TimedReply> theirs;
-  for (int i = 0; i < n; ++i) controller_.receive(c, t_s, theirs);
-  stats_.flood_overflows += controller_.counters().overflows - overflows;
-  flood_in_queue_ = controller_.queued() > 0;
+  for (int i = 0; i < n; ++i) controller.receive(c, t_s, theirs);
+  stats_.flood_overflows += controller.counters().overflows - overflows;
+  line.flood_in_queue = controller.queued() > 0;
 }
 
-void DeviceWorld::motor_byte_arrives(char byte, double t_s) {
+void DeviceWorld::motor_byte_arrives(MotorLine& m, char byte, double t_s) {
   if (motor_silent(t_s)) {  // a controller that stopped listening loses what it is sent
     ++stats_.silent_lost_bytes;
     return;
   }
-  const auto line = command_decoder_.push(byte);
+  const auto line = m.decoder.push(byte);
   if (!line) return;
   ++stats_.commands_received;
   if (!line->command) {
     ++stats_.syntax_errors;
     drivers::MotorReply e1;
     e1.kind = drivers::MotorReply::Kind::error_syntax;
-    replies_.push_back(TimedReply{t_s, e1});
+    m.replies.push_back(TimedReply{t_s, e1});
     return;
   }
   const drivers::MotorCommand& c = *line->command;
   if (!std::isfinite(c.value)) ++stats_.non_finite_commands;
   if (c.kind == drivers::MotorCommand::Kind::velocity) {
     ++stats_.velocity_commands;
-    double& m = stats_.max_abs_commanded_dps[drivers::axis_index(c.axis)];
-    m = std::max(m, std::abs(c.value));
+    double& most = stats_.max_abs_commanded_dps[drivers::axis_index(c.axis)];
+    most = std::max(most, std::abs(c.value));
   }
-  const std::uint64_t overflows = controller_.counters().overflows;
-  controller_.receive(c, t_s, replies_);
+  const std::uint64_t overflows = m.controller.counters().overflows;
+  m.controller.receive(c, t_s, m.replies);
   // A host command meeting a buffer that a flood filled is the flood's overflow, not the host's
   // (the host cannot count commands it did not send).
-  (flood_in_queue_ ? stats_.flood_overflows : stats_.host_overflows) +=
-      controller_.counters().overflows - overflows;
+  (m.flood_in_queue ? stats_.flood_overflows : stats_.host_overflows) +=
+      m.controller.counters().overflows - overflows;
 }
 
-void DeviceWorld::deliver_replies(std::vector<TimedReply>& replies) {
+void DeviceWorld::deliver_replies(MotorLine& m) {
   const double byte_s = config_.motor_bits_per_byte / config_.motor_baud;
-  for (const TimedReply& r : replies) {
-    if (motor_silent(r.t_s)) continue;
+  const bool closed = motor_closed(static_cast<std::size_t>(&m - lines_.data()));
+  for (const TimedReply& r : m.replies) {
+    if (motor_silent(r.t_s) || closed) continue;
     const std::string text = format_reply(r.reply);
-    const double start = std::max(r.t_s, motor_out_free_s_);
+    const double start = std::max(r.t_s, m.out_free_s);
     const double end = start + static_cast<double>(text.size()) * byte_s;
-    motor_out_free_s_ = end;
-    motor_out_.push_back(Delivery{end, text});
+    m.out_free_s = end;
+    m.out.push_back(Delivery{end, text});
     if (r.reply.kind == drivers::MotorReply::Kind::error_range) ++stats_.range_errors;
   }
-  replies.clear();
+  m.replies.clear();
+}
+
+void DeviceWorld::deliver_all_replies() {
+  for (MotorLine& m : lines_) deliver_replies(m);
 }
 
 void DeviceWorld::emit_val(const ValFrame& frame) {
@@ -246,9 +307,11 @@ void DeviceWorld::emit_flood_frame(double t_s) {
 void DeviceWorld::observe_commands(double t_s) {
   const FaultConfig& f = config_.faults;
   bool all_zero = true;
+  bool plugged_zero = true;  // every axis whose line is plugged at 0
   for (std::size_t i = 0; i < 3; ++i) {
-    const double now = controller_.commanded_dps(drivers::kAxes[i]);
+    const double now = commanded_dps(drivers::kAxes[i]);
     all_zero &= now == 0.0;
+    plugged_zero &= now == 0.0 || motor_closed(line_of(drivers::kAxes[i]));
     if (now == seen_dps_[i]) continue;
     ++stats_.command_changes;
     if (config_.keep_command_log) command_log_.push_back(CommandChange{t_s, i, seen_dps_[i], now});
@@ -263,7 +326,20 @@ void DeviceWorld::observe_commands(double t_s) {
     if (!val_closed_ && !stats_.val_reopens.empty() &&
         stats_.val_reopens.back().resumed_after_ms < 0)
       stats_.val_reopens.back().resumed_after_ms = (t_s - stats_.val_reopens.back().t_s) * 1000.0;
+    if (flood_stopped_ && stats_.flood_resume_ms < 0)
+      stats_.flood_resume_ms = (t_s - f.flood_at_s) * 1000.0 - stats_.flood_stop_ms;
+    if (stats_.motor_closures > 0 && !motor_was_closed_ && stats_.motor_close_resume_ms < 0)
+      stats_.motor_close_resume_ms = (t_s - motor_close_.end(0)) * 1000.0;
   }
+  if (floods_done_ > 0 && !flood_stopped_ && all_zero) {
+    flood_stopped_ = true;
+    stats_.flood_stop_ms = (t_s - f.flood_at_s) * 1000.0;
+  }
+  const bool closed = motor_close_.at_s >= 0 && motor_close_.window_at(t_s) >= 0;
+  if (closed && !motor_was_closed_) ++stats_.motor_closures;
+  motor_was_closed_ = closed;
+  if (closed && plugged_zero && stats_.motor_close_stop_ms < 0)
+    stats_.motor_close_stop_ms = (t_s - motor_close_.at_s) * 1000.0;
   if (f.stall_at_s >= 0 && f.stall_ms > 0 && !stall_stopped_ && t_s >= f.stall_at_s && all_zero) {
     stall_stopped_ = true;
     stats_.stall_stop_ms = (t_s - f.stall_at_s) * 1000.0;
@@ -302,9 +378,9 @@ void DeviceWorld::inject_garbage(double t_s) {
 
 void DeviceWorld::truth_at(double t_s) {
   const ArmPose pose = scenario_->arm(t_s);
-  const kin::HeadAngles motors{kin::deg_to_rad(controller_.angle_deg(drivers::Axis::tilt)),
-                               kin::deg_to_rad(controller_.angle_deg(drivers::Axis::left)),
-                               kin::deg_to_rad(controller_.angle_deg(drivers::Axis::right))};
+  const kin::HeadAngles motors{kin::deg_to_rad(motor_angle_deg(drivers::Axis::tilt)),
+                               kin::deg_to_rad(motor_angle_deg(drivers::Axis::left)),
+                               kin::deg_to_rad(motor_angle_deg(drivers::Axis::right))};
   const GazeErrors g = truth_.evaluate(pose, motors, scenario_->target(t_s).position_lab);
   const bool counted = t_s >= config_.truth_from_s && t_s < config_.truth_until_s;
   for (std::size_t side = 0; side < 2; ++side)
@@ -315,9 +391,9 @@ void DeviceWorld::truth_at(double t_s) {
   }
   for (std::size_t i = 0; i < 3; ++i) {
     stats_.max_abs_angle_deg[i] =
-        std::max(stats_.max_abs_angle_deg[i], std::abs(controller_.angle_deg(drivers::kAxes[i])));
-    stats_.max_abs_velocity_dps[i] = std::max(
-        stats_.max_abs_velocity_dps[i], std::abs(controller_.velocity_dps(drivers::kAxes[i])));
+        std::max(stats_.max_abs_angle_deg[i], std::abs(motor_angle_deg(drivers::kAxes[i])));
+    stats_.max_abs_velocity_dps[i] =
+        std::max(stats_.max_abs_velocity_dps[i], std::abs(motor_velocity_dps(drivers::kAxes[i])));
   }
   if (truth_observer_) {
     TruthSample s;
@@ -325,7 +401,7 @@ void DeviceWorld::truth_at(double t_s) {
     s.counted = counted;
     s.error_deg = last_error_deg_;
     s.error_mm = g.distance_mm;
-    for (std::size_t i = 0; i < 3; ++i) s.motor_deg[i] = controller_.angle_deg(drivers::kAxes[i]);
+    for (std::size_t i = 0; i < 3; ++i) s.motor_deg[i] = motor_angle_deg(drivers::kAxes[i]);
     truth_observer_(s);
   }
 }
@@ -347,11 +423,11 @@ double DeviceWorld::next_event_s() const { return std::min(next_output_s(), next
 double DeviceWorld::next_output_s() const {
   double t = kNever;
   for (const Delivery& d : val_out_) t = std::min(t, d.t_s);
-  for (const Delivery& d : motor_out_) t = std::min(t, d.t_s);
+  for (const MotorLine& m : lines_)
+    for (const Delivery& d : m.out) t = std::min(t, d.t_s);
   t = std::min(t, next_val_s());
   if (!probocom_answers_.empty()) t = std::min(t, probocom_answers_.front().t_end_s);
-  if (!motor_in_.empty()) t = std::min(t, motor_in_.front().first);
-  t = std::min(t, controller_.next_event_s());
+  t = std::min({t, next_motor_byte().first, next_motor_tick().first, next_motor_close_edge_s()});
   t = std::min(t, next_garbage_s_);
   t = std::min(t, val_closed_ ? val_close_until_s_ : val_next_close_s());
   t = std::min(t, next_flood_s());
@@ -364,12 +440,13 @@ void DeviceWorld::advance(double t_s) {
   for (;;) {
     const double robotalk_s = next_val_s();
     const double answer_s = probocom_answers_.empty() ? kNever : probocom_answers_.front().t_end_s;
-    const double byte_s = motor_in_.empty() ? kNever : motor_in_.front().first;
-    const double tick_s = controller_.next_event_s();
+    const auto [byte_s, byte_line] = next_motor_byte();
+    const auto [tick_s, tick_line] = next_motor_tick();
+    const double edge_s = next_motor_close_edge_s();
     const double close_s = val_closed_ ? val_close_until_s_ : val_next_close_s();
     const double flood_s = next_flood_s();
     const double next = std::min({robotalk_s, answer_s, byte_s, tick_s, next_truth_s_,
-                                  next_garbage_s_, close_s, flood_s, next_val_flood_s_});
+                                  next_garbage_s_, close_s, flood_s, next_val_flood_s_, edge_s});
     if (!(next <= t_s)) break;
     if (next == close_s) {
       if (val_closed_) {
@@ -383,12 +460,13 @@ void DeviceWorld::advance(double t_s) {
         val_close_until_s_ = next + config_.faults.val_close_ms / 1000.0;
       }
     } else if (next == byte_s) {
-      const char c = motor_in_.front().second;
-      motor_in_.pop_front();
-      motor_byte_arrives(c, next);
-      controller_.advance(next, replies_);
+      MotorLine& m = lines_[byte_line];
+      const char c = m.in.front().second;
+      m.in.pop_front();
+      motor_byte_arrives(m, c, next);
+      m.controller.advance(next, m.replies);
     } else if (next == tick_s) {
-      controller_.advance(next, replies_);
+      lines_[tick_line].controller.advance(next, lines_[tick_line].replies);
     } else if (next == robotalk_s && config_.val_playback) {
       const PlaybackChunk& c = config_.val_playback->chunks[next_playback_++];
       if (!val_closed_) {
@@ -407,22 +485,28 @@ void DeviceWorld::advance(double t_s) {
     } else if (next == flood_s) {
       ++floods_done_;
       ++stats_.controller_floods;
-      controller_.advance(next, replies_);
-      flood_now(next, config_.faults.flood_count);
+      MotorLine& m = lines_[std::min<std::size_t>(
+          static_cast<std::size_t>(std::max(config_.faults.flood_line, 0)), lines_.size() - 1)];
+      m.controller.advance(next, m.replies);
+      flood_now(m, next, config_.faults.flood_count);
     } else if (next == next_val_flood_s_) {
       emit_flood_frame(next);
+    } else if (next == edge_s) {
+      t_ = next;  // the motor line is unplugged or back (motor_closed() reads t_)
+      for (MotorLine& m : lines_) m.controller.advance(next, m.replies);
     } else {
-      controller_.advance(next, replies_);
+      for (MotorLine& m : lines_) m.controller.advance(next, m.replies);
       truth_at(next);
       next_truth_s_ += config_.truth_period_s;
     }
-    deliver_replies(replies_);
+    deliver_all_replies();
     observe_commands(next);
-    if (flood_in_queue_ && controller_.queued() == 0) flood_in_queue_ = false;
+    for (MotorLine& m : lines_)
+      if (m.flood_in_queue && m.controller.queued() == 0) m.flood_in_queue = false;
   }
-  controller_.advance(std::max(t_s, controller_.time_s()), replies_);
-  deliver_replies(replies_);
-  stats_.faults = controller_.counters().overflows;
+  for (MotorLine& m : lines_) m.controller.advance(std::max(t_s, m.controller.time_s()), m.replies);
+  deliver_all_replies();
+  count_faults();
   t_ = std::max(t_, t_s);
 }
 
@@ -441,12 +525,13 @@ std::vector<Delivery> take_arrived(std::vector<Delivery>& queue, double now_s) {
 }  // namespace
 
 std::vector<Delivery> DeviceWorld::take_val() { return take_arrived(val_out_, t_); }
-std::vector<Delivery> DeviceWorld::take_motor() { return take_arrived(motor_out_, t_); }
+std::vector<Delivery> DeviceWorld::take_motor(std::size_t line) {
+  return take_arrived(lines_[line].out, t_);
+}
 
 WorldStats DeviceWorld::summary() const {
   WorldStats s = stats_;
-  for (std::size_t i = 0; i < 3; ++i)
-    s.final_commanded_dps[i] = controller_.commanded_dps(drivers::kAxes[i]);
+  for (std::size_t i = 0; i < 3; ++i) s.final_commanded_dps[i] = commanded_dps(drivers::kAxes[i]);
   const ErrorStats e = errors_.stats();
   s.rms_deg = e.rms_deg;
   s.p95_deg = e.p95_deg;

@@ -28,8 +28,11 @@ void make_raw(int master_fd) {
 
 PtyServer::PtyServer(const PtyServerConfig& config)
     : config_(config),
-      val_((std::filesystem::create_directories(config.dir), config.dir + "/val")),
-      motor_(config.dir + "/motor") {
+      val_((std::filesystem::create_directories(config.dir), config.dir + "/val")) {
+  const bool per_axis = config_.world.motor_per_axis;
+  for (std::size_t i = 1; i <= (per_axis ? 3u : 1u); ++i)
+    motors_.push_back(std::make_unique<serial::PtyDevice>(
+        config.dir + "/" + std::string(drivers::name(drivers::capture_port_of(i, per_axis)))));
   if (!config_.record_path.empty()) {
     record_file_.open(config_.record_path, std::ios::trunc);
     if (!record_file_)
@@ -40,8 +43,10 @@ PtyServer::PtyServer(const PtyServerConfig& config)
   }
   val_.plug();
   make_raw(val_.master_fd());
-  motor_.plug();
-  make_raw(motor_.master_fd());
+  for (auto& m : motors_) {
+    m->plug();
+    make_raw(m->master_fd());
+  }
   world_ = std::make_unique<DeviceWorld>(config_.world, 0.0);
 }
 
@@ -106,7 +111,8 @@ std::size_t write_all(int fd, const std::string& bytes) {
 
 }  // namespace
 
-void PtyServer::record(double t_s, drivers::CapturePort port, drivers::CaptureDirection dir, std::string_view bytes) {
+void PtyServer::record(double t_s, drivers::CapturePort port, drivers::CaptureDirection dir,
+                       std::string_view bytes) {
   if (!recorder_ || !record_error_.empty()) return;
   if (auto err = recorder_->record(t_s, port, dir, bytes)) record_error_ = *err;
 }
@@ -117,10 +123,17 @@ void PtyServer::loop() {
   auto now_s = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
   char buf[4096];
   bool val_was_closed = false;
+  std::vector<bool> motor_was_closed(motors_.size(), false);
+  // fds and ports: 0 VAL, then the motor lines.
+  const std::size_t n_fds = 1 + motors_.size();
+  const bool per_axis = motors_.size() > 1;
+  const auto device = [&](std::size_t i) -> serial::PtyDevice& {
+    return i == 0 ? val_ : *motors_[i - 1];
+  };
   // A master whose slave nobody has open polls as POLLHUP at once, every time: such a line is
   // left out of the poll for 5 ms at a time (its bytes then wait at most that long; no daemon
   // is reading them anyway).
-  double hup_until_s[2] = {0, 0};
+  double hup_until_s[4] = {0, 0, 0, 0};
   while (!stop_) {
     const double t = now_s();
     if (config_.duration_s > 0 && t >= config_.duration_s) break;
@@ -135,13 +148,15 @@ void PtyServer::loop() {
     // taken from the daemon under test on a 2-core machine.) At most 10 ms, for the clock.
     const double wait_s = std::clamp(next - t, 0.0, 0.010);
     const timespec timeout{0, static_cast<long>(wait_s * 1e9)};
-    pollfd fds[2] = {{t < hup_until_s[0] ? -1 : val_.master_fd(), POLLIN, 0},
-                     {t < hup_until_s[1] ? -1 : motor_.master_fd(), POLLIN, 0}};
-    ::ppoll(fds, 2, &timeout, nullptr);
+    pollfd fds[4];
+    for (std::size_t i = 0; i < n_fds; ++i)
+      fds[i] = {t < hup_until_s[i] ? -1 : device(i).master_fd(), POLLIN, 0};
+    ::ppoll(fds, n_fds, &timeout, nullptr);
     std::lock_guard lock(mutex_);
     const double t_read = now_s();
-    for (int i = 0; i < 2; ++i) {
-      if (fds[i].fd >= 0 && (fds[i].revents & POLLHUP) && !(fds[i].revents & POLLIN)) hup_until_s[i] = t_read + 0.005;
+    for (std::size_t i = 0; i < n_fds; ++i) {
+      if (fds[i].fd >= 0 && (fds[i].revents & POLLHUP) && !(fds[i].revents & POLLIN))
+        hup_until_s[i] = t_read + 0.005;
       if (fds[i].fd < 0 || !(fds[i].revents & POLLIN)) continue;
       const ssize_t n = ::read(fds[i].fd, buf, sizeof buf);
       if (n <= 0) {  // EIO: the daemon closed the slave (POLLIN with POLLHUP); as above
@@ -149,12 +164,11 @@ void PtyServer::loop() {
         continue;
       }
       const std::string_view bytes(buf, static_cast<std::size_t>(n));
-      record(t_read, i == 0 ? drivers::CapturePort::val : drivers::CapturePort::motor, drivers::CaptureDirection::tx,
-             bytes);
+      record(t_read, drivers::capture_port_of(i, per_axis), drivers::CaptureDirection::tx, bytes);
       if (i == 0)
         world_->host_to_val(t_read, bytes);
       else
-        world_->host_to_motor(t_read, bytes);
+        world_->host_to_motor(i - 1, t_read, bytes);
     }
     world_->advance(now_s());
     if (world_->val_closed() != val_was_closed) {
@@ -166,13 +180,24 @@ void PtyServer::loop() {
         make_raw(val_.master_fd());
       }
     }
+    for (std::size_t i = 0; i < motors_.size(); ++i) {  // a motor line unplugged or back
+      if (world_->motor_closed(i) == motor_was_closed[i]) continue;
+      motor_was_closed[i] = world_->motor_closed(i);
+      if (motor_was_closed[i]) {
+        motors_[i]->unplug();
+      } else {
+        motors_[i]->plug();
+        make_raw(motors_[i]->master_fd());
+      }
+    }
     const double t_write = now_s();
     for (const Delivery& d : world_->take_val())
       record(t_write, drivers::CapturePort::val, drivers::CaptureDirection::rx,
              std::string_view(d.bytes).substr(0, write_all(val_.master_fd(), d.bytes)));
-    for (const Delivery& d : world_->take_motor())
-      record(t_write, drivers::CapturePort::motor, drivers::CaptureDirection::rx,
-             std::string_view(d.bytes).substr(0, write_all(motor_.master_fd(), d.bytes)));
+    for (std::size_t i = 0; i < motors_.size(); ++i)
+      for (const Delivery& d : world_->take_motor(i))
+        record(t_write, drivers::capture_port_of(i + 1, per_axis), drivers::CaptureDirection::rx,
+               std::string_view(d.bytes).substr(0, write_all(motors_[i]->master_fd(), d.bytes)));
   }
   if (recorder_) record_file_.flush();
   finished_ = true;

@@ -69,7 +69,14 @@ nlohmann::json to_json(const gazed::sim::WorldStats& s) {
           {"stall_resume_ms", s.stall_resume_ms},
           {"silent_lost_bytes", s.silent_lost_bytes},
           {"silent_resume_ms", s.silent_resume_ms},
-          {"val_reopens", reopens}};
+          {"val_reopens", reopens},
+          {"line_faults", s.line_faults},
+          {"flood_stop_ms", s.flood_stop_ms},
+          {"flood_resume_ms", s.flood_resume_ms},
+          {"motor_closures", s.motor_closures},
+          {"motor_close_stop_ms", s.motor_close_stop_ms},
+          {"motor_close_resume_ms", s.motor_close_resume_ms},
+          {"motor_close_lost_bytes", s.motor_close_lost_bytes}};
 }
 
 /// The header of a --record capture: who recorded it and with what (printable ASCII values).
@@ -81,16 +88,18 @@ std::vector<gazed::drivers::CaptureHeader> record_header(const gazed::sim::PtySe
       faults, sizeof faults,
       "garbage_per_s=%g bitflip=%g drop=%g truncate=%g stall_at=%g stall_ms=%g val_close_every=%g "
       "val_close_ms=%g val_close_count=%d val_close_at=%g motor_silent_at=%g motor_silent_ms=%g "
-      "flood_at=%g flood_count=%d "
-      "val_flood_at=%g val_flood_ms=%g val_flood_hz=%g",
+      "flood_at=%g flood_count=%d flood_line=%d motor_close_at=%g motor_close_ms=%g "
+      "motor_close_line=%d val_flood_at=%g val_flood_ms=%g val_flood_hz=%g",
       f.garbage_per_s, f.bitflip_per_byte, f.drop_frame_prob, f.truncate_frame_prob, f.stall_at_s,
       f.stall_ms, f.val_close_every_s, f.val_close_ms, f.val_close_count, f.val_close_at_s,
-      f.motor_silent_at_s, f.motor_silent_ms, f.flood_at_s, f.flood_count, f.val_flood_at_s,
-      f.val_flood_ms, f.val_flood_hz);
+      f.motor_silent_at_s, f.motor_silent_ms, f.flood_at_s, f.flood_count, f.flood_line,
+      f.motor_close_at_s, f.motor_close_ms, f.motor_close_line, f.val_flood_at_s, f.val_flood_ms,
+      f.val_flood_hz);
   return {{"tool", "gazesim serve"},
           {"scenario", c.world.scenario},
           {"seed", std::to_string(c.world.seed)},
           {"protocol", protocol},
+          {"motor_lines", c.world.motor_per_axis ? "per-axis" : "shared"},
           {"serial", "9600 8N1 none (simulated wire times)"},
           {"faults", faults},
           {"note",
@@ -165,6 +174,28 @@ int serve_main(int argc, char** argv) {
   app.add_option("--flood-count", f.flood_count,
                  "commands of that flood (more than 8 overflow the controller)")
       ->check(cli::whole<int>(0));
+  // A head with one controller per axis (PROTOCOLS.md), and the faults of one of its lines.
+  std::string motor_lines = "shared", flood_line = "T", close_line = "T";
+  const auto axis_letter = [](const std::string& s) {
+    return s == "T" || s == "L" || s == "R" ? std::string() : "must be T, L or R";
+  };
+  app.add_option("--motor-lines", motor_lines,
+                 "shared (one controller for the three axes, link `motor`) | per-axis (one "
+                 "controller per axis, links motor.T, motor.L, motor.R)")
+      ->check([](const std::string& s) {
+        return s == "shared" || s == "per-axis" ? std::string() : "must be shared or per-axis";
+      });
+  app.add_option("--flood-line", flood_line,
+                 "per-axis: the line --flood-at floods (T, L or R; default T)")
+      ->check(axis_letter);
+  app.add_option("--motor-close-at", f.motor_close_at_s,
+                 "motor line --motor-close-line is unplugged at this time, s")
+      ->check(cli::non_negative());
+  app.add_option("--motor-close-ms", f.motor_close_ms, "for this long, ms")
+      ->check(cli::non_negative());
+  app.add_option("--motor-close-line", close_line,
+                 "per-axis: the line unplugged (T, L or R; default T; shared: the one line)")
+      ->check(axis_letter);
   app.add_option("--val-flood-at", f.val_flood_at_s,
                  "VAL sends extra valid frames at --val-flood-hz from this time, s")
       ->check(cli::non_negative());
@@ -194,6 +225,14 @@ int serve_main(int argc, char** argv) {
       "(lines: t_s axis from_dps to_dps; axis 0 tilt, 1 left, 2 right)");
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   if (app.count("--motor-lag-ms") > 0) c.world.motor.lag_s = motor_lag_ms / 1000.0;
+  c.world.motor_per_axis = motor_lines == "per-axis";
+  const auto line_index = [&](const std::string& letter) {
+    return c.world.motor_per_axis
+               ? static_cast<int>(drivers::axis_index(*drivers::axis_from_letter(letter[0])))
+               : 0;
+  };
+  f.flood_line = line_index(flood_line);
+  f.motor_close_line = line_index(close_line);
   c.world.val.protocol =
       *gazed::common::enum_from_name<gazed::sim::ValProtocol>(protocol);  // checked above
   c.world.keep_command_log = !command_log_path.empty();
@@ -203,7 +242,12 @@ int serve_main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     gazed::sim::PtyServer server(c);
-    std::cout << "val: " << server.val_path() << "\nmotor: " << server.motor_path() << std::endl;
+    // `motor: PATH`, or `motor.T: PATH` ... for a line per axis (the capture port names).
+    std::cout << "val: " << server.val_path() << "\n";
+    for (std::size_t i = 0; i < server.motor_lines(); ++i)
+      std::cout << drivers::name(drivers::capture_port_of(i + 1, server.motor_lines() > 1)) << ": "
+                << server.motor_path(i) << "\n";
+    std::cout << std::flush;
     server.start();
     double next_status = status_every_s;
     while (!g_stop && !server.finished()) {

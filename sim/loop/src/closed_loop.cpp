@@ -48,6 +48,9 @@ std::string check(const LoopOptions& o) {
            std::to_string(w.val.field_width);
   if (!(w.motor.lag_s >= 0 && w.motor.period_s > 0 && w.motor.buffer_size > 0))
     return "the motors' lag must be >= 0, their period and buffer positive";
+  if (w.motor_per_axis != o.config.motors.per_axis())
+    return "world.motor_per_axis must match the configuration's motor lines (motors.tilt/left/"
+           "right for one controller per axis)";
   if (!(w.truth_period_s > 0)) return "truth_period_s must be positive";
   if (!(o.read_jitter_s >= 0)) return "read_jitter_s must be >= 0";
   for (const ModeSwitch& s : o.switches)
@@ -115,7 +118,7 @@ void ClosedLoop::set_record_sink(RecordSink sink) {
     double* angle[3] = {&motors.tilt, &motors.pan_left, &motors.pan_right};
     for (std::size_t i = 0; i < 3; ++i) {
       t.velocity_mm_s[i] = v[static_cast<Eigen::Index>(i)];
-      t.motor_deg[i] = world_->controller().angle_deg(drivers::kAxes[i]);
+      t.motor_deg[i] = world_->motor_angle_deg(drivers::kAxes[i]);
       *angle[i] = kin::deg_to_rad(t.motor_deg[i]);
     }
     const GazeErrors g = truth_eval_.evaluate(sc.arm(t_s), motors, world_->target(t_s));
@@ -211,11 +214,12 @@ void ClosedLoop::run_until(double t_end_s, const std::function<void(double)>& ea
       }
     }
     deliver_val(t_);
-    for (const Delivery& d : world_->take_motor()) {
-      host_.reply_lines +=
-          static_cast<std::uint64_t>(std::count(d.bytes.begin(), d.bytes.end(), '\n'));
-      engine_->on_motor_bytes(1, d.t_s, d.bytes);
-    }
+    for (std::size_t line = 0; line < world_->motor_lines(); ++line)
+      for (const Delivery& d : world_->take_motor(line)) {
+        host_.reply_lines +=
+            static_cast<std::uint64_t>(std::count(d.bytes.begin(), d.bytes.end(), '\n'));
+        engine_->on_motor_bytes(static_cast<engine::Port>(line + 1), d.t_s, d.bytes);
+      }
     apply_actions(t_);
     engine_->on_tick(t_);
     flush(t_);
@@ -251,7 +255,7 @@ void ClosedLoop::flush(double t_s) {
     if (w.port == engine::kValPort) {
       world_->host_to_val(t_s, w.bytes);
     } else {
-      world_->host_to_motor(t_s, w.bytes);
+      world_->host_to_motor(w.port - 1, t_s, w.bytes);  // the engine's line is the world's
       if (options_.keep_motor_tx) motor_tx_ += w.bytes;
       for (char c : w.bytes) {
         motor_line_ += c;

@@ -13,6 +13,7 @@ DeviceWorldConfig world_config(const config::Config& c, const kin::HeadGeometry&
   w.geometry = geometry;
   w.motor.lag_s = c.simulator.motor_lag_ms / 1000.0;
   w.motor.buffer_size = c.motors.buffer_size;
+  w.motor_per_axis = c.motors.per_axis();  // one controller per axis, as the host has them
   w.val.protocol =
       c.val.protocol == config::Protocol::probocom ? ValProtocol::probocom : ValProtocol::robotalk;
   // The wire times of both lines are the host's: the same baud and framing on both ends.

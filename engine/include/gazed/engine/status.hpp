@@ -43,6 +43,7 @@ struct MotorLineStatus {
   int unanswered = 0;
   drivers::MotorLinkEventCounters events;
   drivers::MotorReplyRejectCounters rejects;
+  bool up = false;  ///< the line is open (a lost one is reopened with backoff)
   /// Replies that answered a command (K, P, Q).
   std::uint64_t frames() const {
     return events[drivers::MotorLinkEvent::ack] + events[drivers::MotorLinkEvent::position_reply] +

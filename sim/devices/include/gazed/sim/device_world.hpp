@@ -54,6 +54,15 @@ struct FaultConfig {
   /// flood_at_s (flood_controller()): with more than 8 the controller overflows (FAULT).
   double flood_at_s = -1;
   int flood_count = 0;
+  /// The line the flood is written on: 0 (the shared line, or the tilt's), 1 left, 2 right.
+  int flood_line = 0;
+  /// Motor line `motor_close_line` (0 shared or tilt, 1 left, 2 right) is unplugged at
+  /// motor_close_at_s for motor_close_ms (the pty server closes and reopens it): what is
+  /// written meanwhile is lost, the controller's replies too; its axis keeps the velocity it
+  /// was given (nobody can stop it).
+  double motor_close_at_s = -1;
+  double motor_close_ms = 0;
+  int motor_close_line = 0;
   /// VAL sends valid frames of the true location at val_flood_hz (far faster than its 9600
   /// baud line could, as a pty allows) from val_flood_at_s for val_flood_ms, besides its own.
   double val_flood_at_s = -1;
@@ -92,6 +101,9 @@ struct DeviceWorldConfig {
   kin::HeadGeometry geometry{};
   ValSensorConfig val{};
   MotorControllerConfig motor{};
+  /// One controller per axis, each on its own line (PROTOCOLS.md): own buffer, own FAULT, own
+  /// axis letter only (another: E1). false: one controller for all three on one line.
+  bool motor_per_axis = false;
   double motor_baud = 9600;
   double motor_bits_per_byte = 10;
   /// The motors' angles at the start (the head somewhere, not on target), deg.
@@ -136,6 +148,19 @@ struct WorldStats {
   std::uint64_t commands_received = 0;  ///< motor command lines the controller got
   std::uint64_t velocity_commands = 0;
   std::uint64_t faults = 0;  ///< commands that overflowed the buffer (each enters or renews FAULT)
+  /// The same per motor line (0 the shared line or the tilt's, 1 left, 2 right).
+  std::array<std::uint64_t, 3> line_faults{};
+  /// The first controller flood: from it to every commanded velocity at 0 (0: at once, as a
+  /// shared controller's FAULT stops all three), and from then to the first change to a
+  /// non-zero velocity (the host re-aimed); -1: did not happen (or no flood).
+  double flood_stop_ms = -1;
+  double flood_resume_ms = -1;
+  /// The motor line's unplugging: from it to every axis of the lines still plugged at 0, and
+  /// from its return to the first change to a non-zero velocity; -1: did not happen.
+  double motor_close_stop_ms = -1;
+  double motor_close_resume_ms = -1;
+  std::uint64_t motor_closures = 0;
+  std::uint64_t motor_close_lost_bytes = 0;  ///< host bytes written while it was unplugged
   std::uint64_t range_errors = 0;
   std::uint64_t syntax_errors = 0;  ///< E1 answered
   std::uint64_t garbage_bursts = 0;
@@ -202,14 +227,24 @@ class DeviceWorld {
 
   /// Bytes the host wrote to the VAL line at t_s (probocom requests; ignored by robotalk).
   void host_to_val(double t_s, std::string_view bytes);
-  /// Bytes the host wrote to the motor line at t_s. They cross the line at its baud rate
-  /// (behind whatever is still on the wire) and reach the controller's decoder byte by byte.
-  void host_to_motor(double t_s, std::string_view bytes);
+  /// Bytes the host wrote to motor line `line` (0 .. motor_lines() - 1: the shared line, or
+  /// tilt, left, right) at t_s. They cross the line at its baud rate (behind whatever is still
+  /// on the wire) and reach the controller's decoder byte by byte.
+  void host_to_motor(std::size_t line, double t_s, std::string_view bytes);
+  void host_to_motor(double t_s, std::string_view bytes) { host_to_motor(0, t_s, bytes); }
+  /// 1 (a shared controller) or 3 (one per axis: tilt, left, right).
+  std::size_t motor_lines() const { return lines_.size(); }
+  /// The motor line that carries an axis.
+  std::size_t line_of(drivers::Axis axis) const {
+    return lines_.size() == 1 ? 0 : drivers::axis_index(axis);
+  }
+  /// Motor line `line` is unplugged now (FaultConfig::motor_close_*).
+  bool motor_closed(std::size_t line) const;
 
   /// A burst of `n` velocity commands reaching the controller at once at t_s (another program
   /// writing on the line at a higher rate, or a host that does not count its commands): with
   /// n > 8 the buffer overflows and the controller enters FAULT (PROTOCOLS.md).
-  void flood_controller(double t_s, int n);
+  void flood_controller(double t_s, int n, std::size_t line = 0);
 
   /// Moves the world to t_s: VAL frames, controller ticks and replies, truth samples, faults.
   void advance(double t_s);
@@ -221,7 +256,8 @@ class DeviceWorld {
 
   /// What reached the host by the last advance() (taken).
   std::vector<Delivery> take_val();
-  std::vector<Delivery> take_motor();
+  std::vector<Delivery> take_motor(std::size_t line);
+  std::vector<Delivery> take_motor() { return take_motor(0); }
 
   /// The VAL device is away now (FaultConfig::val_close_*): the pty server closes the device.
   bool val_closed() const { return val_closed_; }
@@ -233,7 +269,14 @@ class DeviceWorld {
   ErrorStats camera_summary(std::size_t side) const { return errors_.stats(side); }
   /// Room for this many counted truth samples (a run of known length).
   void reserve_truth(std::size_t samples) { errors_.reserve(samples); }
-  const MotorController& controller() const { return controller_; }
+  /// The controller of motor line `line` (a per-axis one drives only its own axis).
+  const MotorController& controller(std::size_t line = 0) const { return lines_[line].controller; }
+  /// An axis's true angle, velocity and commanded velocity, from the controller driving it.
+  double motor_angle_deg(drivers::Axis a) const { return controller(line_of(a)).angle_deg(a); }
+  double motor_velocity_dps(drivers::Axis a) const {
+    return controller(line_of(a)).velocity_dps(a);
+  }
+  double commanded_dps(drivers::Axis a) const { return controller(line_of(a)).commanded_dps(a); }
   /// The true pose of TOOL as a VAL location, and the current target.
   const Scenario& scenario() const { return *scenario_; }
   kin::Loc true_loc(double t_s) const;
@@ -251,16 +294,33 @@ class DeviceWorld {
   double truth_from_s() const { return config_.truth_from_s; }
 
  private:
+  /// One motor controller and its line (the shared one, or one per axis).
+  struct MotorLine {
+    MotorController controller;
+    drivers::MotorCommandDecoder decoder;
+    std::deque<std::pair<double, char>> in;  // host -> controller bytes: (arrival, byte)
+    double in_free_s = 0;                    // when the host->controller wire is free
+    double out_free_s = 0;                   // when the controller->host wire is free
+    std::vector<Delivery> out;
+    std::vector<TimedReply> replies;
+    bool flood_in_queue = false;  // commands of a flood_controller() still in the buffer
+  };
   void emit_val(const ValFrame& frame);
   void inject_garbage(double t_s);
-  void motor_byte_arrives(char byte, double t_s);
-  void deliver_replies(std::vector<TimedReply>& replies);
+  void motor_byte_arrives(MotorLine& line, char byte, double t_s);
+  void deliver_replies(MotorLine& line);
+  void deliver_all_replies();
+  void count_faults();
+  /// The next motor event: a byte arriving or a controller tick, and its line.
+  std::pair<double, std::size_t> next_motor_byte() const;
+  std::pair<double, std::size_t> next_motor_tick() const;
+  double next_motor_close_edge_s() const;
   void truth_at(double t_s);
   bool motor_silent(double t_s) const;
   double val_next_close_s() const;
   double next_flood_s() const;
   void emit_flood_frame(double t_s);
-  void flood_now(double t_s, int n);
+  void flood_now(MotorLine& line, double t_s, int n);
   /// Compares the controller's commanded velocities with the last seen ones after an event.
   void observe_commands(double t_s);
   /// Counts the windows of the repeatable faults as they begin (observe_commands).
@@ -271,18 +331,12 @@ class DeviceWorld {
   kin::HeadModel head_;
   TruthEvaluator truth_;
   ValSensor sensor_;
-  MotorController controller_;
-  drivers::MotorCommandDecoder command_decoder_;
+  std::vector<MotorLine> lines_;
   drivers::ProbocomRequestDecoder request_decoder_;
   Rng fault_rng_;
   double t_ = 0;
 
-  // Host -> controller bytes on the wire: (arrival time, byte).
-  std::deque<std::pair<double, char>> motor_in_;
-  double motor_in_free_s_ = 0;   // when the host->controller wire is free
-  double motor_out_free_s_ = 0;  // when the controller->host wire is free
-  std::vector<Delivery> val_out_, motor_out_;
-  std::vector<TimedReply> replies_;
+  std::vector<Delivery> val_out_;
 
   // probocom: requests whose last byte has reached VAL, waiting for VAL's answer.
   std::deque<ValFrame> probocom_answers_;
@@ -293,9 +347,10 @@ class DeviceWorld {
   bool val_closed_ = false;
   double val_close_until_s_ = 0;
   int val_closes_done_ = 0;
-  FaultWindows stall_, silence_, flood_, val_flood_, val_close_;
+  FaultWindows stall_, silence_, flood_, val_flood_, val_close_, motor_close_;
   long long floods_done_ = 0;
-  bool flood_in_queue_ = false;  // commands of a flood_controller() still in the buffer
+  bool motor_was_closed_ = false;  // observe_commands: the last state of the unplugged line
+  bool flood_stopped_ = false;     // every commanded velocity reached 0 after the flood
   long long val_flood_window_ = 0;
   std::uint64_t val_flood_sent_ = 0;  // frames of the current VAL flood window
   double next_val_flood_s_ = kNeverS;

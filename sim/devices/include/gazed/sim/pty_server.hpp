@@ -14,12 +14,14 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace gazed::sim {
 
 struct PtyServerConfig {
   DeviceWorldConfig world{};
-  /// Folder for the device links `val` and `motor` (created if missing).
+  /// Folder for the device links `val` and `motor` (or, with world.motor_per_axis, `motor.T`,
+  /// `motor.L`, `motor.R`: the capture port names), created if missing.
   std::string dir;
   /// Stop after this many seconds of world time; 0: run until stop().
   double duration_s = 0;
@@ -39,7 +41,9 @@ class PtyServer {
   PtyServer& operator=(const PtyServer&) = delete;
 
   const std::string& val_path() const { return val_.link(); }
-  const std::string& motor_path() const { return motor_.link(); }
+  /// Motor line `line`'s link (0: the shared line, or tilt; 1 left, 2 right).
+  const std::string& motor_path(std::size_t line = 0) const { return motors_[line]->link(); }
+  std::size_t motor_lines() const { return motors_.size(); }
 
   /// Runs the world on its own thread from now on.
   void start();
@@ -63,10 +67,11 @@ class PtyServer {
  private:
   void loop();
   /// One capture record (the mutex held); the first error stops the capture.
-  void record(double t_s, drivers::CapturePort port, drivers::CaptureDirection dir, std::string_view bytes);
+  void record(double t_s, drivers::CapturePort port, drivers::CaptureDirection dir,
+              std::string_view bytes);
   PtyServerConfig config_;
   serial::PtyDevice val_;
-  serial::PtyDevice motor_;
+  std::vector<std::unique_ptr<serial::PtyDevice>> motors_;
   std::unique_ptr<DeviceWorld> world_;
   std::ofstream record_file_;
   std::unique_ptr<drivers::CaptureWriter> recorder_;
