@@ -17,6 +17,14 @@ std::string_view to_string(Protocol v) {
   return "?";
 }
 
+std::string_view to_string(PollRequest v) {
+  switch (v) {
+    case PollRequest::location: return "L";
+    case PollRequest::joints: return "J";
+  }
+  return "?";
+}
+
 std::string_view to_string(Parity v) {
   switch (v) {
     case Parity::none: return "none";
@@ -149,8 +157,7 @@ std::string to_yaml(const Config& config) {
          path.remove_prefix(dot + 1))
       parts.emplace_back(path.substr(0, dot));
     std::size_t common = 0;
-    while (common < open.size() && common < parts.size() && open[common] == parts[common])
-      ++common;
+    while (common < open.size() && common < parts.size() && open[common] == parts[common]) ++common;
     open.resize(common);
     for (std::size_t i = common; i < parts.size(); ++i) {
       out += std::string(2 * i, ' ') + parts[i] + ":\n";

@@ -24,6 +24,7 @@ const std::vector<int> kBaudRates{
     576000, 921600, 1000000, 1152000, 1500000, 2000000, 2500000, 3000000, 3500000, 4000000};
 
 constexpr std::array kProtocols{Protocol::robotalk, Protocol::probocom};
+constexpr std::array kPollRequests{PollRequest::location, PollRequest::joints};
 constexpr std::array kParities{Parity::none, Parity::even, Parity::odd};
 constexpr std::array kFlowControls{FlowControl::none, FlowControl::rtscts, FlowControl::xonxoff};
 constexpr std::array kModes{control::Method::predictive, control::Method::differencing,
@@ -139,6 +140,11 @@ std::vector<Decl> build_table() {
       "probocom: a request unanswered this long is a timeout (PROTOCOLS.md: "
       "250)",
       [](auto& c) -> auto& { return c.val.reply_timeout_ms; }));
+  t.push_back(choice(
+      "val.probocom_request", PollRequest::location, kPollRequests, kRestart,
+      "probocom: gazed asks for L (the location) or J (joint angles, through arm.*'s forward "
+      "kinematics; docs/kinematics.md); unused with robotalk",
+      [](auto& c) -> auto& { return c.val.probocom_request; }));
 
   // --- motors: the head's controller (PROTOCOLS.md "Motor controller")
   t.push_back(path_value(

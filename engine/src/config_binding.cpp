@@ -69,6 +69,9 @@ drivers::ProbocomPollerConfig probocom_poller_config(const config::Config& c) {
   drivers::ProbocomPollerConfig p;
   p.rate_hz = c.val.poll_hz;
   p.reply_timeout_s = c.val.reply_timeout_ms / 1000.0;
+  p.request = c.val.probocom_request == config::PollRequest::joints
+                  ? drivers::ProbocomRequest::joints
+                  : drivers::ProbocomRequest::location;
   return p;
 }
 

@@ -6,7 +6,7 @@ add_library(gazed_sim_devices ${gazed_sim_devices_sources})
 add_library(gazed::sim_devices ALIAS gazed_sim_devices)
 target_include_directories(gazed_sim_devices PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(gazed_sim_devices PUBLIC gazed::sim gazed::drivers gazed::serial
-  PRIVATE gazed::cli nlohmann_json::nlohmann_json gazed_warnings)
+  PRIVATE gazed::cli gazed::config nlohmann_json::nlohmann_json gazed_warnings)
 
 # gazesim-serve: the simulated robot on ptys, for a daemon (or anything else) to talk to; a thin
 # main around gazed::sim::serve_main (serve_cli.hpp), which `gazesim serve` calls too.

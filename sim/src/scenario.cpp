@@ -1,5 +1,7 @@
 #include "gazed/sim/scenario.hpp"
 
+#include "gazed/sim/arm_joints.hpp"
+
 #include "gazed/control/so3.hpp"
 #include "gazed/sim/rng.hpp"
 
@@ -217,11 +219,13 @@ std::unique_ptr<Scenario> make_scenario(std::string_view name, std::uint64_t see
   if (name == "step") return std::make_unique<Step>();
   if (name == "random") return std::make_unique<Random>(seed);
   if (name == "moving-target") return std::make_unique<MovingTarget>();
+  if (name == "joint-circle") return make_joint_circle(ArmSetup{});
   return nullptr;
 }
 
 std::vector<std::string> scenario_names() {
-  return {"circle", "circle-swing", "sweep-y", "sweep-o", "step", "random", "moving-target"};
+  return {"circle", "circle-swing", "sweep-y",       "sweep-o",
+          "step",   "random",       "moving-target", "joint-circle"};
 }
 
 }  // namespace gazed::sim

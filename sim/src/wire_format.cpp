@@ -19,13 +19,17 @@ std::string format_reply(const MotorReply& r) {
   return line ? std::string(line->view()) : std::string();
 }
 
-std::string format_val_location(ValProtocol protocol, const std::array<double, 6>& v, int width) {
+namespace {
+
+std::string format_val_line(ValProtocol protocol, bool precision, const std::array<double, 6>& v,
+                            int decimals, int width) {
   const bool robotalk = protocol == ValProtocol::robotalk;
-  std::string out(
-      1, robotalk ? drivers::kRobotalkSyntax.compound_tag : drivers::kProbocomSyntax.compound_tag);
+  const drivers::ValLineSyntax& syntax =
+      robotalk ? drivers::kRobotalkSyntax : drivers::kProbocomSyntax;
+  std::string out(1, precision ? syntax.precision_tag : syntax.compound_tag);
   for (double x : v) {
     char field[48];
-    char* end = robotalk ? drivers::format_fixed(field, field + sizeof field, x, 1)
+    char* end = robotalk ? drivers::format_fixed(field, field + sizeof field, x, decimals)
                          : drivers::format_rounded_integer(field, field + sizeof field, x);
     if (end == nullptr) return {};
     const auto n = static_cast<std::size_t>(end - field);
@@ -36,6 +40,17 @@ std::string format_val_location(ValProtocol protocol, const std::array<double, 6
   }
   out += "\r\n";
   return out;
+}
+
+}  // namespace
+
+std::string format_val_location(ValProtocol protocol, const std::array<double, 6>& v, int width) {
+  return format_val_line(protocol, false, v, 1, width);
+}
+
+std::string format_val_joints(ValProtocol protocol, const std::array<double, 6>& joints_deg,
+                              int decimals, int width) {
+  return format_val_line(protocol, true, joints_deg, decimals, width);
 }
 
 std::optional<std::array<double, 6>> parse_val_location(ValProtocol protocol,

@@ -1,5 +1,6 @@
 #include "gazed/sim/device_world.hpp"
 
+#include "gazed/sim/arm_joints.hpp"
 #include "gazed/sim/wire_format.hpp"
 
 #include <algorithm>
@@ -27,7 +28,9 @@ FaultWindows windows(double at_s, double ms, double every_s, double jitter_s, st
 
 std::unique_ptr<Scenario> scenario_of(const DeviceWorldConfig& c) {
   if (c.val_playback) return make_playback_scenario(c.val_playback->poses, c.val_playback->target);
-  auto s = make_scenario(c.scenario, c.seed);
+  // joint-circle moves the joints of the arm VAL is configured with (arm.*, head.tool).
+  auto s = c.scenario == "joint-circle" && c.val.arm ? make_joint_circle(*c.val.arm)
+                                                     : make_scenario(c.scenario, c.seed);
   return s ? std::move(s) : make_scenario("circle", c.seed);
 }
 
@@ -139,11 +142,12 @@ void DeviceWorld::host_to_val(double t_s, std::string_view bytes) {
   for (char c : bytes) {
     t += byte_s;
     if (auto q = request_decoder_.push(c)) {
-      if (q->understood && q->request == drivers::ProbocomRequest::location) {
-        probocom_answers_.push_back(sensor_.answer(t));
+      const bool joints = q->request == drivers::ProbocomRequest::joints;
+      if (q->understood && (!joints || sensor_.knows_joints())) {
+        probocom_answers_.push_back(sensor_.answer(t, joints));
       } else {
-        // "?" for anything else: the simulated arm has no joint angles to report (no inverse
-        // kinematics of the Puma here), so J is refused as an unknown request would be.
+        // "?" for anything else, and for J from a VAL without the arm's DH table
+        // (ValSensorConfig::arm) to give joint angles.
         ValFrame refusal;
         refusal.text = std::string(drivers::kProbocomRefusal);
         refusal.t_start_s = t;

@@ -7,6 +7,7 @@
 #include "gazed/sim/serve_cli.hpp"
 
 #include "gazed/common/cli.hpp"
+#include "gazed/config/load.hpp"
 #include "gazed/sim/pty_server.hpp"
 
 #include <nlohmann/json.hpp>
@@ -100,6 +101,9 @@ std::vector<gazed::drivers::CaptureHeader> record_header(const gazed::sim::PtySe
           {"seed", std::to_string(c.world.seed)},
           {"protocol", protocol},
           {"motor_lines", c.world.motor_per_axis ? "per-axis" : "shared"},
+          {"val_frames", c.world.val.precision
+                             ? "P joint_decimals=" + std::to_string(c.world.val.joint_decimals)
+                             : "C"},
           {"serial", "9600 8N1 none (simulated wire times)"},
           {"faults", faults},
           {"note",
@@ -196,6 +200,22 @@ int serve_main(int argc, char** argv) {
   app.add_option("--motor-close-line", close_line,
                  "per-axis: the line unplugged (T, L or R; default T; shared: the one line)")
       ->check(axis_letter);
+  // VAL's precision points (issue 13): the joints of the same motion, with the DH table and
+  // TOOL of a gazed configuration (arm.*, head.tool; default: the table's defaults).
+  std::string val_frames = "C", arm_config;
+  app.add_option("--val-frames", val_frames,
+                 "robotalk: C (compound transformations) | P (precision points: joint angles "
+                 "through the arm's DH table)")
+      ->check([](const std::string& s) {
+        return s == "C" || s == "P" ? std::string() : "must be C or P";
+      });
+  app.add_option("--joint-decimals", c.world.val.joint_decimals,
+                 "fraction digits of P frames' joint angles (VAL prints 1)")
+      ->check(cli::whole<int>(0, 6));
+  app.add_option("--config", arm_config,
+                 "a gazed configuration whose arm.* and head.tool give VAL's joints (P frames, "
+                 "probocom J); default: their defaults")
+      ->check(cli::regular_file());
   app.add_option("--val-flood-at", f.val_flood_at_s,
                  "VAL sends extra valid frames at --val-flood-hz from this time, s")
       ->check(cli::non_negative());
@@ -226,6 +246,16 @@ int serve_main(int argc, char** argv) {
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   if (app.count("--motor-lag-ms") > 0) c.world.motor.lag_s = motor_lag_ms / 1000.0;
   c.world.motor_per_axis = motor_lines == "per-axis";
+  {
+    const auto loaded = arm_config.empty() ? config::parse_config("", "defaults")
+                                           : config::load_config_file(arm_config);
+    if (!loaded.ok()) {
+      for (const auto& m : loaded.messages()) std::cerr << m << "\n";
+      return 2;
+    }
+    c.world.val.arm = ArmSetup{loaded.config->arm.puma(), loaded.config->head.tool()};
+    c.world.val.precision = val_frames == "P";
+  }
   const auto line_index = [&](const std::string& letter) {
     return c.world.motor_per_axis
                ? static_cast<int>(drivers::axis_index(*drivers::axis_from_letter(letter[0])))

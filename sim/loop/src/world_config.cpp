@@ -18,6 +18,8 @@ DeviceWorldConfig world_config(const config::Config& c, const kin::HeadGeometry&
       c.val.protocol == config::Protocol::probocom ? ValProtocol::probocom : ValProtocol::robotalk;
   // The wire times of both lines are the host's: the same baud and framing on both ends.
   w.val.baud = c.val.baud;
+  // VAL knows its joint angles (P frames, probocom's J) with the configured arm (arm.*).
+  w.val.arm = ArmSetup{c.arm.puma(), c.head.tool()};
   w.val.bits_per_byte = c.val.bits_per_byte();
   w.motor_baud = c.motors.baud;
   w.motor_bits_per_byte = c.motors.bits_per_byte();

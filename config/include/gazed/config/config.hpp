@@ -37,6 +37,8 @@ struct Interval {
 // --- Enumerations (each with its YAML spelling; to_string and the table agree by construction)
 
 enum class Protocol : std::uint8_t { robotalk, probocom };  ///< PROTOCOLS.md
+/// probocom: what gazed asks VAL for (PROTOCOLS.md): L the location, J the joint angles.
+enum class PollRequest : std::uint8_t { location, joints };
 enum class Parity : std::uint8_t { none, even, odd };
 enum class FlowControl : std::uint8_t { none, rtscts, xonxoff };
 enum class LogLevel : std::uint8_t {
@@ -64,6 +66,7 @@ enum class Scenario : std::uint8_t {
 };
 
 std::string_view to_string(Protocol v);
+std::string_view to_string(PollRequest v);  ///< "L", "J"
 std::string_view to_string(Parity v);
 std::string_view to_string(FlowControl v);
 std::string_view to_string(LogLevel v);
@@ -90,8 +93,9 @@ struct SerialSettings {
 struct ValConfig : SerialSettings {
   std::string device;  ///< tty path; empty: the VAL side is simulated
   Protocol protocol;
-  double poll_hz;        ///< probocom request rate (TR394 4: about 15 Hz)
-  int reply_timeout_ms;  ///< probocom: a request unanswered this long is a timeout
+  double poll_hz;                ///< probocom request rate (TR394 4: about 15 Hz)
+  int reply_timeout_ms;          ///< probocom: a request unanswered this long is a timeout
+  PollRequest probocom_request;  ///< probocom: L, or J (joint angles through arm.*'s FK)
   bool simulated() const { return device.empty(); }
 };
 

@@ -6,7 +6,9 @@
 
 #include "gazed/kinematics/loc.hpp"
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -40,9 +42,19 @@ class Scenario {
   /// The operator's target commands up to duration_s, in time order; the first is at t = 0.
   /// Default: the target at t = 0, once.
   virtual std::vector<TargetEvent> target_events(double duration_s) const;
+  /// A motion in joint space (joint-circle): the arm's joint angles at t_s, rad (VAL's
+  /// precision points); nullopt for a motion given in LAB (the joints are then solved).
+  virtual std::optional<std::array<double, 6>> joints_rad(double) const { return std::nullopt; }
 };
 
-/// The scenario of that name, or nullptr for an unknown name.
+/// joint-circle (issue 13): a motion of the arm's joints, J1 and J2 on a circle around the
+/// joints that put TOOL at the TR394 circle's centre (amplitudes below, on the circle's period
+/// and start ramp), the pose from the arm's DH table; the circle's target.
+inline constexpr double kJointCircleJ1Deg = 6.0;
+inline constexpr double kJointCircleJ2Deg = 5.0;
+
+/// The scenario of that name, or nullptr for an unknown name (joint-circle with the default
+/// arm, sim::ArmSetup{}; make_joint_circle() for another).
 std::unique_ptr<Scenario> make_scenario(std::string_view name, std::uint64_t seed);
 std::vector<std::string> scenario_names();
 

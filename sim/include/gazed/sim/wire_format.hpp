@@ -45,6 +45,12 @@ constexpr auto enum_names(ValProtocol) {
 std::string format_val_location(ValProtocol protocol, const std::array<double, 6>& val,
                                 int field_width = 0);
 
+/// A precision point (joint angles J1..J6, deg): robotalk `P <J1> ... <J6>\r\n` with
+/// `decimals` fraction digits (VAL prints one), probocom `J ...\r\n` integers (decimals
+/// unused); fields as format_val_location's.
+std::string format_val_joints(ValProtocol protocol, const std::array<double, 6>& joints_deg,
+                              int decimals = 1, int field_width = 0);
+
 /// The six numbers of a frame as the host's decoder reads them (drivers::parse_val_line with
 /// the protocol's tags), or nullopt when the host would drop the line.
 std::optional<std::array<double, 6>> parse_val_location(ValProtocol protocol,
