@@ -3,7 +3,8 @@
 # a time (RUN_SERIAL: a parallel ctest must not disturb their timing), each with its timeout.
 #
 #   ctest --preset ci -L e2e
-add_executable(e2e_tests e2e_test.cpp record_test.cpp calibration_test.cpp embedded_test.cpp)
+add_executable(e2e_tests e2e_test.cpp record_test.cpp calibration_test.cpp embedded_test.cpp
+  wiring_test.cpp)
 target_link_libraries(e2e_tests PRIVATE gazed::closed_loop gazed::drivers gazed::config
   nlohmann_json::nlohmann_json
   GTest::gtest GTest::gtest_main gazed_warnings)

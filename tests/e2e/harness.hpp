@@ -18,6 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -70,8 +71,12 @@ class Sim {
  public:
   Sim(const TempDir& dir, std::vector<std::string> args)
       : proc_(make_argv(dir, std::move(args)), dir / "sim.out", dir / "sim.err") {
-    const bool up = eventually(
-        10.0, [&] { return proc_.out().find("motor: ") != std::string::npos || !proc_.running(); });
+    // The last line it prints: `motor: PATH`, or `motor.R: PATH` for a line per axis.
+    const bool up = eventually(10.0, [&] {
+      const std::string o = proc_.out();
+      return o.find("motor: ") != std::string::npos || o.find("motor.R: ") != std::string::npos ||
+             !proc_.running();
+    });
     start_ = Clock::now();
     if (!up || !proc_.running())
       throw std::runtime_error("gazesim-serve did not start: " + proc_.err());
@@ -79,8 +84,14 @@ class Sim {
     for (std::string line; std::getline(in, line);) {
       if (line.rfind("val: ", 0) == 0) val_ = line.substr(5);
       if (line.rfind("motor: ", 0) == 0) motor_ = line.substr(7);
+      for (std::size_t i = 0; i < 3; ++i)
+        if (line.rfind(std::string("motor.") + "TLR"[i] + ": ", 0) == 0)
+          axis_motor_[i] = line.substr(9);
     }
   }
+  /// One controller per axis (--motor-lines per-axis): the lines of tilt, left, right.
+  bool per_axis() const { return !axis_motor_[0].empty(); }
+  const std::array<std::string, 3>& axis_motors() const { return axis_motor_; }
   const std::string& val() const { return val_; }
   const std::string& motor() const { return motor_; }
   double t() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
@@ -113,6 +124,7 @@ class Sim {
   Process proc_;
   Clock::time_point start_;
   std::string val_, motor_;
+  std::array<std::string, 3> axis_motor_;
 };
 
 /// A configuration for the test: the circle's target, the control socket and calibration in
@@ -134,9 +146,18 @@ class Gazed {
  public:
   Gazed(const TempDir& dir, const std::string& config, const Sim& sim)
       : socket_(dir / "control.sock"),
-        proc_({GAZED_E2E_GAZED, "--config", config, "--val-device", sim.val(), "--motor-device",
-               sim.motor()},
-              dir / "gazed.out", dir / "gazed.err") {}
+        proc_(argv(config, sim), dir / "gazed.out", dir / "gazed.err") {}
+  /// gazed's command line on the simulator's devices (--motor-tilt/left/right for a line per
+  /// axis).
+  static std::vector<std::string> argv(const std::string& config, const Sim& sim) {
+    std::vector<std::string> a{GAZED_E2E_GAZED, "--config", config, "--val-device", sim.val()};
+    if (sim.per_axis())
+      a.insert(a.end(), {"--motor-tilt", sim.axis_motors()[0], "--motor-left", sim.axis_motors()[1],
+                         "--motor-right", sim.axis_motors()[2]});
+    else
+      a.insert(a.end(), {"--motor-device", sim.motor()});
+    return a;
+  }
   Process& process() { return proc_; }
   const std::string& socket() const { return socket_; }
 
