@@ -145,6 +145,11 @@ std::vector<Decl> build_table() {
       "probocom: gazed asks for L (the location) or J (joint angles, through arm.*'s forward "
       "kinematics; docs/kinematics.md); unused with robotalk",
       [](auto& c) -> auto& { return c.val.probocom_request; }));
+  t.push_back(real(
+      "val.joint_step_deg", 0.1, {0, 1}, "deg", kRestart,
+      "how VAL rounds a precision point's joints (one decimal: 0.1); the residual gate lets a "
+      "P frame move the gaze as much as that rounding can (docs/kinematics.md)",
+      [](auto& c) -> auto& { return c.val.joint_step_deg; }));
 
   // --- motors: the head's controller (PROTOCOLS.md "Motor controller")
   t.push_back(path_value(

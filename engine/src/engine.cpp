@@ -65,6 +65,11 @@ void Engine::handle_frame(const ValFrame& frame, double t_now_s) {
     check.lever_mm = (stabilizer_.target_at(frame.t_s) -
                       kin::Vec3(gate_.last()->loc.x, gate_.last()->loc.y, gate_.last()->loc.z))
                          .norm();
+  // A precision point's joints are rounded (issue 13): a residual within what that rounding
+  // can do is no lie.
+  if (check.floor_deg > 0)
+    check.floor_deg =
+        std::max(check.floor_deg, ingest_.rounding_gaze_deg(frame.raw, check.lever_mm));
   const control::SampleGate::Admission admitted =
       gate_.admit(candidate, st.restart_gap_ms / 1000.0, check);
   if (admitted.count == 0 && observer_)

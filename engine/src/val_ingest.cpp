@@ -1,5 +1,6 @@
 #include "gazed/engine/val_ingest.hpp"
 
+#include "gazed/control/joint_rounding.hpp"
 #include "gazed/engine/config_binding.hpp"
 
 #include <algorithm>
@@ -9,6 +10,7 @@ namespace gazed::engine {
 
 ValIngest::ValIngest(const config::Config& config)
     : byte_s_(config.val.bits_per_byte() / static_cast<double>(config.val.baud)),
+      joint_step_deg_(config.val.joint_step_deg),
       tool_(config.head.tool()),
       puma_(config.arm.puma()) {
   if (config.val.protocol == config::Protocol::robotalk)
@@ -57,6 +59,13 @@ const std::vector<ValFrame>& ValIngest::on_bytes(double t_s, std::string_view by
     });
   }
   return frames_;
+}
+
+double ValIngest::rounding_gaze_deg(const drivers::ValSample& raw, double lever_mm) const {
+  if (raw.kind != drivers::ValSample::Kind::precision) return 0.0;
+  std::array<double, 6> q{};
+  for (std::size_t i = 0; i < 6; ++i) q[i] = kin::deg_to_rad(raw.values[i]);
+  return control::joint_rounding_gaze_deg(puma_, tool_, q, joint_step_deg_, lever_mm);
 }
 
 void ValIngest::on_line_up() {

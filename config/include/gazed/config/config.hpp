@@ -96,6 +96,7 @@ struct ValConfig : SerialSettings {
   double poll_hz;                ///< probocom request rate (TR394 4: about 15 Hz)
   int reply_timeout_ms;          ///< probocom: a request unanswered this long is a timeout
   PollRequest probocom_request;  ///< probocom: L, or J (joint angles through arm.*'s FK)
+  double joint_step_deg;         ///< the rounding of a precision point's joints (VAL: 0.1)
   bool simulated() const { return device.empty(); }
 };
 

@@ -57,12 +57,17 @@ class ValIngest {
   void set_poll_rate_hz(double rate_hz);
 
   ValLineCounters counters() const;
+  /// A precision point's share of the residual gate's bound: what rounding its joints to
+  /// val.joint_step_deg can move the gaze seen from lever_mm (control/joint_rounding.hpp); 0
+  /// for a compound transformation.
+  double rounding_gaze_deg(const drivers::ValSample& raw, double lever_mm) const;
 
  private:
   static constexpr double kNever = std::numeric_limits<double>::infinity();
   std::optional<kin::Loc> to_loc(const drivers::ValSample& raw) const;
 
   double byte_s_;  ///< one byte's time on the VAL line
+  double joint_step_deg_;
   kin::Loc tool_;
   kin::PumaModel puma_;
   std::optional<drivers::RobotalkDecoder> robotalk_;
