@@ -27,7 +27,8 @@ deterministic)
   ;;
 altered)
   # The first velocity command of the left pan after 6 s (stabilizing), value v.
-  line=$(awk '$1 >= 6 && $2 == "motor" && $3 == "tx" && $4 == "\"VL" && NF == 5 { print NR; exit }' "$capture")
+  # (On the shared line `motor`, or on the left pan's own line `motor.L`.)
+  line=$(awk '$1 >= 6 && ($2 == "motor" || $2 == "motor.L") && $3 == "tx" && $4 == "\"VL" && NF == 5 { print NR; exit }' "$capture")
   [ -n "$line" ] || fail "no VL command after 6 s in $capture"
   t=$(awk -v n="$line" 'NR == n { print $1 }' "$capture")
   v=$(awk -v n="$line" 'NR == n { sub(/\\r"$/, "", $5); print $5 }' "$capture")

@@ -33,12 +33,20 @@ for name in "${names[@]}"; do
   serve_cmd+=($flags)
   "${serve_cmd[@]}" >"$tmp/serve.out" 2>"$tmp/serve.err" &
   spid=$!
-  for _ in $(seq 100); do grep -q '^motor:' "$tmp/serve.out" 2>/dev/null && break; sleep 0.05; done
-  grep -q '^motor:' "$tmp/serve.out" || { cat "$tmp/serve.err" >&2; echo "record.sh: gazesim-serve did not start" >&2; exit 1; }
+  # Its last path line: `motor: PATH`, or `motor.R: PATH` with --motor-lines per-axis.
+  for _ in $(seq 100); do grep -Eq '^motor(\.R)?:' "$tmp/serve.out" 2>/dev/null && break; sleep 0.05; done
+  grep -Eq '^motor(\.R)?:' "$tmp/serve.out" || { cat "$tmp/serve.err" >&2; echo "record.sh: gazesim-serve did not start" >&2; exit 1; }
+  if grep -q '^motor\.T:' "$tmp/serve.out"; then
+    motor_args=(--motor-tilt "$tmp/dev/motor.T" --motor-left "$tmp/dev/motor.L" --motor-right "$tmp/dev/motor.R")
+    motor_text="--motor-tilt DIR/motor.T --motor-left DIR/motor.L --motor-right DIR/motor.R"
+  else
+    motor_args=(--motor-device "$tmp/dev/motor")
+    motor_text="--motor-device DIR/motor"
+  fi
   { cat "$here/$cfg"
     printf 'control:\n  socket: %s/gazed.sock\nrecord:\n  path: %s/raw.gazecap\ncalibration:\n  path: %s/none.yaml\n' "$tmp" "$tmp" "$tmp"
   } >"$tmp/config.yaml"
-  gazed_cmd=("$gazed" --config "$tmp/config.yaml" --val-device "$tmp/dev/val" --motor-device "$tmp/dev/motor" --duration "$secs")
+  gazed_cmd=("$gazed" --config "$tmp/config.yaml" --val-device "$tmp/dev/val" "${motor_args[@]}" --duration "$secs")
   "${gazed_cmd[@]}" 2>"$tmp/gazed.log" || { cat "$tmp/gazed.log" >&2; echo "record.sh: gazed failed" >&2; kill "$spid"; exit 1; }
   kill -TERM "$spid"; wait "$spid" || true
   truth=$(grep '^{' "$tmp/serve.out" | tail -1)
@@ -48,7 +56,7 @@ for name in "${names[@]}"; do
     head -1 "$tmp/raw.gazecap"
     echo "# made: tests/captures/record.sh $name (scenarios.txt), on $(uname -sm)"
     echo "# sim: gazesim-serve --dir DIR --duration $serve_s --truth-from 6 --truth-until $secs --status-every 0 $flags"
-    echo "# gazed: gazed --config $cfg+{control.socket,record.path,calibration.path in DIR} --val-device DIR/val --motor-device DIR/motor --duration $secs"
+    echo "# gazed: gazed --config $cfg+{control.socket,record.path,calibration.path in DIR} --val-device DIR/val $motor_text --duration $secs"
     echo "# config: $cfg"
     echo "# date: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
     echo "# commit: $commit"
