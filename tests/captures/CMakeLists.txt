@@ -24,6 +24,13 @@ foreach(what deterministic altered badline golden valonly)
   add_test(NAME Replay.Check.${what} COMMAND ${check} ${what} $<TARGET_FILE:gazereplay> ${probe})
   set_tests_properties(Replay.Check.${what} PROPERTIES LABELS unit TIMEOUT 120)
 endforeach()
+# Issue 13's wirings (one controller per axis, P frames, probocom J, a fault on one axis's
+# line): each replays exactly (Replay.<name> above) and a copy with one velocity changed fails.
+foreach(name robotalk-per-axis robotalk-pframes probocom-joints fault-axis-flood)
+  add_test(NAME Replay.Check.altered.${name}
+           COMMAND ${check} altered $<TARGET_FILE:gazereplay> ${CMAKE_CURRENT_SOURCE_DIR}/${name}.gazecap)
+  set_tests_properties(Replay.Check.altered.${name} PROPERTIES LABELS unit TIMEOUT 120)
+endforeach()
 
 # Real time: ptys and the gazed binary (the capture's length, 8 s).
 # Compared over the first second (S, read-backs, the slews, the first velocities): later the

@@ -160,12 +160,21 @@ int main(int argc, char** argv) {
               << ": no configuration: give --config FILE (or a '# config: FILE' header)\n";
     return 2;
   }
-  const auto loaded = gazed::config::load_config_file(config_path);
+  auto loaded = gazed::config::load_config_file(config_path);
   if (!loaded.ok()) {
     for (const auto& m : loaded.messages()) std::cerr << m << "\n";
     std::cerr << "gazereplay: " << config_path << ": invalid configuration\n";
     return 2;
   }
+  // A capture of one controller per axis was made with gazed's per-axis lines (--motor-tilt,
+  // --motor-left, --motor-right, or motors.tilt/left/right): the replay's engine has them too.
+  for (const auto& r : input.capture.records)
+    if (gazed::drivers::is_motor_port(r.port) && r.port != gazed::drivers::CapturePort::motor) {
+      auto& m = loaded.config->motors;
+      m.device = "";
+      m.tilt = "motor.T", m.left = "motor.L", m.right = "motor.R";  // names: nothing is opened
+      break;
+    }
 
   const bool show_progress = progress_flag || ::isatty(2);
   auto last_print = std::chrono::steady_clock::now() - std::chrono::seconds(1);
