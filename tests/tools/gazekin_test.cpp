@@ -415,4 +415,48 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{{}, "a subcommand is required"}),
     bad_case_name);
 
+// --- fk: VAL's location of a precision point (issue 13) -------------------------------------
+
+TEST(GazekinFk, ZeroJointsGiveTheLabsDatumWithTheDefaultTable) {
+  // TR259 13.3, Figure 1: all joints 0, TOOL = NULLTOOL: Loc (650, 190.13, 975, 90, -90, 0).
+  const json j = ok({"fk", "--joints", "0,0,0,0,0,0"}).parsed();
+  EXPECT_EQ(j.at("arm_model"), "rochester-lab");
+  const std::array<double, 6> datum{650, 190.13, 975, 90, -90, 0};
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(j.at("loc")[i].get<double>(), datum[i], 1e-9);
+}
+
+TEST(GazekinFk, ThePuma560TableGivesCorkesPublishedPosition) {
+  // shared/reference/puma-dh.md: Corke's PUMA 560 at qn = (0, 45, 180, 0, 45, 0) deg puts T6 at
+  // (0.596303, -0.15005, -0.014354) m; with NULLTOOL (no offset) TOOL is there too.
+  const std::string dir = ::testing::TempDir();
+  const std::string cfg = dir + "/gazekin-fk-puma560.yaml";
+  {
+    std::ofstream f(cfg);
+    f << "arm:\n  model: puma560\n";
+  }
+  const json j = ok({"fk", "--joints", "0,45,180,0,45,0", "--config", cfg}).parsed();
+  EXPECT_EQ(j.at("arm_model"), "puma560");
+  EXPECT_NEAR(j.at("loc")[0].get<double>(), 596.303, 1e-3);
+  EXPECT_NEAR(j.at("loc")[1].get<double>(), -150.05, 1e-3);
+  EXPECT_NEAR(j.at("loc")[2].get<double>(), -14.354, 1e-3);
+}
+
+TEST(GazekinFk, BadJointsAndConfigsAreNamed) {
+  CliResult r = gazekin({"fk", "--joints", "0,0,0,0,0"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("--joints: expected 6 numbers, got 5"));
+  r = gazekin({"fk", "--joints", "0,0,x,0,0,0"});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("--joints"));
+  const std::string cfg = ::testing::TempDir() + "/gazekin-fk-bad.yaml";
+  {
+    std::ofstream f(cfg);
+    f << "arm:\n  model: puma9000\n";
+  }
+  r = gazekin({"fk", "--joints", "0,0,0,0,0,0", "--config", cfg});
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("arm.model"));
+  EXPECT_EQ(r.out, "");
+}
+
 }  // namespace

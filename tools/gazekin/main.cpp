@@ -7,6 +7,8 @@
 
 #include "gazed/common/cli.hpp"
 #include "gazed/config/head_file.hpp"
+#include "gazed/config/load.hpp"
+#include "gazed/kinematics/puma.hpp"
 #include "gazed/kinematics/camera.hpp"
 #include "gazed/kinematics/head.hpp"
 #include "gazed/kinematics/loc.hpp"
@@ -131,6 +133,7 @@ struct Options {
   std::string loc, target, matrix, head_angles, point, pixel_left, pixel_right;
   std::string method = "pseudoinverse";
   std::string profile, head_file, tool;
+  std::string joints, config_path;               ///< fk
   std::string head_file_option = "--head-file";  ///< the name the geometry file was given by
   double tolerance = 1e-6;
   bool allow_out_of_range = false;
@@ -224,6 +227,26 @@ json cmd_mat2loc(const Options& o) {
   const std::array<double, 6> loc =
       kin::loc_from_lab_from_tool(kin::transform_from_matrix(m)).to_val();
   return {{"loc", loc}};
+}
+
+/// fk: VAL's location of TOOL for a precision point, with the arm of a gazed configuration
+/// (arm.model/dh/base/t6 and head.tool; docs/kinematics.md "Checking a DH table"): what VAL's
+/// WHERE prints as X, Y, Z, O, A, T for those joints, if the table is the arm's.
+json cmd_fk(const Options& o) {
+  const std::vector<double> q_deg = parse_numbers("--joints", o.joints, 6);
+  const auto loaded = o.config_path.empty() ? gazed::config::parse_config("", "defaults")
+                                            : gazed::config::load_config_file(o.config_path);
+  if (!loaded.ok()) {
+    const auto m = loaded.messages();
+    throw UsageError("--config: " + (m.empty() ? std::string("invalid") : m.front()));
+  }
+  const gazed::config::Config& c = *loaded.config;
+  std::array<double, 6> q{};
+  for (std::size_t i = 0; i < 6; ++i) q[i] = kin::deg_to_rad(q_deg[i]);
+  const kin::Loc loc = c.arm.puma().loc_from_joints(q, c.head.tool());
+  return {{"loc", loc.to_val()},
+          {"arm_model", std::string(gazed::config::to_string(c.arm.model))},
+          {"tool", c.head.tool().to_val()}};
 }
 
 json cmd_aim(const Options& o) {
@@ -396,6 +419,16 @@ int main(int argc, char** argv) {
   frames->add_option("--point", o.point, "also give this LAB point in FLANGE and both EYE frames");
   add_geometry(frames, o, "--head-file");
   frames->callback([&] { run = cmd_frames; });
+
+  CLI::App* fk = app.add_subcommand(
+      "fk", "VAL location of TOOL from joint angles J1..J6 (deg) with the configured arm (arm.*)");
+  fk->add_option("--joints", o.joints, "joint angles J1,...,J6 (deg), as VAL's WHERE prints them")
+      ->required();
+  fk->add_option("--config", o.config_path,
+                 "gazed configuration whose arm.* and head.tool are used (default: their "
+                 "defaults: rochester-lab, nulltool)")
+      ->check(gazed::cli::regular_file());
+  fk->callback([&] { run = cmd_fk; });
 
   if (const int rc = gazed::cli::parse(app, argc, argv); rc >= 0) return rc;
   try {
