@@ -21,6 +21,8 @@ val:
   protocol: robotalk         # restart. robotalk (VAL pushes, 0.1 unit) | probocom (polled, integers)
   poll_hz: 15                # probocom request rate, 1..50 (TR394 4: about 15 Hz)
   reply_timeout_ms: 250      # restart. probocom: no reply after this long is a timeout
+  probocom_request: L        # restart. probocom: ask for L (location) or J (joints, through arm.*)
+  joint_step_deg: 0.1        # restart. VAL's rounding of P/J joints (one decimal); the gate allows it
 
 # The head's motor controller: all three axes on one line (device), or one controller per axis
 # (tilt, left and right instead of device). All empty: simulated motors.

@@ -100,6 +100,7 @@ std::string_view to_string(Scenario v) {
     case Scenario::random: return "random";
     case Scenario::moving_target: return "moving-target";
     case Scenario::circle_swing: return "circle-swing";
+    case Scenario::joint_circle: return "joint-circle";
   }
   return "?";
 }

@@ -34,9 +34,9 @@ constexpr std::array kPidInputs{control::PidInput::desired_velocity,
                                 control::PidInput::velocity_error};
 constexpr std::array kLogLevels{LogLevel::trace, LogLevel::debug,    LogLevel::info, LogLevel::warn,
                                 LogLevel::error, LogLevel::critical, LogLevel::off};
-constexpr std::array kScenarios{Scenario::circle,      Scenario::sweep_y, Scenario::sweep_o,
-                                Scenario::step,        Scenario::random,  Scenario::moving_target,
-                                Scenario::circle_swing};
+constexpr std::array kScenarios{
+    Scenario::circle, Scenario::sweep_y,       Scenario::sweep_o,      Scenario::step,
+    Scenario::random, Scenario::moving_target, Scenario::circle_swing, Scenario::joint_circle};
 
 // The RS-232 settings of one line (PROTOCOLS.md: 9600 8N1, no flow control).
 // `section` gives the SerialSettings part of a Config.

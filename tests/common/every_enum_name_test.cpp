@@ -101,6 +101,9 @@ TEST(EnumNames, CaptureWords) {
     switch (p) {
       case CapturePort::val: return "val";
       case CapturePort::motor: return "motor";
+      case CapturePort::motor_tilt: return "motor.T";  // PROTOCOLS.md: a line per axis
+      case CapturePort::motor_left: return "motor.L";
+      case CapturePort::motor_right: return "motor.R";
     }
     return nullptr;
   });

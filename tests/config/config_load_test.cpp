@@ -62,6 +62,8 @@ TEST(ConfigDefaults, AreTheReportsAndProtocolsNumbers) {
   EXPECT_EQ(c.val.protocol, Protocol::robotalk);
   EXPECT_EQ(c.val.poll_hz, 15.0);  // TR394 4: probocom at about 15 Hz
   EXPECT_EQ(c.val.reply_timeout_ms, 250);
+  EXPECT_EQ(c.val.probocom_request, PollRequest::location);  // PROTOCOLS.md: L
+  EXPECT_EQ(c.val.joint_step_deg, 0.1);                      // VAL prints one decimal
   EXPECT_TRUE(c.motors.simulated());
   EXPECT_FALSE(c.motors.per_axis());
   EXPECT_EQ(c.motors.buffer_size, 8);
@@ -141,6 +143,8 @@ const char* const kEveryKeyChanged = R"(val:
   protocol: probocom
   poll_hz: 12.5
   reply_timeout_ms: 300
+  probocom_request: J
+  joint_step_deg: 0.01
 motors:
   device: /dev/ttyS1
   tilt: ""
@@ -224,6 +228,8 @@ TEST(ConfigLoad, EveryKeyReachesItsOwnField) {
   EXPECT_EQ(c.val.protocol, Protocol::probocom);
   EXPECT_EQ(c.val.poll_hz, 12.5);
   EXPECT_EQ(c.val.reply_timeout_ms, 300);
+  EXPECT_EQ(c.val.probocom_request, PollRequest::joints);
+  EXPECT_EQ(c.val.joint_step_deg, 0.01);
   EXPECT_EQ(c.motors.device, "/dev/ttyS1");
   EXPECT_EQ(c.motors.baud, 38400);
   EXPECT_EQ(c.motors.data_bits, 6);

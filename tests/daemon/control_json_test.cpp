@@ -149,8 +149,9 @@ TEST(ControlJson, TheStatusCarriesTheKeysAndValueKindsOfTheSocket) {
   EXPECT_EQ(val["skipped_bytes"].get<std::uint64_t>(), 1u) << "the LF before the first frame";
   EXPECT_EQ(val["rejects"].size(), drivers::kValLineRejectCount);
   const json& motor = s["counters"]["motor"];
-  EXPECT_EQ(motor.size(), 4 + drivers::kMotorLinkEventCount)
-      << "frames, state, unanswered, rejects and every link event";
+  EXPECT_EQ(motor.size(), 5 + drivers::kMotorLinkEventCount)
+      << "frames, state, unanswered, rejects, up and every link event";
+  EXPECT_TRUE(motor["up"].is_boolean());
   EXPECT_TRUE(motor["unanswered"].is_number_integer());
   EXPECT_EQ(motor["state"], "stopping") << "S goes out first on a fresh line";
   EXPECT_EQ(motor["command_sent"].get<std::uint64_t>(), 1u);

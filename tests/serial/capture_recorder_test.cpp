@@ -13,9 +13,15 @@ namespace {
 
 using namespace std::chrono_literals;
 
-TEST(CaptureRecorder, PortNamesAreValAndMotorOnly) {
+TEST(CaptureRecorder, PortNamesAreValMotorAndTheThreeAxisLinesOnly) {
   EXPECT_EQ(capture_port("val"), drivers::CapturePort::val);
   EXPECT_EQ(capture_port("motor"), drivers::CapturePort::motor);
+  // PROTOCOLS.md "Captures": a head with one controller per axis.
+  EXPECT_EQ(capture_port("motor.T"), drivers::CapturePort::motor_tilt);
+  EXPECT_EQ(capture_port("motor.L"), drivers::CapturePort::motor_left);
+  EXPECT_EQ(capture_port("motor.R"), drivers::CapturePort::motor_right);
+  EXPECT_FALSE(capture_port("motor-T").has_value());
+  EXPECT_FALSE(capture_port("motor.X").has_value());
   EXPECT_FALSE(capture_port("VAL").has_value());
   EXPECT_FALSE(capture_port("motor_left").has_value());
   EXPECT_FALSE(capture_port("").has_value());
@@ -58,7 +64,7 @@ TEST(CaptureRecorder, BadChunksAreCountedAndDropped) {
   const auto header_only = out.str();
   rec.on_chunk(start + 1s, "aux", Direction::rx, "x");
   EXPECT_EQ(rec.errors(), 1U);
-  EXPECT_NE(rec.last_error().find("\"aux\" is neither val nor motor"), std::string::npos)
+  EXPECT_NE(rec.last_error().find("\"aux\" is none of val, motor, motor.T, motor.L, motor.R"), std::string::npos)
       << rec.last_error();
   rec.on_chunk(start - 1s, "val", Direction::rx, "y");  // before the capture began
   EXPECT_EQ(rec.errors(), 2U);

@@ -62,7 +62,8 @@ enum class Scenario : std::uint8_t {
   step,
   random,
   moving_target,
-  circle_swing
+  circle_swing,
+  joint_circle  ///< issue 13: J1, J2 on a circle, the pose through arm.*
 };
 
 std::string_view to_string(Protocol v);

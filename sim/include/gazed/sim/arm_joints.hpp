@@ -19,7 +19,7 @@ namespace gazed::sim {
 /// The arm as VAL knows it: its DH table and the TOOL it is set to (head.tool).
 struct ArmSetup {
   kin::PumaModel puma = kin::PumaModel::rochester_lab();
-  kin::Loc tool{};
+  kin::Loc tool = kin::nulltool();  ///< head.tool's default
 };
 
 class ArmJoints {
