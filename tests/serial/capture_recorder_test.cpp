@@ -64,7 +64,8 @@ TEST(CaptureRecorder, BadChunksAreCountedAndDropped) {
   const auto header_only = out.str();
   rec.on_chunk(start + 1s, "aux", Direction::rx, "x");
   EXPECT_EQ(rec.errors(), 1U);
-  EXPECT_NE(rec.last_error().find("\"aux\" is none of val, motor, motor.T, motor.L, motor.R"), std::string::npos)
+  EXPECT_NE(rec.last_error().find("\"aux\" is none of val, motor, motor.T, motor.L, motor.R"),
+            std::string::npos)
       << rec.last_error();
   rec.on_chunk(start - 1s, "val", Direction::rx, "y");  // before the capture began
   EXPECT_EQ(rec.errors(), 2U);
