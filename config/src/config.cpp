@@ -25,6 +25,14 @@ std::string_view to_string(MotorTiming v) {
   return "?";
 }
 
+std::string_view to_string(PollRequest v) {
+  switch (v) {
+    case PollRequest::location: return "L";
+    case PollRequest::joints: return "J";
+  }
+  return "?";
+}
+
 std::string_view to_string(Parity v) {
   switch (v) {
     case Parity::none: return "none";
@@ -100,6 +108,7 @@ std::string_view to_string(Scenario v) {
     case Scenario::random: return "random";
     case Scenario::moving_target: return "moving-target";
     case Scenario::circle_swing: return "circle-swing";
+    case Scenario::joint_circle: return "joint-circle";
   }
   return "?";
 }

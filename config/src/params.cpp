@@ -25,6 +25,7 @@ const std::vector<int> kBaudRates{
 
 constexpr std::array kProtocols{Protocol::robotalk, Protocol::probocom};
 constexpr std::array kMotorTimings{MotorTiming::configured, MotorTiming::learned};
+constexpr std::array kPollRequests{PollRequest::location, PollRequest::joints};
 constexpr std::array kParities{Parity::none, Parity::even, Parity::odd};
 constexpr std::array kFlowControls{FlowControl::none, FlowControl::rtscts, FlowControl::xonxoff};
 constexpr std::array kModes{control::Method::predictive, control::Method::differencing,
@@ -34,9 +35,9 @@ constexpr std::array kPidInputs{control::PidInput::desired_velocity,
                                 control::PidInput::velocity_error};
 constexpr std::array kLogLevels{LogLevel::trace, LogLevel::debug,    LogLevel::info, LogLevel::warn,
                                 LogLevel::error, LogLevel::critical, LogLevel::off};
-constexpr std::array kScenarios{Scenario::circle,      Scenario::sweep_y, Scenario::sweep_o,
-                                Scenario::step,        Scenario::random,  Scenario::moving_target,
-                                Scenario::circle_swing};
+constexpr std::array kScenarios{
+    Scenario::circle, Scenario::sweep_y,       Scenario::sweep_o,      Scenario::step,
+    Scenario::random, Scenario::moving_target, Scenario::circle_swing, Scenario::joint_circle};
 
 // The RS-232 settings of one line (PROTOCOLS.md: 9600 8N1, no flow control).
 // `section` gives the SerialSettings part of a Config.
@@ -140,6 +141,16 @@ std::vector<Decl> build_table() {
       "probocom: a request unanswered this long is a timeout (PROTOCOLS.md: "
       "250)",
       [](auto& c) -> auto& { return c.val.reply_timeout_ms; }));
+  t.push_back(choice(
+      "val.probocom_request", PollRequest::location, kPollRequests, kRestart,
+      "probocom: gazed asks for L (the location) or J (joint angles, through arm.*'s forward "
+      "kinematics; docs/kinematics.md); unused with robotalk",
+      [](auto& c) -> auto& { return c.val.probocom_request; }));
+  t.push_back(real(
+      "val.joint_step_deg", 0.1, {0, 1}, "deg", kRestart,
+      "how VAL rounds a precision point's joints (one decimal: 0.1); the residual gate lets a "
+      "P frame move the gaze as much as that rounding can (docs/kinematics.md)",
+      [](auto& c) -> auto& { return c.val.joint_step_deg; }));
 
   // --- motors: the head's controller (PROTOCOLS.md "Motor controller")
   t.push_back(path_value(

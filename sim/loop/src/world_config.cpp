@@ -17,10 +17,13 @@ DeviceWorldConfig world_config(const config::Config& c, const kin::HeadGeometry&
   w.motor.warm_lag_s = c.simulator.motor_warm_lag_ms / 1000.0;
   w.motor.warm_dead_time_s = c.simulator.motor_warm_dead_time_ms / 1000.0;
   w.motor.buffer_size = c.motors.buffer_size;
+  w.motor_per_axis = c.motors.per_axis();  // one controller per axis, as the host has them
   w.val.protocol =
       c.val.protocol == config::Protocol::probocom ? ValProtocol::probocom : ValProtocol::robotalk;
   // The wire times of both lines are the host's: the same baud and framing on both ends.
   w.val.baud = c.val.baud;
+  // VAL knows its joint angles (P frames, probocom's J) with the configured arm (arm.*).
+  w.val.arm = ArmSetup{c.arm.puma(), c.head.tool()};
   w.val.bits_per_byte = c.val.bits_per_byte();
   w.motor_baud = c.motors.baud;
   w.motor_bits_per_byte = c.motors.bits_per_byte();

@@ -39,6 +39,8 @@ struct Interval {
 enum class Protocol : std::uint8_t { robotalk, probocom };  ///< PROTOCOLS.md
 /// motors.timing: the prediction's dead time and lag as configured, or as identified (issue 16).
 enum class MotorTiming : std::uint8_t { configured, learned };
+/// probocom: what gazed asks VAL for (PROTOCOLS.md): L the location, J the joint angles.
+enum class PollRequest : std::uint8_t { location, joints };
 enum class Parity : std::uint8_t { none, even, odd };
 enum class FlowControl : std::uint8_t { none, rtscts, xonxoff };
 enum class LogLevel : std::uint8_t {
@@ -62,11 +64,13 @@ enum class Scenario : std::uint8_t {
   step,
   random,
   moving_target,
-  circle_swing
+  circle_swing,
+  joint_circle  ///< issue 13: J1, J2 on a circle, the pose through arm.*
 };
 
 std::string_view to_string(Protocol v);
 std::string_view to_string(MotorTiming v);
+std::string_view to_string(PollRequest v);  ///< "L", "J"
 std::string_view to_string(Parity v);
 std::string_view to_string(FlowControl v);
 std::string_view to_string(LogLevel v);
@@ -93,8 +97,10 @@ struct SerialSettings {
 struct ValConfig : SerialSettings {
   std::string device;  ///< tty path; empty: the VAL side is simulated
   Protocol protocol;
-  double poll_hz;        ///< probocom request rate (TR394 4: about 15 Hz)
-  int reply_timeout_ms;  ///< probocom: a request unanswered this long is a timeout
+  double poll_hz;                ///< probocom request rate (TR394 4: about 15 Hz)
+  int reply_timeout_ms;          ///< probocom: a request unanswered this long is a timeout
+  PollRequest probocom_request;  ///< probocom: L, or J (joint angles through arm.*'s FK)
+  double joint_step_deg;         ///< the rounding of a precision point's joints (VAL: 0.1)
   bool simulated() const { return device.empty(); }
 };
 

@@ -38,11 +38,12 @@ struct ValStatus {
 
 /// One motor line.
 struct MotorLineStatus {
-  std::string name;  ///< port_name(): "motor", or "motor-T" ...
+  std::string name;  ///< port_name(): "motor", or "motor.T" ...
   drivers::MotorLinkState state = drivers::MotorLinkState::ok;
   int unanswered = 0;
   drivers::MotorLinkEventCounters events;
   drivers::MotorReplyRejectCounters rejects;
+  bool up = false;  ///< the line is open (a lost one is reopened with backoff)
   /// Replies that answered a command (K, P, Q).
   std::uint64_t frames() const {
     return events[drivers::MotorLinkEvent::ack] + events[drivers::MotorLinkEvent::position_reply] +
