@@ -305,6 +305,60 @@ std::vector<Decl> build_table() {
       "predictive: a velocity command every n samples",
       [](auto& c) -> auto& { return c.stabilization.predictive.send_every; }));
 
+  // --- tracker: observations streamed by an image tracker (issue 14)
+  {
+    constexpr Retunes kTracker = kRetuneSupervisor;  // the engine reads them where it uses them
+    const auto tr = [](auto& c) -> auto& { return c.tracker; };
+    t.push_back(real(
+        "tracker.filter.alpha", 0.784, {0, 1, true}, "", kTracker,
+        "tracked target: point filter gain on the residual (fading memory of theta 0.6)",
+        [tr](auto& c) -> auto& { return tr(c).filter.alpha; }));
+    t.push_back(real(
+        "tracker.filter.beta", 0.384, {0, 4, true, true}, "", kTracker,
+        "tracked target: point filter rate gain, on residual / dt",
+        [tr](auto& c) -> auto& { return tr(c).filter.beta; }));
+    t.push_back(real(
+        "tracker.filter.gamma", 0.032, {0, 4, false, true}, "", kTracker,
+        "tracked target: point filter acceleration gain, on 2 residual / dt^2",
+        [tr](auto& c) -> auto& { return tr(c).filter.gamma; }));
+    t.push_back(real(
+        "tracker.stale_after_ms", 300, {1, 60000}, "ms", kTracker,
+        "no observation for this long: status says target_stale",
+        [tr](auto& c) -> auto& { return tr(c).stale_after_ms; }));
+    t.push_back(real(
+        "tracker.coast_ms", 200, {0, 10000}, "ms", kTracker,
+        "past the last observation's image time the target is predicted at full motion this long",
+        [tr](auto& c) -> auto& { return tr(c).coast_ms; }));
+    t.push_back(real(
+        "tracker.stop_ms", 500, {1, 60000}, "ms", kTracker,
+        "then it decelerates uniformly to rest over this long, held at its last estimate",
+        [tr](auto& c) -> auto& { return tr(c).stop_ms; }));
+    t.push_back(real(
+        "tracker.max_rate_hz", 120, {1, 10000}, "Hz", kTracker,
+        "observations accepted per second, sustained (more are refused as too_fast)",
+        [tr](auto& c) -> auto& { return tr(c).max_rate_hz; }));
+    t.push_back(integer(
+        "tracker.burst", 4, {1, 1000}, "observations", kTracker,
+        "observations accepted at once above the rate",
+        [tr](auto& c) -> auto& { return tr(c).burst; }));
+    t.push_back(real(
+        "tracker.max_future_ms", 2, {0, 1000}, "ms", kTracker,
+        "an image time this far after the host's clock is refused (from_future)",
+        [tr](auto& c) -> auto& { return tr(c).max_future_ms; }));
+    t.push_back(real(
+        "tracker.max_age_ms", 500, {1, 10000}, "ms", kTracker,
+        "an image older than this (or than the pose history) is refused (older_than_history)",
+        [tr](auto& c) -> auto& { return tr(c).max_age_ms; }));
+    t.push_back(real(
+        "tracker.max_gap_mm", 5, {0, 10000, true}, "mm", kTracker,
+        "pixel observations: stereo rays passing farther apart are refused (gap_too_large)",
+        [tr](auto& c) -> auto& { return tr(c).max_gap_mm; }));
+    t.push_back(boolean(
+        "tracker.compensate_latency", true, kTracker,
+        "place each observation at its image time (false: at its arrival, for comparison)",
+        [tr](auto& c) -> auto& { return tr(c).compensate_latency; }));
+  }
+
   // --- watchdog
   t.push_back(integer(
       "watchdog.stream_timeout_ms", 250, {20, 60000}, "ms", kStabilizer | kRetuneSupervisor,

@@ -104,5 +104,6 @@ AxisMotion AxisModel::motion_at(double t_s) const {
 
 double AxisModel::commanded() const { return knots_.back().command; }
 double AxisModel::last_knot_s() const { return knots_.back().t_s; }
+double AxisModel::first_knot_s() const { return knots_.at(0).t_s; }
 
 }  // namespace gazed::control

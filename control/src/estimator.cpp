@@ -61,7 +61,50 @@ AbgGains start_of_track(const AbgGains& fading, std::uint64_t n) {
   return expanding.alpha > fading.alpha ? expanding : fading;
 }
 
+/// The position step of both filters: predict over dt, then correct by the residual.
+void correct_position(const AbgGains& g, double dt, const kin::Vec3& p, kin::Vec3& x, kin::Vec3& v,
+                      kin::Vec3& a) {
+  const kin::Vec3 x_pred = x + v * dt + 0.5 * dt * dt * a;
+  const kin::Vec3 v_pred = v + a * dt;
+  const kin::Vec3 res = p - x_pred;
+  x = x_pred + g.alpha * res;
+  v = v_pred + (g.beta / dt) * res;
+  a += (2.0 * g.gamma / (dt * dt)) * res;
+}
+
 }  // namespace
+
+bool PointFilter::update(double t_s, const kin::Vec3& p) {
+  if (!std::isfinite(t_s) || !p.allFinite()) return false;
+  if (count_ > 0 && !(t_s - state_.t_s >= kMinUpdateIntervalS)) return false;
+  PointEstimate& s = state_;
+  if (count_ == 0) {
+    s = PointEstimate{t_s, p, kin::Vec3::Zero(), kin::Vec3::Zero()};
+  } else if (count_ == 1) {
+    s.velocity_lab = (p - s.position_lab) / (t_s - s.t_s);
+    s.position_lab = p;
+  } else {
+    correct_position(start_of_track(gains_, count_), t_s - s.t_s, p, s.position_lab,
+                     s.velocity_lab, s.acceleration_lab);
+  }
+  s.t_s = t_s;
+  ++count_;
+  if (!(s.position_lab.allFinite() && s.velocity_lab.allFinite() &&
+        s.acceleration_lab.allFinite())) {
+    count_ = 0;
+    return update(t_s, p);
+  }
+  return true;
+}
+
+PointEstimate PointFilter::predict(double t_s) const {
+  PointEstimate e = state_;
+  const double dt = t_s - state_.t_s;
+  e.t_s = t_s;
+  e.position_lab += state_.velocity_lab * dt + 0.5 * dt * dt * state_.acceleration_lab;
+  e.velocity_lab += state_.acceleration_lab * dt;
+  return e;
+}
 
 bool PoseFilter::update(double t_s, const kin::Vec3& p, const kin::Mat3& r) {
   if (!std::isfinite(t_s) || !p.allFinite() || !r.allFinite()) return false;
@@ -85,16 +128,8 @@ bool PoseFilter::update(double t_s, const kin::Vec3& p, const kin::Mat3& r) {
     count_ = 2;
     return true;
   }
-  // Position.
-  {
-    const AbgGains g = start_of_track(position_gains_, count_);
-    const kin::Vec3 x_pred = s.position_lab + s.velocity_lab * dt + 0.5 * dt * dt * s.acceleration_lab;
-    const kin::Vec3 v_pred = s.velocity_lab + s.acceleration_lab * dt;
-    const kin::Vec3 res = p - x_pred;
-    s.position_lab = x_pred + g.alpha * res;
-    s.velocity_lab = v_pred + (g.beta / dt) * res;
-    s.acceleration_lab += (2.0 * g.gamma / (dt * dt)) * res;
-  }
+  correct_position(start_of_track(position_gains_, count_), dt, p, s.position_lab, s.velocity_lab,
+                   s.acceleration_lab);
   // Orientation, on the tangent space at the prediction.
   {
     const AbgGains g = start_of_track(rotation_gains_, count_);

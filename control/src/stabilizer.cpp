@@ -111,20 +111,31 @@ ConfigError Stabilizer::reconfigure(const StabilizerConfig& next_in) {
   return {};
 }
 
-void Stabilizer::set_target(const kin::Vec3& target, const kin::Vec3& velocity, double t_s) {
-  if (!target.allFinite() || !velocity.allFinite() || !std::isfinite(t_s)) {
+void Stabilizer::set_target(const kin::Vec3& target, const kin::Vec3& velocity, double t_s,
+                            const kin::Vec3& acceleration) {
+  if (!target.allFinite() || !velocity.allFinite() || !std::isfinite(t_s) ||
+      !acceleration.allFinite()) {
     has_target_ = false;
     return;
   }
   target_lab_ = target;
   target_velocity_ = velocity;
+  target_acceleration_ = acceleration;
+  target_accelerates_ = !acceleration.isZero(0.0);
   target_t_s_ = t_s;
   has_target_ = true;
   ++target_generation_;
 }
 
 kin::Vec3 Stabilizer::target_at(double t_s) const {
-  return target_lab_ + target_velocity_ * (t_s - target_t_s_);
+  const double dt = t_s - target_t_s_;
+  if (!target_accelerates_) return target_lab_ + target_velocity_ * dt;
+  return target_lab_ + target_velocity_ * dt + 0.5 * dt * dt * target_acceleration_;
+}
+
+kin::Vec3 Stabilizer::target_velocity_at(double t_s) const {
+  if (!target_accelerates_) return target_velocity_;
+  return target_velocity_ + target_acceleration_ * (t_s - target_t_s_);
 }
 
 void Stabilizer::observe_motor_angle(Axis axis, double angle_rad, double t_s) {
@@ -210,7 +221,7 @@ bool Stabilizer::predictive(const Timing& tm, AxisArray& desired) {
   const PoseEstimate e_a = filter_.predict(t_a);
   const AimAndRate a =
       aim_and_rate_at_pose(head_, e_a.position_lab, e_a.lab_from_tool, e_a.velocity_lab,
-                           e_a.angular_velocity_lab, target_at(t_a), target_velocity_);
+                           e_a.angular_velocity_lab, target_at(t_a), target_velocity_at(t_a));
   result_.aim_status = a.status;
   if (!aim_has_angles(a.status)) {
     result_.status = Status::target_unreachable;
@@ -307,7 +318,7 @@ bool Stabilizer::jacobian(AxisArray& desired, bool iterate) {
     return false;
   }
   const AxisArray rate = aim_rate(aj.jacobian, now.position_lab, r.velocity_lab_mm_s,
-                                  r.angular_velocity_lab, target, target_velocity_);
+                                  r.angular_velocity_lab, target, target_velocity_at(now.t_s));
   result_.aim_rad = aim;
   run_pids(rate, desired, iterate);
   return true;

@@ -83,6 +83,7 @@ Reply Engine::run(const SetTarget& c, double t_s) {
   if (!aim.ok() && !c.dry_run)
     r.error = std::string("target refused: ") + kin::to_string(aim.status);
   if (c.dry_run || !aim.ok()) return r;
+  tracker_.reset();  // the operator's target ends a streamed one
   stabilizer_.set_target(c.lab_mm, c.velocity_lab_mm_s, t_s);
   log_.info("target set to (" + std::to_string(c.lab_mm.x()) + ", " + std::to_string(c.lab_mm.y()) +
             ", " + std::to_string(c.lab_mm.z()) + ") mm");

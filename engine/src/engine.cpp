@@ -27,12 +27,15 @@ Engine::Engine(const EngineSetup& setup, double t_s)
       ingest_(setup.config),
       supervisor_(Supervisor::Parts{config_, head_, gate_, stabilizer_, links_, log_},
                   setup.calibration_offsets_deg),
-      save_calibration_(setup.save_calibration) {
+      save_calibration_(setup.save_calibration),
+      tracker_(tracker_config(setup.config)) {
   stabilizer_.set_target(target_lab_mm(config_.stabilization),
                          target_velocity_lab_mm_s(config_.stabilization), t_s);
   if (const auto& e = stabilizer_.config_error(); !e.ok())
     supervisor_.fail_at_start(std::string("stabilizer configuration: ") + e.field + ": " +
                               e.problem);
+  else if (!tracker_.config().valid())
+    supervisor_.fail_at_start("tracker configuration: tracker.filter gives an unstable filter");
 }
 
 // --- Inputs ----------------------------------------------------------------------------------
@@ -55,6 +58,7 @@ void Engine::handle_frame(const ValFrame& frame, double t_now_s) {
   }
   // The plausibility gates (docs/daemon.md "Line noise"): speed, acceleration, and the residual
   // against the filter's prediction, judged with the target's distance as the lever.
+  track_target(t_now_s);  // a streamed target (observations.cpp): moved to now
   const config::StabilizationConfig& st = config_.stabilization;
   const control::GatedSample candidate{frame.t_s, frame.age_s, *frame.loc};
   // Not on a polled (probocom) line: at its 15 Hz a held sample costs more than the lies it
@@ -189,10 +193,12 @@ std::vector<std::string> Engine::reload(const config::Config& next, double t_s) 
   }
   if (plan.poller) ingest_.set_poll_rate_hz(next.val.poll_hz);
   config_ = next;
+  tracker_.set_config(tracker_config(next));
   if (stabilizer_next.method != method_before)
     log_.info(std::string("mode switching to ") + control::to_string(stabilizer_next.method) +
               " (bumpless)");
   if (plan.target) {
+    tracker_.reset();  // the operator's target ends a streamed one
     stabilizer_.set_target(target_lab_mm(next.stabilization),
                            target_velocity_lab_mm_s(next.stabilization), t_s);
     supervisor_.retarget(t_s, false);

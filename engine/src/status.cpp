@@ -12,7 +12,7 @@ Status Engine::status(double t_s) const {
   s.phase_reason = supervisor_.phase_reason();
   s.mode = stabilizer_.method();
   s.target_lab_mm = stabilizer_.target_at(t_s);
-  s.target_velocity_lab_mm_s = stabilizer_.target_velocity();
+  s.target_velocity_lab_mm_s = stabilizer_.target_velocity_at(t_s);
   if (const auto& last = gate_.last())
     s.last_sample = SampleStatus{last->loc.to_val(), last_kind_, (t_s - last->t_s) * 1000.0};
   const auto present = supervisor_.present_motor_deg(t_s);
@@ -48,6 +48,7 @@ Status Engine::status(double t_s) const {
   s.last_error = log_.last_error();
   s.latency = latency_;
   s.motor_wait = motor_wait_;
+  if (tracker_.active() || tracker_.refused() > 0) s.tracker = tracker_status(t_s);
   return s;
 }
 

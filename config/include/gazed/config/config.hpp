@@ -188,6 +188,21 @@ struct StabilizationConfig {
   double residual_gate_deg;
 };
 
+/// `tracker:` targets streamed by an image tracker (`observe`; control/target_tracker.hpp,
+/// docs/stabilization.md "Tracked targets").
+struct TrackerConfig {
+  control::AbgGains filter;   ///< the target's point filter (estimator.hpp's g-h-k form)
+  double stale_after_ms;      ///< no observation for this long: status says target_stale
+  double coast_ms;            ///< past the last image the target is predicted this long ...
+  double stop_ms;             ///< ... then decelerates to rest over this long
+  double max_rate_hz;         ///< observations accepted per second, sustained
+  int burst;                  ///< ... and at once
+  double max_future_ms;       ///< an image time this far after now is refused
+  double max_age_ms;          ///< an image older than this is refused
+  double max_gap_mm;          ///< stereo rays passing farther apart are refused
+  bool compensate_latency;    ///< false: an observation counts as of its arrival
+};
+
 /// `watchdog:`
 struct WatchdogConfig {
   int stream_timeout_ms;  ///< no VAL sample for this long: the head is stopped
@@ -239,6 +254,7 @@ struct Config {
   HeadConfig head;
   ArmConfig arm;
   StabilizationConfig stabilization;
+  TrackerConfig tracker;
   WatchdogConfig watchdog;
   ControlConfig control;
   RecordConfig record;

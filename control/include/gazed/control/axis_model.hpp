@@ -46,6 +46,8 @@ class AxisModel {
   double commanded() const;
   /// The time of the newest knot.
   double last_knot_s() const;
+  /// The time of the oldest knot held: angle_at() is the model's history from there on.
+  double first_knot_s() const;
   double lag_s() const { return lag_s_; }
   /// A new lag time constant (a reload of motors.delay_ms): every propagation from now on uses
   /// it, also from the knots already held (their angles and velocities stay as computed).

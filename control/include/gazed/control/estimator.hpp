@@ -49,6 +49,35 @@ struct PoseEstimate {
 /// at 9600 baud (PROTOCOLS.md) and a tenth of the interval of the fastest pty feeds tested.
 inline constexpr double kMinUpdateIntervalS = 1e-3;
 
+/// A point's estimated position and rates at a time (PointFilter).
+struct PointEstimate {
+  double t_s = 0;
+  kin::Vec3 position_lab = kin::Vec3::Zero();      ///< mm
+  kin::Vec3 velocity_lab = kin::Vec3::Zero();      ///< mm/s
+  kin::Vec3 acceleration_lab = kin::Vec3::Zero();  ///< mm/s^2
+};
+
+/// The position half of PoseFilter alone, for a point that moves on its own (a tracked target,
+/// control/target_tracker.hpp): the same alpha-beta-gamma form, start of track and intervals.
+class PointFilter {
+ public:
+  explicit PointFilter(const AbgGains& gains) : gains_(gains) {}
+
+  void reset() { count_ = 0; }
+  /// As PoseFilter::update, for the position alone.
+  bool update(double t_s, const kin::Vec3& position_lab);
+  std::size_t count() const { return count_; }
+  const PointEstimate& state() const { return state_; }
+  /// The point extrapolated to t_s with constant acceleration (precondition count() > 0).
+  PointEstimate predict(double t_s) const;
+  void set_gains(const AbgGains& gains) { gains_ = gains; }
+
+ private:
+  AbgGains gains_;
+  PointEstimate state_;
+  std::size_t count_ = 0;
+};
+
 class PoseFilter {
  public:
   PoseFilter(const AbgGains& position, const AbgGains& rotation)

@@ -180,14 +180,18 @@ class Stabilizer {
   /// Controller ranges, baud and bits per byte are not changed (restart-only settings).
   ConfigError reconfigure(const StabilizerConfig& next);
 
-  /// A LAB target (mm) moving with a constant LAB velocity (mm/s) from t_s on.
-  void set_target(const kin::Vec3& target_lab_mm, const kin::Vec3& velocity_lab_mm_s, double t_s);
+  /// A LAB target (mm) moving with a constant LAB velocity (mm/s) from t_s on; with an
+  /// acceleration (mm/s^2, a tracked target's estimate) along the parabola it gives.
+  void set_target(const kin::Vec3& target_lab_mm, const kin::Vec3& velocity_lab_mm_s, double t_s,
+                  const kin::Vec3& acceleration_lab_mm_s2 = kin::Vec3::Zero());
   void clear_target() { has_target_ = false; }
   bool has_target() const { return has_target_; }
   /// The target's position at t_s.
   kin::Vec3 target_at(double t_s) const;
-  /// The target's LAB velocity, mm/s.
+  /// The target's LAB velocity, mm/s (as set: at the target's reference time).
   const kin::Vec3& target_velocity() const { return target_velocity_; }
+  /// The target's LAB velocity at t_s, mm/s.
+  kin::Vec3 target_velocity_at(double t_s) const;
 
   /// Switches method at the next sample, bumplessly.
   void set_method(Method m) { pending_method_ = m; }
@@ -264,6 +268,8 @@ class Stabilizer {
   bool has_target_ = false;
   kin::Vec3 target_lab_ = kin::Vec3::Zero();
   kin::Vec3 target_velocity_ = kin::Vec3::Zero();
+  kin::Vec3 target_acceleration_ = kin::Vec3::Zero();
+  bool target_accelerates_ = false;  // false: the constant-velocity formula, as before
   double target_t_s_ = 0;
   std::uint64_t target_generation_ = 0;  // counts set_target calls (history aims cache on it)
   bool holding_ = false;

@@ -5,6 +5,7 @@
 // and its verb in gazectl.
 
 #include "gazed/control/stabilizer.hpp"
+#include "gazed/engine/observations.hpp"
 #include "gazed/engine/status.hpp"
 #include "gazed/kinematics/axis.hpp"
 #include "gazed/kinematics/head.hpp"
@@ -51,7 +52,8 @@ struct Parallel {};
 /// calibration), saved before they apply (EngineSetup::save_calibration).
 struct Zero {};
 
-using Command = std::variant<StatusQuery, SetTarget, SetMode, Hold, Resume, Jog, Parallel, Zero>;
+using Command =
+    std::variant<StatusQuery, SetTarget, SetMode, Hold, Resume, Jog, Parallel, Zero, Observe>;
 
 /// How a target command was judged.
 struct TargetAim {
@@ -74,6 +76,7 @@ struct Reply {
   std::vector<Slew> slews;       ///< Jog (one), Parallel (three)
   /// Zero: the offsets now in effect (tilt, left, right, deg).
   std::optional<std::array<double, 3>> calibration_deg;
+  std::optional<ObservationReply> observation;  ///< Observe
 };
 
 /// The refusals of a command's values, the same whether it came as JSON or typed.

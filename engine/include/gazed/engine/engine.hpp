@@ -124,6 +124,10 @@ class Engine {
   Reply run(const Jog& c, double t_s);
   Reply run(const Parallel&, double t_s);
   Reply run(const Zero&, double t_s);
+  Reply run(const Observe& c, double t_s);  // observations.cpp
+  /// A tracked target: the stabilizer's target from the tracker's estimate at t_s.
+  void track_target(double t_s);
+  TrackerStatus tracker_status(double t_s) const;
 
   config::Config config_;
   kin::HeadModel head_;
@@ -147,6 +151,9 @@ class Engine {
   LatencyHistogram motor_wait_;
   std::vector<Write> writes_;
   Observer* observer_ = nullptr;
+  control::TargetTracker tracker_;
+  std::optional<double> last_gap_mm_;
+  bool stale_logged_ = false;
 };
 
 }  // namespace gazed::engine

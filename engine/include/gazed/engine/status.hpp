@@ -6,6 +6,7 @@
 #include "gazed/drivers/motor_link.hpp"
 #include "gazed/drivers/protocol_types.hpp"
 #include "gazed/engine/latency.hpp"
+#include "gazed/engine/observations.hpp"
 #include "gazed/engine/supervisor.hpp"
 #include "gazed/engine/val_ingest.hpp"
 #include "gazed/kinematics/transform.hpp"
@@ -80,6 +81,8 @@ struct Status {
   /// per command released (one replaced by a newer before it went counts as the newer; one
   /// dropped by a stop or replaced by a slew is not counted).
   LatencyHistogram motor_wait;
+  /// The target stream (observe); none until an observation has come.
+  std::optional<TrackerStatus> tracker;
 };
 
 }  // namespace gazed::engine
