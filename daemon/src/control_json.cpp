@@ -27,6 +27,49 @@ std::string string_member(const json& req, const char* key) {
   return it != req.end() && it->is_string() ? it->get<std::string>() : std::string();
 }
 
+/// `n` numbers, null read as NaN (the engine counts it non_finite); nullopt otherwise.
+template <int N>
+std::optional<Eigen::Matrix<double, N, 1>> numbers_or_null(const json& v) {
+  if (!v.is_array() || v.size() != N) return std::nullopt;
+  Eigen::Matrix<double, N, 1> out;
+  for (int i = 0; i < N; ++i) {
+    const json& x = v[static_cast<std::size_t>(i)];
+    if (!x.is_number() && !x.is_null()) return std::nullopt;
+    out[i] = x.is_null() ? std::nan("") : x.get<double>();
+  }
+  return out;
+}
+
+/// `observe` (docs/daemon.md "Target stream"): t_us and lab_mm, or pixel_left and pixel_right.
+std::optional<engine::Observe> parse_observe(const json& req) {
+  engine::Observe o;
+  const auto t = req.find("t_us");
+  if (t == req.end() || !(t->is_number() || t->is_null())) return std::nullopt;
+  o.t_us = t->is_null() ? std::nan("") : t->get<double>();
+  const bool lab = req.contains("lab_mm"), px = req.contains("pixel_left");
+  if (lab == px || px != req.contains("pixel_right")) return std::nullopt;
+  if (lab) {
+    o.lab_mm = numbers_or_null<3>(req["lab_mm"]);
+    if (!o.lab_mm) return std::nullopt;
+    return o;
+  }
+  const auto l = numbers_or_null<2>(req["pixel_left"]), r = numbers_or_null<2>(req["pixel_right"]);
+  if (!l || !r) return std::nullopt;
+  o.pixels = std::array<kin::Vec2, 2>{*l, *r};
+  return o;
+}
+
+json tracker_json(const engine::TrackerStatus& t) {
+  json counts;
+  for (std::size_t i = 0; i < t.counts.size(); ++i)
+    counts[control::to_string(static_cast<control::ObservationVerdict>(i))] = t.counts[i];
+  return {{"tracking", t.tracking},
+          {"target_stale", t.target_stale},
+          {"since_last_ms", t.since_last_ms},
+          {"observations", counts},
+          {"last_gap_mm", t.last_gap_mm ? json(*t.last_gap_mm) : json(nullptr)}};
+}
+
 ParsedRequest refused(std::string why) { return ParsedRequest{std::nullopt, std::move(why)}; }
 ParsedRequest accepted(Request r) { return ParsedRequest{std::move(r), {}}; }
 
@@ -116,8 +159,14 @@ ParsedRequest parse_request(const json& req) {
   }
   if (cmd == "parallel") return accepted(engine::Command{engine::Parallel{}});
   if (cmd == "zero") return accepted(engine::Command{engine::Zero{}});
-  return refused("unknown command \"" + cmd +
-                 "\" (status, watch, target, mode, hold, resume, reload, jog, parallel, zero)");
+  if (cmd == "observe") {
+    const auto o = parse_observe(req);
+    if (!o) return refused(engine::kBadObservation);
+    return accepted(engine::Command{*o});
+  }
+  return refused(
+      "unknown command \"" + cmd +
+      "\" (status, watch, target, mode, hold, resume, reload, jog, parallel, zero, observe)");
 }
 
 json answer_request(const json& req, engine::Engine& engine, double t_s,
@@ -163,6 +212,11 @@ json to_json(const engine::Reply& r) {
     j["slews"] = slews;
   }
   if (r.calibration_deg) j["calibration_offsets_deg"] = axes_json(*r.calibration_deg);
+  if (r.observation) {
+    j["verdict"] = control::to_string(r.observation->verdict);
+    if (r.observation->point_lab_mm) j["point_lab_mm"] = vec_json(*r.observation->point_lab_mm);
+    if (r.observation->gap_mm) j["gap_mm"] = *r.observation->gap_mm;
+  }
   if (!r.ok || !r.error.empty()) j["error"] = r.error;
   if (!r.message.empty()) j["message"] = r.message;
   return j;
@@ -208,6 +262,7 @@ json to_json(const engine::Status& st) {
   s["last_error"] = st.last_error.empty() ? json(nullptr) : json(st.last_error);
   s["latency_us"] = to_json(st.latency, true);
   s["motor_wait_us"] = to_json(st.motor_wait, false);
+  if (st.tracker) s["tracker"] = tracker_json(*st.tracker);
   return s;
 }
 

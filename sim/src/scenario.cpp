@@ -2,6 +2,7 @@
 
 #include "gazed/control/so3.hpp"
 #include "gazed/sim/rng.hpp"
+#include "gazed/sim/tracker.hpp"
 
 #include <algorithm>
 #include <array>
@@ -217,7 +218,7 @@ std::unique_ptr<Scenario> make_scenario(std::string_view name, std::uint64_t see
   if (name == "step") return std::make_unique<Step>();
   if (name == "random") return std::make_unique<Random>(seed);
   if (name == "moving-target") return std::make_unique<MovingTarget>();
-  return nullptr;
+  return make_tracked_scenario(name, seed);  // the tracked targets (tracker.hpp)
 }
 
 std::vector<std::string> scenario_names() {

@@ -62,12 +62,12 @@ TEST(ControlJson, ABadRequestIsRefusedNamingWhatWasWrong) {
             "jog: deg must be a finite number");
   EXPECT_EQ(refusal_of({{"cmd", "fly"}}),
             "unknown command \"fly\" (status, watch, target, mode, hold, resume, reload, jog, "
-            "parallel, zero)");
+            "parallel, zero, observe)");
   EXPECT_EQ(refusal(refusal_of({{"cmd", "fly"}})),
             json({{"ok", false},
                   {"error",
                    "unknown command \"fly\" (status, watch, target, mode, hold, resume, "
-                   "reload, jog, parallel, zero)"}}));
+                   "reload, jog, parallel, zero, observe)"}}));
 }
 
 TEST(ControlJson, RequestsBecomeTheirTypedCommands) {

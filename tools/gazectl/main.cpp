@@ -3,6 +3,7 @@
 
 #include "gazed/common/cli.hpp"
 #include "interactive.hpp"
+#include "observe.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -185,6 +186,17 @@ void print_status(const json& s) {
   latency("latency", "latency_us", "sample to commands written");
   if (s.contains("last_error") && !s["last_error"].is_null())
     row("last error", s["last_error"].get<std::string>());
+  if (const auto& t = s.value("tracker", json()); t.is_object()) {
+    std::string counts;
+    if (const auto it = t.find("observations"); it != t.end() && it->is_object())
+      for (auto c = it->begin(); c != it->end(); ++c)
+        if (c->is_number() && c->get<std::uint64_t>() > 0)
+          counts += " " + c.key() + " " + c->dump();
+    row("tracker", std::string(t.value("target_stale", false) ? "target_stale"
+                               : t.value("tracking", false)   ? "tracking"
+                                                              : "not tracking") +
+                       ";" + counts);
+  }
 }
 
 void print_reply(const json& reply, bool as_json) {
@@ -211,6 +223,15 @@ void print_reply(const json& reply, bool as_json) {
     if (reply.contains("reason"))
       std::cout << "  reason       " << reply["reason"].get<std::string>() << "\n";
     if (reply.value("dry_run", false)) std::cout << "  (dry run: nothing moved)\n";
+    return;
+  }
+  if (reply.contains("verdict")) {
+    std::cout << reply["verdict"].get<std::string>();
+    if (const auto& p = reply.value("point_lab_mm", json()); p.is_array())
+      std::cout << "  point " << fixed(p[0], 1) << " " << fixed(p[1], 1) << " " << fixed(p[2], 1)
+                << " mm";
+    if (reply.contains("gap_mm")) std::cout << "  gap " << fixed(reply["gap_mm"], 2) << " mm";
+    std::cout << "\n";
     return;
   }
   std::cout << reply.value("message", std::string("ok")) << "\n";
@@ -276,7 +297,39 @@ int main(int argc, char** argv) {
   auto* zero =
       app.add_subcommand("zero", "make the present angles the straight-ahead, parallel reference");
 
+  std::vector<double> obs_lab, obs_left, obs_right;
+  std::optional<std::int64_t> obs_t_us;
+  std::string obs_file;
+  bool obs_paced = false;
+  auto* observe = app.add_subcommand(
+      "observe", "send the target stream one observation (LAB point or pixels) or a file of them");
+  auto* obs_lab_opt = observe->add_option("--lab", obs_lab, "the target at X Y Z in LAB, mm")
+                          ->expected(3)
+                          ->check(gazed::cli::number());
+  auto* obs_left_opt = observe->add_option("--left", obs_left, "its pixel U V in the left camera")
+                           ->expected(2)
+                           ->check(gazed::cli::number());
+  auto* obs_right_opt =
+      observe->add_option("--right", obs_right, "its pixel U V in the right camera")
+          ->expected(2)
+          ->check(gazed::cli::number());
+  observe->add_option("--t-us", obs_t_us,
+                      "when the image was taken, CLOCK_MONOTONIC microseconds (default: now)");
+  auto* obs_file_opt =
+      observe->add_option("--file", obs_file, "a file of observations, one JSON object a line")
+          ->excludes(obs_lab_opt)
+          ->excludes(obs_left_opt)
+          ->excludes(obs_right_opt);
+  observe->add_flag("--paced", obs_paced,
+                    "with --file: move the first t_us to now and send each line at its time");
+  obs_lab_opt->excludes(obs_left_opt)->excludes(obs_right_opt);
+  obs_left_opt->needs(obs_right_opt);
+  obs_right_opt->needs(obs_left_opt);
+
   if (const int rc = gazed::cli::parse(app, argc, argv); rc >= 0) return rc;
+  if (*observe && !*obs_file_opt && !*obs_lab_opt && !*obs_left_opt)
+    return gazed::cli::usage_error(gazed::cli::program_name(argv[0]),
+                                   "observe: give --lab, --left and --right, or --file");
   if (*jog && !jog_interactive && (!*jog_axis_opt || !*jog_deg_opt))
     return gazed::cli::usage_error(gazed::cli::program_name(argv[0]),
                                    std::string("jog: ") +
@@ -298,6 +351,14 @@ int main(int argc, char** argv) {
   if (*jog) request = {{"cmd", "jog"}, {"axis", jog_axis}, {"deg", jog_deg}};
   if (*parallel) request = {{"cmd", "parallel"}};
   if (*zero) request = {{"cmd", "zero"}};
+  if (*observe && !*obs_file_opt) {
+    request = {{"cmd", "observe"}, {"t_us", obs_t_us ? *obs_t_us : gazectl::monotonic_us()}};
+    if (*obs_lab_opt) request["lab_mm"] = obs_lab;
+    if (*obs_left_opt) {
+      request["pixel_left"] = obs_left;
+      request["pixel_right"] = obs_right;
+    }
+  }
 
   try {
     Client client(socket_path);
@@ -308,6 +369,13 @@ int main(int argc, char** argv) {
             return client.receive();
           },
           STDIN_FILENO, std::cout);
+    if (*observe && *obs_file_opt)
+      return gazectl::observe_file(
+          [&](const json& req) {
+            client.send(req);
+            return client.receive();
+          },
+          obs_file, obs_paced, as_json, std::cout);
     client.send(request);
     if (*watch) {
       // One readable line per update; --json: the replies as they are.

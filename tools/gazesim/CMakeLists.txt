@@ -1,4 +1,4 @@
-add_executable(gazesim main.cpp options.cpp)
+add_executable(gazesim main.cpp options.cpp track.cpp)
 # gazed::closed_loop: gazed's Engine against the simulated devices (the plain form);
 # gazed::sim_devices for `gazesim serve` (gazed::sim::serve_main).
 target_link_libraries(gazesim PRIVATE gazed::closed_loop gazed::sim_devices gazed::cli nlohmann_json::nlohmann_json

@@ -4,6 +4,7 @@
 //   gazesim --config /etc/gazed/gazed.yaml --scenario sweep-y   a configuration file, one override
 //   gazesim --table --duration 120            every method on every scenario, a Markdown table
 //   gazesim serve --duration 60               the simulated robot on two ptys, for gazed to open
+//   gazesim track --compare                   a target streamed by a simulated tracker (issue 14)
 //
 // The plain form runs the closed loop (sim/loop/: gazed's own Engine against the simulated
 // devices, byte for byte, on a virtual clock) on gazed's configuration: config::defaults(), or
@@ -13,6 +14,7 @@
 // ptys in real time for a real daemon; it takes its own flags.
 
 #include "options.hpp"
+#include "track.hpp"
 
 #include "gazed/config/params.hpp"
 #include "gazed/sim/serve_cli.hpp"
@@ -171,6 +173,12 @@ int main(int argc, char** argv) {
     return gazed::sim::serve_main(argc - 1, serve_argv.data());
   }
 
+  if (argc >= 2 && std::string_view(argv[1]) == "track") {
+    std::vector<char*> track_argv(argv + 1, argv + argc);
+    std::string name = "gazesim track";
+    track_argv[0] = name.data();
+    return gazesim::track_main(argc - 1, track_argv.data());
+  }
   gazesim::Options options;
   if (const int rc = gazesim::parse(argc, argv, options); rc >= 0) return rc;
   if (options.table) return run_table(options, options.json);
