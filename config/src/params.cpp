@@ -310,17 +310,17 @@ std::vector<Decl> build_table() {
     constexpr Retunes kTracker = kRetuneSupervisor;  // the engine reads them where it uses them
     const auto tr = [](auto& c) -> auto& { return c.tracker; };
     t.push_back(real(
-        "tracker.filter.alpha", 0.784, {0, 1, true}, "", kTracker,
-        "tracked target: point filter gain on the residual (fading memory of theta 0.6)",
-        [tr](auto& c) -> auto& { return tr(c).filter.alpha; }));
+        "tracker.filter_theta", 0.7, {0, 1, false, true}, "", kTracker,
+        "tracked target: the point filter's fading-memory discount (larger: smoother, more lag)",
+        [tr](auto& c) -> auto& { return tr(c).filter_theta; }));
+    t.push_back(integer(
+        "tracker.filter_degree", 3, {2, 3}, "", kTracker,
+        "tracked target: 2 (constant acceleration) or 3 (constant jerk, no lag on a swing)",
+        [tr](auto& c) -> auto& { return tr(c).filter_degree; }));
     t.push_back(real(
-        "tracker.filter.beta", 0.384, {0, 4, true, true}, "", kTracker,
-        "tracked target: point filter rate gain, on residual / dt",
-        [tr](auto& c) -> auto& { return tr(c).filter.beta; }));
-    t.push_back(real(
-        "tracker.filter.gamma", 0.032, {0, 4, false, true}, "", kTracker,
-        "tracked target: point filter acceleration gain, on 2 residual / dt^2",
-        [tr](auto& c) -> auto& { return tr(c).filter.gamma; }));
+        "tracker.depth_theta", 0.85, {0, 1, false, true}, "", kTracker,
+        "tracked target: the discount along the line of sight (stereo's depth noise is 10x more)",
+        [tr](auto& c) -> auto& { return tr(c).depth_theta; }));
     t.push_back(real(
         "tracker.stale_after_ms", 300, {1, 60000}, "ms", kTracker,
         "no observation for this long: status says target_stale",

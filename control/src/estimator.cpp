@@ -74,23 +74,66 @@ void correct_position(const AbgGains& g, double dt, const kin::Vec3& p, kin::Vec
 
 }  // namespace
 
+PointGains PointGains::fading_memory(double theta, int degree) {
+  if (degree != 3) return PointGains{AbgGains::fading_memory(theta), 0.0};
+  const double u = 1.0 - theta, t2 = theta * theta;
+  return PointGains{
+      AbgGains{1.0 - t2 * t2, u * u * (11.0 * t2 + 14.0 * theta + 11.0) / 6.0, u * u * u * (1.0 + theta)},
+      u * u * u * u};
+}
+
+bool PointGains::valid() const {
+  if (delta == 0) return abg.valid();
+  if (!(std::isfinite(abg.alpha) && std::isfinite(abg.beta) && std::isfinite(abg.gamma) &&
+        std::isfinite(delta) && abg.alpha > 0 && abg.alpha <= 1 && abg.beta > 0 &&
+        abg.gamma >= 0 && delta > 0))
+    return false;
+  // As AbgGains::valid, with the constant-jerk transition.
+  Eigen::Matrix4d f;
+  f << 1, 1, 0.5, 1.0 / 6.0,  //
+      0, 1, 1, 0.5,           //
+      0, 0, 1, 1,             //
+      0, 0, 0, 1;
+  const Eigen::Vector4d k(abg.alpha, abg.beta, 2.0 * abg.gamma, delta);
+  Eigen::RowVector4d h(1, 0, 0, 0);
+  const Eigen::Matrix4d m = (Eigen::Matrix4d::Identity() - k * h) * f;
+  const Eigen::EigenSolver<Eigen::Matrix4d> es(m, false);
+  return es.eigenvalues().cwiseAbs().maxCoeff() < 1.0;
+}
+
 bool PointFilter::update(double t_s, const kin::Vec3& p) {
   if (!std::isfinite(t_s) || !p.allFinite()) return false;
   if (count_ > 0 && !(t_s - state_.t_s >= kMinUpdateIntervalS)) return false;
   PointEstimate& s = state_;
+  const double dt = t_s - s.t_s;
   if (count_ == 0) {
-    s = PointEstimate{t_s, p, kin::Vec3::Zero(), kin::Vec3::Zero()};
+    s = PointEstimate{t_s, p, kin::Vec3::Zero(), kin::Vec3::Zero(), kin::Vec3::Zero()};
   } else if (count_ == 1) {
-    s.velocity_lab = (p - s.position_lab) / (t_s - s.t_s);
+    s.velocity_lab = (p - s.position_lab) / dt;
     s.position_lab = p;
   } else {
-    correct_position(start_of_track(gains_, count_), t_s - s.t_s, p, s.position_lab,
-                     s.velocity_lab, s.acceleration_lab);
+    const AbgGains g = start_of_track(gains_.abg, count_);
+    // The jerk joins once the start of track's expanding-memory gains have faded to these.
+    const bool jerk = gains_.delta > 0 && g == gains_.abg;
+    if (!jerk) {
+      correct_position(g, dt, p, s.position_lab, s.velocity_lab, s.acceleration_lab);
+    } else {
+      const double dt2 = dt * dt, dt3 = dt2 * dt;
+      const kin::Vec3 x_pred = s.position_lab + s.velocity_lab * dt +
+                               0.5 * dt2 * s.acceleration_lab + dt3 / 6.0 * s.jerk_lab;
+      const kin::Vec3 v_pred = s.velocity_lab + s.acceleration_lab * dt + 0.5 * dt2 * s.jerk_lab;
+      const kin::Vec3 a_pred = s.acceleration_lab + s.jerk_lab * dt;
+      const kin::Vec3 res = p - x_pred;
+      s.position_lab = x_pred + g.alpha * res;
+      s.velocity_lab = v_pred + (g.beta / dt) * res;
+      s.acceleration_lab = a_pred + (2.0 * g.gamma / dt2) * res;
+      s.jerk_lab += (gains_.delta / dt3) * res;
+    }
   }
   s.t_s = t_s;
   ++count_;
   if (!(s.position_lab.allFinite() && s.velocity_lab.allFinite() &&
-        s.acceleration_lab.allFinite())) {
+        s.acceleration_lab.allFinite() && s.jerk_lab.allFinite())) {
     count_ = 0;
     return update(t_s, p);
   }
@@ -99,10 +142,12 @@ bool PointFilter::update(double t_s, const kin::Vec3& p) {
 
 PointEstimate PointFilter::predict(double t_s) const {
   PointEstimate e = state_;
-  const double dt = t_s - state_.t_s;
+  const double dt = t_s - state_.t_s, dt2 = dt * dt;
   e.t_s = t_s;
-  e.position_lab += state_.velocity_lab * dt + 0.5 * dt * dt * state_.acceleration_lab;
-  e.velocity_lab += state_.acceleration_lab * dt;
+  e.position_lab += state_.velocity_lab * dt + 0.5 * dt2 * state_.acceleration_lab +
+                    dt2 * dt / 6.0 * state_.jerk_lab;
+  e.velocity_lab += state_.acceleration_lab * dt + 0.5 * dt2 * state_.jerk_lab;
+  e.acceleration_lab += state_.jerk_lab * dt;
   return e;
 }
 

@@ -11,7 +11,7 @@ namespace gazed::control {
 
 bool TargetTrackerConfig::valid() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  return gains.valid() && positive(stale_after_s) && std::isfinite(coast_s) && coast_s >= 0 &&
+  return gains.valid() && depth_gains.valid() && positive(stale_after_s) && std::isfinite(coast_s) && coast_s >= 0 &&
          positive(stop_s) && positive(max_rate_hz) && std::isfinite(burst) && burst >= 1 &&
          std::isfinite(max_future_s) && max_future_s >= 0 && positive(max_age_s) &&
          positive(max_gap_mm);
@@ -87,11 +87,13 @@ PlacedPixels place_pixels(const HeadPast& past, double t_image_s, const kin::Vec
 
 void TargetTracker::set_config(const TargetTrackerConfig& config) {
   config_ = config;
-  filter_.set_gains(config.gains);
+  lateral_.set_gains(config.gains);
+  depth_.set_gains(config.depth_gains);
 }
 
 void TargetTracker::reset() {
-  filter_.reset();
+  lateral_.reset();
+  depth_.reset();
   tokens_started_ = false;
 }
 
@@ -107,7 +109,7 @@ ObservationVerdict TargetTracker::check_time(double t_image_s, double t_now_s, d
   if (t_image_s < earliest_s || t_image_s < t_now_s - config_.max_age_s)
     return refuse(V::older_than_history);
   if (active()) {
-    const PointEstimate& s = filter_.state();
+    const PointEstimate& s = lateral_.state();
     const double t_last = config_.compensate_latency ? s.t_s : last_image_s_;
     if (!(t_image_s > t_last)) return refuse(V::out_of_order);
     const double t_filter = config_.compensate_latency ? t_image_s : t_now_s;
@@ -129,10 +131,33 @@ ObservationVerdict TargetTracker::check_time(double t_image_s, double t_now_s, d
 }
 
 ObservationVerdict TargetTracker::accept(double t_image_s, const kin::Vec3& point_lab,
-                                         double t_now_s) {
-  if (!point_lab.allFinite()) return refuse(ObservationVerdict::non_finite);
+                                         double t_now_s, const kin::Vec3& eye_lab) {
+  if (!point_lab.allFinite() || !eye_lab.allFinite()) return refuse(ObservationVerdict::non_finite);
   const double t = config_.compensate_latency ? t_image_s : t_now_s;
-  if (!filter_.update(t, point_lab)) return refuse(ObservationVerdict::too_fast);
+  // The sight frame: x from the head to the target, y horizontal (LAB z up), z completing; it
+  // turns with the line of sight, the estimate carried over into each new frame (both filters
+  // then hold the combined estimate: a change of coordinates, the LAB estimate unchanged).
+  const kin::Vec3 sight = point_lab - eye_lab;
+  kin::Vec3 x = sight.norm() > 1.0 ? kin::Vec3(sight.normalized()) : kin::Vec3::UnitX();
+  kin::Vec3 y = kin::Vec3::UnitZ().cross(x);
+  if (y.norm() < 1e-6) y = kin::Vec3::UnitY();
+  y.normalize();
+  kin::Mat3 frame;
+  frame.col(0) = x;
+  frame.col(1) = y;
+  frame.col(2) = x.cross(y);
+  if (active()) {
+    const PointEstimate lab = predict(lateral_.state().t_s);  // the state itself, in LAB
+    const kin::Mat3 to = frame.transpose();
+    const PointEstimate moved{lab.t_s, to * lab.position_lab, to * lab.velocity_lab,
+                              to * lab.acceleration_lab, to * lab.jerk_lab};
+    lateral_.replace_state(moved);
+    depth_.replace_state(moved);
+  }
+  lab_from_sight_ = frame;
+  const kin::Vec3 in_sight = lab_from_sight_.transpose() * point_lab;
+  if (!lateral_.update(t, in_sight)) return refuse(ObservationVerdict::too_fast);
+  depth_.update(t, in_sight);  // the same times: it accepts whatever the other did
   last_arrival_s_ = t_now_s;
   last_image_s_ = t_image_s;
   ++counts_[static_cast<std::size_t>(ObservationVerdict::accepted)];
@@ -143,12 +168,24 @@ bool TargetTracker::stale(double t_now_s) const {
   return active() && t_now_s - last_arrival_s_ > config_.stale_after_s;
 }
 
+PointEstimate TargetTracker::predict(double t_s) const {
+  PointEstimate e = lateral_.predict(t_s);
+  const PointEstimate d = depth_.predict(t_s);
+  e.position_lab.x() = d.position_lab.x();
+  e.velocity_lab.x() = d.velocity_lab.x();
+  e.acceleration_lab.x() = d.acceleration_lab.x();
+  e.jerk_lab.x() = d.jerk_lab.x();
+  const kin::Mat3& r = lab_from_sight_;
+  return PointEstimate{t_s, r * e.position_lab, r * e.velocity_lab, r * e.acceleration_lab,
+                       r * e.jerk_lab};
+}
+
 PointEstimate TargetTracker::estimate_at(double t_s) const {
-  const double t_coast = filter_.state().t_s + config_.coast_s;
-  if (t_s <= t_coast) return filter_.predict(t_s);
+  const double t_coast = lateral_.state().t_s + config_.coast_s;
+  if (t_s <= t_coast) return predict(t_s);
   // The stream has stopped (or paused): from the end of the coast the target decelerates
   // uniformly to rest over stop_s and stays there, held at its last estimate.
-  const PointEstimate c = filter_.predict(t_coast);
+  const PointEstimate c = predict(t_coast);
   const double stop = config_.stop_s;
   const double u = std::min(t_s - t_coast, stop);
   PointEstimate e;

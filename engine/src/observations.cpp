@@ -14,7 +14,8 @@ namespace gazed::engine {
 control::TargetTrackerConfig tracker_config(const config::Config& c) {
   const config::TrackerConfig& t = c.tracker;
   control::TargetTrackerConfig o;
-  o.gains = t.filter;
+  o.gains = control::PointGains::fading_memory(t.filter_theta, t.filter_degree);
+  o.depth_gains = control::PointGains::fading_memory(t.depth_theta, t.filter_degree);
   o.stale_after_s = t.stale_after_ms / 1000.0;
   o.coast_s = t.coast_ms / 1000.0;
   o.stop_s = t.stop_ms / 1000.0;
@@ -83,7 +84,12 @@ Reply Engine::run(const Observe& c, double t_s) {
   }
   o.point_lab_mm = point;
   const bool starts = !tracker_.active() || tracker_.stale(t_s);
-  const V v = tracker_.accept(t_image, point, t_s);
+  // The sight frame's origin: between the eyes, at the newest pose (the TOOL origin before any).
+  kin::Vec3 eye = kin::Vec3::Zero();
+  if (const auto& last = gate_.last())
+    eye = 0.5 * (head_.lab_from_eye(last->loc, kin::Side::left).translation() +
+                 head_.lab_from_eye(last->loc, kin::Side::right).translation());
+  const V v = tracker_.accept(t_image, point, t_s, eye);
   if (v != V::accepted) return judged(v, o);
   stale_logged_ = false;
   if (starts) {

@@ -29,6 +29,7 @@ struct TrackOptions {
   double stop_at_s = -1;
   std::int64_t seed = 1;
   bool compare = false, json = false;
+  std::string csv_path;
 };
 
 Json row_json(const TrackOptions& t, bool compensated, const sim::TrackedRunResult& r) {
@@ -49,6 +50,12 @@ Json row_json(const TrackOptions& t, bool compensated, const sim::TrackedRunResu
          {"dropped", r.dropped},
          {"sent", r.sent},
          {"observations", counts},
+         {"placement_rms_mm", r.placement_rms_mm},
+         {"placement_max_mm", r.placement_max_mm},
+         {"gap_rms_mm", r.gap_rms_mm},
+         {"estimate_rms_mm", r.estimate_rms_mm},
+         {"estimate_velocity_rms_mm_s", r.estimate_velocity_rms_mm_s},
+         {"estimate_lateral_rms_mm", r.estimate_lateral_rms_mm},
          {"beyond_limits", r.beyond_limits},
          {"max_command_dps", r.max_command_dps},
          {"range_errors", r.world.range_errors},
@@ -88,6 +95,7 @@ int track_main(int argc, char** argv) {
   app.add_option("--seed", t.seed, "world and tracker seed")->check(cli::whole(0, 2147483647));
   app.add_flag("--compare", t.compare, "also run without latency compensation");
   app.add_flag("--json", t.json, "one JSON object per run");
+  app.add_option("--csv", t.csv_path, "the gaze error every 10 ms of the (first) run");
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
 
   Options o;
@@ -123,7 +131,17 @@ int track_main(int argc, char** argv) {
     if (!compensated && !t.compare) break;
     sim::TrackedRunOptions ro = to;
     ro.loop.config.tracker.compensate_latency = compensated;
+    std::FILE* csv = compensated && !t.csv_path.empty() ? std::fopen(t.csv_path.c_str(), "w") : nullptr;
+    if (csv) {
+      std::fprintf(csv, "t_s,error_left_deg,error_right_deg,tilt_deg,pan_left_deg,pan_right_deg\n");
+      ro.sink = [csv, n = 0](const sim::TruthRecord& rec) mutable {
+        if (n++ % 10 == 0)
+          std::fprintf(csv, "%.3f,%.5f,%.5f,%.4f,%.4f,%.4f\n", rec.t_s, rec.error_deg[0],
+                       rec.error_deg[1], rec.motor_deg[0], rec.motor_deg[1], rec.motor_deg[2]);
+      };
+    }
     const sim::TrackedRunResult r = sim::run_tracked(ro);
+    if (csv) std::fclose(csv);
     rms[compensated ? 0 : 1] = r.world.rms_deg;
     if (t.json) {
       std::cout << row_json(t, compensated, r).dump() << "\n";

@@ -38,7 +38,9 @@ TrackedRunResult run_tracked(const TrackedRunOptions& options) {
   LoopOptions o = options.loop;
   o.keep_motor_tx = false;
   o.world.keep_command_log = true;
+  o.world.truth_from_s = std::max(o.world.truth_from_s, options.feed.start_s + options.settle_s);
   ClosedLoop loop(o);
+  if (options.sink) loop.set_truth_sink(options.sink);
   const kin::HeadModel truth_head(o.world.geometry);
   TrackerFeed feed(options.feed, truth_head);
   TrackedRunResult r;
@@ -47,10 +49,27 @@ TrackedRunResult run_tracked(const TrackedRunOptions& options) {
   const double rest_s = options.feed.stop_s + (cfg.tracker.coast_ms + cfg.tracker.stop_ms) / 1000.0 + 1.0;
   std::vector<HeldSample> held;
   double next_held_s = rest_s;
+  double place_sq = 0, gap_sq = 0, estimate_sq = 0, velocity_sq = 0, lateral_sq = 0, next_estimate_s = 0;
+  std::uint64_t estimated = 0;
+  std::uint64_t placed = 0;
   while (loop.now() < t_end) {
-    const double t = std::min({feed.next_event_s(), t_end, next_held_s});
+    const double t = std::min({feed.next_event_s(), t_end, next_held_s, next_estimate_s});
     loop.run_until(t);
     const double now = loop.now();
+    if (now >= next_estimate_s) {
+      if (now >= loop.world().truth_from_s()) {
+        const double d = (loop.engine().stabilizer().target_at(now) - loop.world().target(now)).norm();
+        estimate_sq += d * d;
+        const kin::Vec3 e3 = loop.engine().stabilizer().target_at(now) - loop.world().target(now);
+        lateral_sq += e3.y() * e3.y() + e3.z() * e3.z();
+        const double dv = (loop.engine().stabilizer().target_velocity_at(now) -
+                           loop.world().scenario().target(now).velocity_lab)
+                              .norm();
+        velocity_sq += dv * dv;
+        ++estimated;
+      }
+      next_estimate_s += 0.01;
+    }
     if (now >= next_held_s && now < t_end) {
       held.push_back({now, loop.world().true_loc(now), true_angles(loop.world())});
       next_held_s += 0.01;
@@ -60,11 +79,29 @@ TrackedRunResult run_tracked(const TrackedRunOptions& options) {
                       loop.world().target(now));
     bool sent = false;
     for (const TrackerObservation& obs : feed.take_arrived(now)) {
-      loop.engine().command(engine::Command{to_command(obs)}, now);
+      const engine::Reply reply = loop.engine().command(engine::Command{to_command(obs)}, now);
       ++r.sent;
       sent = true;
+      if (!reply.ok || !reply.observation || !reply.observation->point_lab_mm) continue;
+      const double d =
+          (*reply.observation->point_lab_mm - loop.world().scenario().target(obs.t_image_s).position_lab)
+              .norm();
+      place_sq += d * d;
+      r.placement_max_mm = std::max(r.placement_max_mm, d);
+      const double gap = reply.observation->gap_mm.value_or(0.0);
+      gap_sq += gap * gap;
+      ++placed;
     }
     if (sent) loop.flush(now);
+  }
+  if (placed > 0) {
+    r.placement_rms_mm = std::sqrt(place_sq / static_cast<double>(placed));
+    r.gap_rms_mm = std::sqrt(gap_sq / static_cast<double>(placed));
+  }
+  if (estimated > 0) {
+    r.estimate_rms_mm = std::sqrt(estimate_sq / static_cast<double>(estimated));
+    r.estimate_lateral_rms_mm = std::sqrt(lateral_sq / static_cast<double>(estimated));
+    r.estimate_velocity_rms_mm_s = std::sqrt(velocity_sq / static_cast<double>(estimated));
   }
   r.world = loop.world().summary();
   for (std::size_t side = 0; side < 2; ++side) r.camera[side] = loop.world().camera_summary(side);

@@ -191,7 +191,9 @@ struct StabilizationConfig {
 /// `tracker:` targets streamed by an image tracker (`observe`; control/target_tracker.hpp,
 /// docs/stabilization.md "Tracked targets").
 struct TrackerConfig {
-  control::AbgGains filter;   ///< the target's point filter (estimator.hpp's g-h-k form)
+  double filter_theta;        ///< the target's point filter: fading-memory discount
+  int filter_degree;          ///< 2 (constant acceleration) or 3 (constant jerk)
+  double depth_theta;         ///< the same along the line of sight (stereo's depth is noisier)
   double stale_after_ms;      ///< no observation for this long: status says target_stale
   double coast_ms;            ///< past the last image the target is predicted this long ...
   double stop_ms;             ///< ... then decelerates to rest over this long

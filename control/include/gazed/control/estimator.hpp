@@ -55,13 +55,29 @@ struct PointEstimate {
   kin::Vec3 position_lab = kin::Vec3::Zero();      ///< mm
   kin::Vec3 velocity_lab = kin::Vec3::Zero();      ///< mm/s
   kin::Vec3 acceleration_lab = kin::Vec3::Zero();  ///< mm/s^2
+  kin::Vec3 jerk_lab = kin::Vec3::Zero();          ///< mm/s^3 (a third-degree filter)
+};
+
+/// The gains of PointFilter: PoseFilter's alpha, beta, gamma and, for a third-degree
+/// (constant-jerk) filter, delta on the jerk: j += delta r / dt^3 (0: second degree).
+struct PointGains {
+  AbgGains abg;
+  double delta = 0;
+  /// The critically damped gains of discount theta: degree 2 as AbgGains::fading_memory;
+  /// degree 3 every eigenvalue of the error transition at theta (derived in
+  /// docs/stabilization.md "Tracked targets"): alpha = 1 - th^4,
+  /// beta = (1 - th)^2 (11 th^2 + 14 th + 11) / 6, gamma = (1 - th)^3 (1 + th), delta = (1 - th)^4.
+  static PointGains fading_memory(double theta, int degree);
+  bool valid() const;
 };
 
 /// The position half of PoseFilter alone, for a point that moves on its own (a tracked target,
-/// control/target_tracker.hpp): the same alpha-beta-gamma form, start of track and intervals.
+/// control/target_tracker.hpp): the same fading-memory form, start of track and intervals, of
+/// degree 2 (alpha-beta-gamma) or 3 (a constant-jerk model: a pendulum's swing is followed
+/// without the lag a constant-acceleration model has on it).
 class PointFilter {
  public:
-  explicit PointFilter(const AbgGains& gains) : gains_(gains) {}
+  explicit PointFilter(const PointGains& gains) : gains_(gains) {}
 
   void reset() { count_ = 0; }
   /// As PoseFilter::update, for the position alone.
@@ -70,10 +86,13 @@ class PointFilter {
   const PointEstimate& state() const { return state_; }
   /// The point extrapolated to t_s with constant acceleration (precondition count() > 0).
   PointEstimate predict(double t_s) const;
-  void set_gains(const AbgGains& gains) { gains_ = gains; }
+  void set_gains(const PointGains& gains) { gains_ = gains; }
+  /// Replaces the estimate (its time, position and rates; the count stays): a change of the
+  /// coordinates it is kept in.
+  void replace_state(const PointEstimate& state) { state_ = state; }
 
  private:
-  AbgGains gains_;
+  PointGains gains_;
   PointEstimate state_;
   std::size_t count_ = 0;
 };

@@ -47,7 +47,13 @@ constexpr const char* to_string(ObservationVerdict v) { return common::enum_c_st
 /// The tracker's settings: tracker.* of config's parameter table (engine's binding). Unset
 /// (NaN) fields fail check().
 struct TargetTrackerConfig {
-  AbgGains gains;                    ///< the point filter (tracker.filter.*)
+  /// The point filters, in the sight frame (its first axis from the head to the target where
+  /// the track began): across the line of sight, where a pixel's noise is a fraction of a
+  /// millimetre and the gaze is most sensitive (tracker.filter_theta, filter_degree) ...
+  PointGains gains;
+  /// ... and along it, where stereo's depth noise is ten times larger and the gaze twenty
+  /// times less sensitive (tracker.depth_theta).
+  PointGains depth_gains;
   double stale_after_s = kNotSet;    ///< no observation for this long: the target is stale
   double coast_s = kNotSet;          ///< predicted at full motion this long past the last image
   double stop_s = kNotSet;           ///< then decelerated uniformly to rest over this long
@@ -90,7 +96,8 @@ PlacedPixels place_pixels(const HeadPast& past, double t_image_s, const kin::Vec
 
 class TargetTracker {
  public:
-  explicit TargetTracker(const TargetTrackerConfig& config) : config_(config), filter_(config.gains) {}
+  explicit TargetTracker(const TargetTrackerConfig& config)
+      : config_(config), lateral_(config.gains), depth_(config.depth_gains) {}
 
   const TargetTrackerConfig& config() const { return config_; }
   /// New settings (a reload); the track is kept, new gains from the next observation.
@@ -102,14 +109,16 @@ class TargetTracker {
   /// `earliest_s` nor max_age, in order, within the rate. Counts a refusal; does not count an
   /// accepted one (accept() does).
   ObservationVerdict check_time(double t_image_s, double t_now_s, double earliest_s);
-  /// Takes a LAB point seen at t_image_s (after check_time said accepted): the filter is
-  /// updated. With compensate_latency false the point counts as seen at t_now_s.
-  ObservationVerdict accept(double t_image_s, const kin::Vec3& point_lab, double t_now_s);
+  /// Takes a LAB point seen at t_image_s (after check_time said accepted): the filters are
+  /// updated. With compensate_latency false the point counts as seen at t_now_s. `eye_lab`:
+  /// where the head is (the sight frame's origin when a track begins).
+  ObservationVerdict accept(double t_image_s, const kin::Vec3& point_lab, double t_now_s,
+                            const kin::Vec3& eye_lab);
   /// Counts a refusal decided outside (non-finite coordinates, the stereo's verdicts).
   ObservationVerdict refuse(ObservationVerdict why);
 
   /// An observation has been accepted since construction or reset().
-  bool active() const { return filter_.count() > 0; }
+  bool active() const { return lateral_.count() > 0; }
   /// Active and no observation accepted for stale_after_s.
   bool stale(double t_now_s) const;
   /// The target at t_s: the filter's prediction up to coast_s past the last image, then a
@@ -120,11 +129,16 @@ class TargetTracker {
   std::uint64_t refused() const;
   /// When the last accepted observation arrived (host time), s.
   double last_arrival_s() const { return last_arrival_s_; }
-  const PointFilter& filter() const { return filter_; }
+  /// The sight frame's axes in LAB (columns: along the line of sight, then across it).
+  const kin::Mat3& lab_from_sight() const { return lab_from_sight_; }
 
  private:
   TargetTrackerConfig config_;
-  PointFilter filter_;
+  PointFilter lateral_;  // in sight coordinates; its y and z are taken
+  PointFilter depth_;    // its x is taken
+  kin::Mat3 lab_from_sight_ = kin::Mat3::Identity();
+  /// Both filters' prediction at t_s, combined, in LAB.
+  PointEstimate predict(double t_s) const;
   std::array<std::uint64_t, kObservationVerdicts> counts_{};
   double last_arrival_s_ = 0;
   double last_image_s_ = 0;

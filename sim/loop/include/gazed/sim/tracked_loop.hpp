@@ -15,7 +15,10 @@ namespace gazed::sim {
 struct TrackedRunOptions {
   LoopOptions loop;  ///< world.scenario: a tracked one (circle-pendulum, circle-wander)
   TrackerFeedConfig feed;
+  /// Simulated time; the truth is counted from the first frame plus settle_s to the end.
   double duration_s = 120;
+  double settle_s = 1.5;
+  TruthSink sink;  ///< every truth sample (optional)
 };
 
 struct TrackedRunResult {
@@ -27,6 +30,13 @@ struct TrackedRunResult {
   double truth_from_s = 0;
   std::uint64_t frames = 0, dropped = 0, sent = 0;
   engine::TrackerStatus tracker;  ///< at the end (its counts by verdict)
+  /// The accepted observations' LAB points (pixels: placed by stereo) against the true target
+  /// at their image times: rms and max distance, mm; and the stereo gaps' rms, mm.
+  double placement_rms_mm = 0, placement_max_mm = 0, gap_rms_mm = 0;
+  /// The stabilizer's target (the tracker's estimate) against the true target, every 10 ms
+  /// of the truth window: rms, mm.
+  double estimate_rms_mm = 0, estimate_velocity_rms_mm_s = 0;
+  double estimate_lateral_rms_mm = 0;  ///< of it, across LAB x (LAB y and z)
   /// Velocity changes that reached the controller beyond motors.limits (velocity, or
   /// acceleration over the time since the axis's previous change, 0.001 °/s of rounding
   /// allowed); and the largest |velocity| commanded, per axis.
