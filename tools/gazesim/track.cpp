@@ -57,6 +57,7 @@ Json row_json(const TrackOptions& t, bool compensated, const sim::TrackedRunResu
          {"estimate_velocity_rms_mm_s", r.estimate_velocity_rms_mm_s},
          {"estimate_lateral_rms_mm", r.estimate_lateral_rms_mm},
          {"beyond_limits", r.beyond_limits},
+         {"first_beyond_limits_s", r.first_beyond_s},
          {"max_command_dps", r.max_command_dps},
          {"range_errors", r.world.range_errors},
          {"limit_stops", r.controller.limit_stops},

@@ -115,6 +115,7 @@ TrackedRunResult run_tracked(const TrackedRunOptions& options) {
   if (st.tracker) r.tracker = *st.tracker;
   r.stale_at_end = r.tracker.target_stale;
   // What reached the motors, against the limits.
+  r.truth_from_s = loop.world().truth_from_s();
   const config::MotorLimits& lim = cfg.motors.limits;
   std::array<double, 3> last_t{-1, -1, -1};
   for (const CommandChange& c : loop.world().command_log()) {
@@ -124,7 +125,9 @@ TrackedRunResult run_tracked(const TrackedRunOptions& options) {
     if (last_t[c.axis] >= 0 && c.to_dps != 0)  // a stop (S, FAULT) may be abrupt
       beyond |= std::abs(c.to_dps - c.from_dps) >
                 lim.acceleration_dps2 * (c.t_s - last_t[c.axis]) + 0.001 + 1e-9;
-    r.beyond_limits += beyond ? 1 : 0;
+    // Counted in the truth window: before it the aim slews (Supervisor::begin_aim) at the
+    // controller's own speed, as at every start.
+    if (beyond && c.t_s >= r.truth_from_s && r.beyond_limits++ == 0) r.first_beyond_s = c.t_s;
     last_t[c.axis] = c.t_s;
   }
   // The head on the held estimate.

@@ -37,10 +37,12 @@ struct TrackedRunResult {
   /// of the truth window: rms, mm.
   double estimate_rms_mm = 0, estimate_velocity_rms_mm_s = 0;
   double estimate_lateral_rms_mm = 0;  ///< of it, across LAB x (LAB y and z)
-  /// Velocity changes that reached the controller beyond motors.limits (velocity, or
+  /// Velocity changes that reached the controller in the truth window beyond motors.limits
+  /// (velocity, or
   /// acceleration over the time since the axis's previous change, 0.001 °/s of rounding
   /// allowed); and the largest |velocity| commanded, per axis.
   std::uint64_t beyond_limits = 0;
+  double first_beyond_s = -1;  ///< when the first was, s
   std::array<double, 3> max_command_dps{};
   /// With feed.stop_s inside the run: the stabilizer's target when the run ends (the held
   /// estimate), its speed then, and the gaze error against it from the target's coming to
