@@ -3,6 +3,7 @@
 gazed_add_gtest(sim_tests
   SOURCES motor_controller_test.cpp val_sensor_test.cpp wire_format_test.cpp truth_test.cpp
           scenario_test.cpp closed_loop_test.cpp run_record_test.cpp fault_windows_test.cpp
+          tracked_loop_test.cpp
   LIBS gazed::closed_loop)
 gazed_add_gtest(sim_acceptance_tests SOURCES acceptance_test.cpp LIBS gazed::closed_loop LABELS sim)
 # The gazesim program (plain form and `gazesim serve`): subprocesses and ptys, so label e2e.

@@ -26,6 +26,21 @@ kin::HeadAngles true_angles(const DeviceWorld& w) {
           kin::deg_to_rad(c.angle_deg(drivers::Axis::right))};
 }
 
+/// Observations gazed must refuse, made from a good one (TrackedRunOptions::with_refusals).
+std::vector<engine::Observe> refusals(const engine::Observe& good, double now_s) {
+  std::vector<engine::Observe> out(good.pixels ? 6 : 5, good);
+  out[0].t_us = std::nan("");
+  out[1].t_us = std::round((now_s + 1.0) * 1e6);   // from the future
+  out[2].t_us = std::round((now_s - 10.0) * 1e6);  // older than the history
+  // out[3]: the same image again (out of order)
+  out[4].t_us = good.t_us + 500;  // 0.5 ms later: too fast
+  if (good.pixels) {
+    out[5].t_us = good.t_us + 2000;   // in time, but
+    (*out[5].pixels)[0].y() += 40;    // rows 40 px apart: rays centimetres apart
+  }
+  return out;
+}
+
 struct HeldSample {
   double t_s;
   kin::Loc loc;
@@ -82,6 +97,11 @@ TrackedRunResult run_tracked(const TrackedRunOptions& options) {
       const engine::Reply reply = loop.engine().command(engine::Command{to_command(obs)}, now);
       ++r.sent;
       sent = true;
+      if (options.with_refusals)
+        for (const engine::Observe& bad : refusals(to_command(obs), now)) {
+          loop.engine().command(engine::Command{bad}, now);
+          ++r.sent;
+        }
       if (!reply.ok || !reply.observation || !reply.observation->point_lab_mm) continue;
       const double d =
           (*reply.observation->point_lab_mm - loop.world().scenario().target(obs.t_image_s).position_lab)

@@ -19,6 +19,10 @@ struct TrackedRunOptions {
   double duration_s = 120;
   double settle_s = 1.5;
   TruthSink sink;  ///< every truth sample (optional)
+  /// After each observation, send six that gazed must refuse (a non-finite time, one from the
+  /// future, one older than the history, the same image again, one 0.5 ms after it, and, for
+  /// pixels, one whose rays miss by centimetres): the run must be the same bit for bit.
+  bool with_refusals = false;
 };
 
 struct TrackedRunResult {
