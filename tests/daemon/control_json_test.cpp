@@ -100,6 +100,39 @@ TEST(ControlJson, RequestsBecomeTheirTypedCommands) {
   EXPECT_TRUE(std::holds_alternative<ReloadRequest>(*reload.request));
 }
 
+TEST(ControlJson, ObservationsBecomeObserveAndMalformedOnesAreRefused) {
+  const auto lab = command_of({{"cmd", "observe"}, {"t_us", 1500000}, {"lab_mm", {2140, -170, 805}}});
+  ASSERT_TRUE(std::holds_alternative<engine::Observe>(lab));
+  const auto& o = std::get<engine::Observe>(lab);
+  EXPECT_EQ(o.t_us, 1500000.0);
+  ASSERT_TRUE(o.lab_mm);
+  EXPECT_EQ(*o.lab_mm, kin::Vec3(2140, -170, 805));
+  EXPECT_FALSE(o.pixels);
+  const auto px = command_of(
+      {{"cmd", "observe"}, {"t_us", 7}, {"pixel_left", {250.5, 240}}, {"pixel_right", {261, 240}}});
+  ASSERT_TRUE(std::holds_alternative<engine::Observe>(px));
+  const auto& p = std::get<engine::Observe>(px);
+  ASSERT_TRUE(p.pixels);
+  EXPECT_EQ((*p.pixels)[0], kin::Vec2(250.5, 240));
+  EXPECT_EQ((*p.pixels)[1], kin::Vec2(261, 240));
+  // null (what a tracker's NaN becomes) reaches the engine, which counts it non_finite.
+  const auto null = command_of({{"cmd", "observe"}, {"t_us", 7}, {"lab_mm", {1, nullptr, 3}}});
+  ASSERT_TRUE(std::holds_alternative<engine::Observe>(null));
+  EXPECT_TRUE(std::isnan((*std::get<engine::Observe>(null).lab_mm)[1]));
+  const std::string bad(engine::kBadObservation);
+  EXPECT_EQ(refusal_of({{"cmd", "observe"}, {"lab_mm", {1, 2, 3}}}), bad);  // no t_us
+  EXPECT_EQ(refusal_of({{"cmd", "observe"}, {"t_us", "1"}, {"lab_mm", {1, 2, 3}}}), bad);
+  EXPECT_EQ(refusal_of({{"cmd", "observe"}, {"t_us", 1}}), bad);
+  EXPECT_EQ(refusal_of({{"cmd", "observe"}, {"t_us", 1}, {"lab_mm", {1, 2}}}), bad);
+  EXPECT_EQ(refusal_of({{"cmd", "observe"}, {"t_us", 1}, {"pixel_left", {1, 2}}}), bad);
+  EXPECT_EQ(refusal_of({{"cmd", "observe"},
+                        {"t_us", 1},
+                        {"lab_mm", {1, 2, 3}},
+                        {"pixel_left", {1, 2}},
+                        {"pixel_right", {1, 2}}}),
+            bad);
+}
+
 /// An engine with both lines up that has taken `frames` C frames of the pose of TR394's
 /// experiment, 38 ms apart.
 struct Fed {
@@ -112,6 +145,28 @@ struct Fed {
       e.on_val_bytes(0.038 * i, "C 1300.0 -98.0 780.0 -6.4 -90.0 0.0\r\n");
   }
 };
+
+TEST(ControlJson, AnObservationIsJudgedAndTheStatusShowsTheStream) {
+  Fed fed(5);
+  const double now = 0.2;
+  EXPECT_FALSE(to_json(fed.e.status(now)).contains("tracker")) << "no stream: no tracker key";
+  const json ok = to_json(fed.e.command(
+      engine::Observe{0.19e6, kin::Vec3(2140, -170, 805), std::nullopt}, now));
+  EXPECT_EQ(ok["ok"], true);
+  EXPECT_EQ(ok["verdict"], "accepted");
+  EXPECT_EQ(ok["point_lab_mm"], json({2140.0, -170.0, 805.0}));
+  const json future = to_json(fed.e.command(
+      engine::Observe{0.5e6, kin::Vec3(2140, -170, 805), std::nullopt}, now));
+  EXPECT_EQ(future["ok"], false);
+  EXPECT_EQ(future["verdict"], "from_future");
+  EXPECT_EQ(future["error"], "observe refused: from_future");
+  const json t = to_json(fed.e.status(now))["tracker"];
+  EXPECT_EQ(t["tracking"], true);
+  EXPECT_EQ(t["target_stale"], false);
+  EXPECT_EQ(t["observations"]["accepted"], 1);
+  EXPECT_EQ(t["observations"]["from_future"], 1);
+  EXPECT_EQ(to_json(fed.e.status(now + 1.0))["tracker"]["target_stale"], true);
+}
 
 TEST(ControlJson, TheStatusCarriesTheKeysAndValueKindsOfTheSocket) {
   Fed fed(5);
