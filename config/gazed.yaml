@@ -81,6 +81,21 @@ stabilization:
     readback_gain: 1         # share of a read-back's disagreement taken at once, 0..1
     send_every: 1            # a command every n samples
 
+# A target streamed by an image tracker (`observe`, docs/daemon.md "Target stream").
+tracker:
+  filter_theta: 0.7          # point filter's fading-memory discount across the line of sight
+  filter_degree: 3           # 2: constant acceleration, 3: constant jerk
+  depth_theta: 0.85          # the discount along the line of sight (stereo depth is noisier)
+  stale_after_ms: 300        # no observation for this long: status says target_stale
+  coast_ms: 200              # predicted at full motion this long past the last image, then
+  stop_ms: 500               # decelerated to rest over this long (held at the last estimate)
+  max_rate_hz: 120           # observations accepted per second, sustained
+  burst: 4                   # observations accepted at once above the rate
+  max_future_ms: 2           # an image time this far after now is refused
+  max_age_ms: 500            # an image older than this (or than the history) is refused
+  max_gap_mm: 5              # pixels: rays passing farther apart are refused
+  compensate_latency: true   # false: an observation counts as of its arrival (comparison)
+
 watchdog:
   stream_timeout_ms: 250     # no VAL sample for this long: every axis is stopped
 

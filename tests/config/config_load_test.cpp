@@ -196,6 +196,19 @@ stabilization:
     feedback_gain_per_s: 3
     readback_gain: 0.5
     send_every: 2
+tracker:
+  filter_theta: 0.5
+  filter_degree: 2
+  depth_theta: 0.8
+  stale_after_ms: 250
+  coast_ms: 100
+  stop_ms: 400
+  max_rate_hz: 60
+  burst: 2
+  max_future_ms: 1
+  max_age_ms: 300
+  max_gap_mm: 8
+  compensate_latency: false
 watchdog: {stream_timeout_ms: 400}
 control:
   socket: /tmp/gazed.sock
@@ -266,6 +279,18 @@ TEST(ConfigLoad, EveryKeyReachesItsOwnField) {
   EXPECT_EQ(c.stabilization.predictive.feedback_gain_per_s, 3.0);
   EXPECT_EQ(c.stabilization.predictive.readback_gain, 0.5);
   EXPECT_EQ(c.stabilization.predictive.send_every, 2);
+  EXPECT_EQ(c.tracker.filter_theta, 0.5);
+  EXPECT_EQ(c.tracker.filter_degree, 2);
+  EXPECT_EQ(c.tracker.depth_theta, 0.8);
+  EXPECT_EQ(c.tracker.stale_after_ms, 250.0);
+  EXPECT_EQ(c.tracker.coast_ms, 100.0);
+  EXPECT_EQ(c.tracker.stop_ms, 400.0);
+  EXPECT_EQ(c.tracker.max_rate_hz, 60.0);
+  EXPECT_EQ(c.tracker.burst, 2);
+  EXPECT_EQ(c.tracker.max_future_ms, 1.0);
+  EXPECT_EQ(c.tracker.max_age_ms, 300.0);
+  EXPECT_EQ(c.tracker.max_gap_mm, 8.0);
+  EXPECT_FALSE(c.tracker.compensate_latency);
   EXPECT_EQ(c.watchdog.stream_timeout_ms, 400);
   EXPECT_EQ(c.control.socket, "/tmp/gazed.sock");
   EXPECT_EQ(c.control.socket_mode, 6 * 64);  // 0600
