@@ -4,6 +4,9 @@
 //   bench_latency latency  [--frames 10000] [--rate 100]   VAL frame written -> motor command read
 //   bench_latency idle-cpu [--seconds 60] [--rate 20]      CPU of a core at VAL's own rate
 //   bench_latency rss      [--duration 3600] [--rate 1000] VmRSS every 10 s
+//   bench_latency latency --programs gazed gazed+flood --flood-hz 10000
+//                          the same with a second gazed whose control socket is flooded with
+//                          `observe` lines (issue 14), both measured in one interleaved run
 //
 // Each prints a table and writes JSON (--json FILE, else stdout after the table). Exit status:
 // 0 the run worked, 1 it did not (a frame without a command, gazed not stabilizing, ...), 3 it
@@ -14,7 +17,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <poll.h>
 #include <sched.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <sys/utsname.h>
 #include <unistd.h>
 
@@ -30,6 +36,7 @@
 #include <iostream>
 #include <numeric>
 #include <sstream>
+#include <thread>
 
 #ifndef GAZED_BENCH_GAZED
 #define GAZED_BENCH_GAZED ""
@@ -60,6 +67,7 @@ struct Common {
   bool require_targets = false;
   std::vector<std::string> programs{"echo", "gazed"};
   double warmup_timeout_s = 30;
+  double flood_hz = 10000;  ///< observations a second to "gazed+flood"'s control socket
 };
 
 std::string utc_now() {
@@ -108,9 +116,9 @@ RigOptions rig_options(const Common& c, Program p, std::size_t max_events) {
 }
 
 Program program_of(const std::string& name) {
-  if (name == "gazed") return Program::gazed;
+  if (name == "gazed" || name == "gazed+flood") return Program::gazed;
   if (name == "echo") return Program::echo;
-  throw std::runtime_error("unknown program " + name + " (echo, gazed)");
+  throw std::runtime_error("unknown program " + name + " (echo, gazed, gazed+flood)");
 }
 
 /// Frames at the rate until the program answers (gazed: its first V, i.e. stabilizing), then
@@ -172,10 +180,68 @@ void sleep_ns(long ns) {
   ::nanosleep(&ts, nullptr);
 }
 
+/// A tracker gone wild (issue 14): `observe` lines at `hz` on gazed's control socket, each a
+/// LAB point stamped now, in batches every millisecond; the replies are read and dropped.
+class Flooder {
+ public:
+  Flooder(const std::string& socket_path, double hz) : hz_(hz) {
+    fd_ = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::strncpy(addr.sun_path, socket_path.c_str(), sizeof addr.sun_path - 1);
+    if (fd_ < 0 || ::connect(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0)
+      throw std::runtime_error("flood: cannot connect to " + socket_path);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~Flooder() {
+    stop_.store(true);
+    thread_.join();
+    ::close(fd_);
+  }
+  std::uint64_t sent() const { return sent_.load(); }
+
+ private:
+  void run() {
+    const std::int64_t start = monotonic_ns();
+    char buf[65536];
+    std::string out;
+    while (!stop_.load()) {
+      const std::int64_t now = monotonic_ns();
+      const auto due = static_cast<std::uint64_t>(static_cast<double>(now - start) * 1e-9 * hz_);
+      out.clear();
+      for (std::uint64_t n = sent_.load(); n < due; ++n)
+        out += "{\"cmd\":\"observe\",\"lab_mm\":[2140,-170,805],\"t_us\":" +
+               std::to_string(now / 1000) + "}\n";
+      std::size_t done = 0;
+      while (done < out.size() && !stop_.load()) {
+        pollfd p{fd_, POLLOUT | POLLIN, 0};
+        ::poll(&p, 1, 10);
+        if (p.revents & POLLIN) (void)::read(fd_, buf, sizeof buf);
+        if (p.revents & POLLOUT) {
+          const ssize_t w = ::send(fd_, out.data() + done, out.size() - done, MSG_NOSIGNAL);
+          if (w > 0) done += static_cast<std::size_t>(w);
+        }
+      }
+      sent_.store(due);
+      pollfd p{fd_, POLLIN, 0};
+      while (::poll(&p, 1, 0) > 0 && (p.revents & POLLIN) && ::read(fd_, buf, sizeof buf) > 0) {
+      }
+      sleep_ns(1'000'000);
+    }
+  }
+  double hz_;
+  int fd_ = -1;
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> sent_{0};
+  std::thread thread_;
+};
+
 /// A program under test in the latency run: its rig and the stamps of its frames.
 struct Subject {
-  explicit Subject(RigOptions o) : rig(std::move(o)) {}
+  explicit Subject(RigOptions o, std::string n = "") : rig(std::move(o)), name(std::move(n)) {}
   Rig rig;
+  std::string name;  ///< as --programs gave it
+  std::unique_ptr<Flooder> flood;
   std::vector<std::int64_t> t0;      // after the write() returned
   std::vector<std::int64_t> before;  // right before the write()
 };
@@ -192,6 +258,8 @@ void send_closed_loop(Subject& s, std::string_view frame, std::uint64_t i) {
 }
 
 json result_of(Subject& s, std::uint64_t frames, double rate_hz, double wall_s, std::uint64_t late) {
+  const std::uint64_t flooded = s.flood ? s.flood->sent() : 0;
+  s.flood.reset();  // stopped before the status is read
   const auto status = s.rig.status();
   const bool alive = s.rig.alive();
   const int exit_status = s.rig.stop();
@@ -219,7 +287,8 @@ json result_of(Subject& s, std::uint64_t frames, double rate_hz, double wall_s, 
   }
   std::sort(us.begin(), us.end());
   const Program p = s.rig.options().program;
-  json r{{"program", to_string(p)},
+  json r{{"program", s.name.empty() ? std::string(to_string(p)) : s.name},
+         {"observations_flooded", flooded},
          {"frames", frames},
          {"answered", us.size()},
          {"unanswered", unanswered},
@@ -249,6 +318,7 @@ json result_of(Subject& s, std::uint64_t frames, double rate_hz, double wall_s, 
     if (status->contains("motor_wait_us"))
       r["self_reported_motor_wait_us"] = (*status)["motor_wait_us"];
     if (status->contains("counters")) r["gazed_counters"] = (*status)["counters"];
+    if (status->contains("tracker")) r["gazed_tracker"] = (*status)["tracker"];
   }
   return r;
 }
@@ -258,7 +328,8 @@ json result_of(Subject& s, std::uint64_t frames, double rate_hz, double wall_s, 
 std::vector<json> latency_interleaved(const Common& c, const LatencyArgs& a) {
   std::vector<std::unique_ptr<Subject>> subjects;
   for (const auto& name : c.programs)
-    subjects.push_back(std::make_unique<Subject>(rig_options(c, program_of(name), a.frames * 8 + 64)));
+    subjects.push_back(
+        std::make_unique<Subject>(rig_options(c, program_of(name), a.frames * 8 + 64), name));
   const FrameSource frames(c.scenario, a.rate_hz, c.decimals);
   for (auto& s : subjects) {
     s->rig.start();
@@ -276,6 +347,9 @@ std::vector<json> latency_interleaved(const Common& c, const LatencyArgs& a) {
     const std::string f = frames.now();
     for (auto& s : subjects) s->rig.send(f);
   }
+  for (auto& s : subjects)
+    if (s->name == "gazed+flood")
+      s->flood = std::make_unique<Flooder>(s->rig.options().work_dir + "/gazed.sock", c.flood_hz);
   for (auto& s : subjects) s->rig.set_recording(true);
   const std::int64_t began = monotonic_ns();
   for (std::uint64_t i = 0; i < a.frames; ++i) {
@@ -327,7 +401,14 @@ int run_latency(const Common& c, const LatencyArgs& a, const std::string& cmd) {
     out[name] = r;
   }
   bool targets = true;
-  if (out.contains("gazed")) {
+  if (out.contains("gazed") && out.contains("gazed+flood")) {
+    // Issue 14: the flood must not delay the VAL path: p99 within 1.2x of gazed without it.
+    const double ratio = out["gazed+flood"]["p99_us"].get<double>() / out["gazed"]["p99_us"].get<double>();
+    out["ratio_p99_flood_over_gazed"] = ratio;
+    std::printf("p99 gazed+flood/gazed %.2f (target <= 1.2): %s\n", ratio, ratio <= 1.2 ? "pass" : "FAIL");
+    targets = ratio <= 1.2;
+    out["targets"] = {{"p99_flood_within_1.2x", targets}, {"pass", targets}};
+  } else if (out.contains("gazed")) {
     const double g99 = out["gazed"]["p99_us"];
     json t{{"p99_le_200_us", g99 <= 200.0}};
     targets = g99 <= 200.0;
@@ -533,7 +614,10 @@ int main(int argc, char** argv) {
   lat->add_option("--frames", la.frames, "frames measured")->capture_default_str()->check(CLI::PositiveNumber);
   lat->add_option("--rate", la.rate_hz, "frames per second")->capture_default_str()->check(CLI::Range(1.0, 2000.0));
   lat->add_option("--settle", la.settle, "frames after the first command before measuring")->capture_default_str();
-  lat->add_option("--programs", c.programs, "which, in order (echo gazed)")->capture_default_str();
+  lat->add_option("--programs", c.programs, "which, in order (echo gazed gazed+flood)")->capture_default_str();
+  lat->add_option("--flood-hz", c.flood_hz, "gazed+flood: observe lines a second on its socket")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1e6));
   auto* cpu = cli.add_subcommand("idle-cpu", "CPU share of one core at a low VAL rate");
   common(cpu);
   cpu->add_option("--seconds", ca.seconds, "measured time")->capture_default_str()->check(CLI::PositiveNumber);
