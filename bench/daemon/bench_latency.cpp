@@ -123,17 +123,20 @@ Program program_of(const std::string& name) {
 
 /// Frames at the rate until the program answers (gazed: its first V, i.e. stabilizing), then
 /// `settle` more. Frame poses are those of the scenario at the moment they are sent.
-void warm_up(Rig& rig, const FrameSource& frames, Pacer& pacer, std::uint64_t settle, double timeout_s) {
+void warm_up(Rig& rig, const FrameSource& frames, Pacer& pacer, std::uint64_t settle,
+             double timeout_s) {
   std::uint64_t after = 0;
   while (after < settle) {
     pacer.wait_next();
     rig.send(frames.now());
     if (rig.answering()) ++after;
     if (pacer.now_s() > timeout_s && !rig.answering())
-      throw std::runtime_error(std::string(to_string(rig.options().program)) + " gave no command in " +
-                               std::to_string(timeout_s) + " s of frames (log: " + rig.log_path() + ")");
+      throw std::runtime_error(std::string(to_string(rig.options().program)) +
+                               " gave no command in " + std::to_string(timeout_s) +
+                               " s of frames (log: " + rig.log_path() + ")");
     if (!rig.alive())
-      throw std::runtime_error(std::string(to_string(rig.options().program)) + " exited (log: " + rig.log_path() + ")");
+      throw std::runtime_error(std::string(to_string(rig.options().program)) +
+                               " exited (log: " + rig.log_path() + ")");
   }
 }
 
@@ -168,7 +171,8 @@ std::string command_line(int argc, char** argv) {
 
 struct LatencyArgs {
   std::uint64_t frames = 10000;
-  double rate_hz = 100;  // at 200 Hz on a busy machine the predictive method leaves stabilizing now and then
+  double rate_hz =
+      100;  // at 200 Hz on a busy machine the predictive method leaves stabilizing now and then
   std::uint64_t settle = 200;
 };
 
@@ -257,7 +261,8 @@ void send_closed_loop(Subject& s, std::string_view frame, std::uint64_t i) {
   while (monotonic_ns() - s.rig.last_read_ns() < kQuietNs) sleep_ns(200'000);
 }
 
-json result_of(Subject& s, std::uint64_t frames, double rate_hz, double wall_s, std::uint64_t late) {
+json result_of(Subject& s, std::uint64_t frames, double rate_hz, double wall_s,
+               std::uint64_t late) {
   const std::uint64_t flooded = s.flood ? s.flood->sent() : 0;
   s.flood.reset();  // stopped before the status is read
   const auto status = s.rig.status();
@@ -303,7 +308,9 @@ json result_of(Subject& s, std::uint64_t frames, double rate_hz, double wall_s, 
          {"p90_us", percentile(us, 0.90)},
          {"p99_us", percentile(us, 0.99)},
          {"max_us", us.empty() ? 0.0 : us.back()},
-         {"mean_us", us.empty() ? 0.0 : std::accumulate(us.begin(), us.end(), 0.0) / static_cast<double>(us.size())},
+         {"mean_us",
+          us.empty() ? 0.0
+                     : std::accumulate(us.begin(), us.end(), 0.0) / static_cast<double>(us.size())},
          {"alive_at_end", alive},
          {"exit_status", exit_status}};
   if (status) {
@@ -380,22 +387,28 @@ int run_latency(const Common& c, const LatencyArgs& a, const std::string& cmd) {
            {"rate_hz", a.rate_hz},
            {"settle_frames", a.settle},
            {"sched_fifo_priority", c.realtime},
-           {"definition", "t0: CLOCK_MONOTONIC after write() of a VAL frame (whole frame, one write) to the VAL "
-                          "pty master returned; t1: CLOCK_MONOTONIC after the read() of the motor pty master "
-                          "that returned the first byte of the first command line (gazed: V, echo: the C line) "
-                          "after the write began and before the next frame's; each slot sends the same frame to each program in turn "
-                          "(order alternating), each waiting for its first command and 2 ms of quiet on the motor line"}};
+           {"definition",
+            "t0: CLOCK_MONOTONIC after write() of a VAL frame (whole frame, one write) to the VAL "
+            "pty master returned; t1: CLOCK_MONOTONIC after the read() of the motor pty master "
+            "that returned the first byte of the first command line (gazed: V, echo: the C line) "
+            "after the write began and before the next frame's; each slot sends the same frame to "
+            "each program in turn "
+            "(order alternating), each waiting for its first command and 2 ms of quiet on the "
+            "motor line"}};
   bool ok = true;
   std::printf("latency: %llu frames at %.0f Hz after a warm-up (start-up slew, then %llu frames)\n",
-              static_cast<unsigned long long>(a.frames), a.rate_hz, static_cast<unsigned long long>(a.settle));
-  std::printf("%-6s %9s %9s %9s %9s %9s %10s\n", "", "p50 us", "p90 us", "p99 us", "max us", "mean us", "unanswered");
+              static_cast<unsigned long long>(a.frames), a.rate_hz,
+              static_cast<unsigned long long>(a.settle));
+  std::printf("%-6s %9s %9s %9s %9s %9s %10s\n", "", "p50 us", "p90 us", "p99 us", "max us",
+              "mean us", "unanswered");
   const std::vector<json> results = latency_interleaved(c, a);
   for (const json& r : results) {
     const std::string name = r["program"];
     const Program p = program_of(name);
-    std::printf("%-6s %9.1f %9.1f %9.1f %9.1f %9.1f %10llu\n", name.c_str(), r["p50_us"].get<double>(),
-                r["p90_us"].get<double>(), r["p99_us"].get<double>(), r["max_us"].get<double>(),
-                r["mean_us"].get<double>(), static_cast<unsigned long long>(r["unanswered"].get<std::uint64_t>()));
+    std::printf("%-6s %9.1f %9.1f %9.1f %9.1f %9.1f %10llu\n", name.c_str(),
+                r["p50_us"].get<double>(), r["p90_us"].get<double>(), r["p99_us"].get<double>(),
+                r["max_us"].get<double>(), r["mean_us"].get<double>(),
+                static_cast<unsigned long long>(r["unanswered"].get<std::uint64_t>()));
     if (r["unanswered"].get<std::uint64_t>() != 0) ok = false;
     if (p == Program::gazed && r.value("state", "") != "stabilizing") ok = false;
     out[name] = r;
@@ -403,9 +416,11 @@ int run_latency(const Common& c, const LatencyArgs& a, const std::string& cmd) {
   bool targets = true;
   if (out.contains("gazed") && out.contains("gazed+flood")) {
     // Issue 14: the flood must not delay the VAL path: p99 within 1.2x of gazed without it.
-    const double ratio = out["gazed+flood"]["p99_us"].get<double>() / out["gazed"]["p99_us"].get<double>();
+    const double ratio =
+        out["gazed+flood"]["p99_us"].get<double>() / out["gazed"]["p99_us"].get<double>();
     out["ratio_p99_flood_over_gazed"] = ratio;
-    std::printf("p99 gazed+flood/gazed %.2f (target <= 1.2): %s\n", ratio, ratio <= 1.2 ? "pass" : "FAIL");
+    std::printf("p99 gazed+flood/gazed %.2f (target <= 1.2): %s\n", ratio,
+                ratio <= 1.2 ? "pass" : "FAIL");
     targets = ratio <= 1.2;
     out["targets"] = {{"p99_flood_within_1.2x", targets}, {"pass", targets}};
   } else if (out.contains("gazed")) {
@@ -417,7 +432,9 @@ int run_latency(const Common& c, const LatencyArgs& a, const std::string& cmd) {
       const double ratio = e99 > 0 ? g99 / e99 : kInf;
       out["ratio_p99_gazed_over_echo"] = ratio;
       out["ratio_p50_gazed_over_echo"] =
-          out["echo"]["p50_us"].get<double>() > 0 ? out["gazed"]["p50_us"].get<double>() / out["echo"]["p50_us"].get<double>() : kInf;
+          out["echo"]["p50_us"].get<double>() > 0
+              ? out["gazed"]["p50_us"].get<double>() / out["echo"]["p50_us"].get<double>()
+              : kInf;
       t["p99_within_2x_echo"] = ratio <= 2.0;
       targets = targets && ratio <= 2.0;
       std::printf("p99 gazed/echo %.2f (target <= 2): %s;", ratio, ratio <= 2.0 ? "pass" : "FAIL");
@@ -441,12 +458,18 @@ struct CpuArgs {
 };
 
 int run_cpu(const Common& c, const CpuArgs& a, const std::string& cmd) {
-  json out{{"benchmark", "idle_cpu"}, {"command", cmd},        {"date", utc_now()},
-           {"machine", machine()},    {"rate_hz", a.rate_hz}, {"seconds", a.seconds},
-           {"definition", "(utime + stime) of /proc/PID/stat over the wall time, after the warm-up, as % of one core"}};
+  json out{{"benchmark", "idle_cpu"},
+           {"command", cmd},
+           {"date", utc_now()},
+           {"machine", machine()},
+           {"rate_hz", a.rate_hz},
+           {"seconds", a.seconds},
+           {"definition",
+            "(utime + stime) of /proc/PID/stat over the wall time, after the warm-up, as % of one "
+            "core"}};
   bool ok = true;
-  std::printf("idle CPU: %.0f s at %.0f Hz VAL input\n%-6s %10s %10s %12s\n", a.seconds, a.rate_hz, "", "cpu %",
-              "cpu s", "cmds/frame");
+  std::printf("idle CPU: %.0f s at %.0f Hz VAL input\n%-6s %10s %10s %12s\n", a.seconds, a.rate_hz,
+              "", "cpu %", "cpu s", "cmds/frame");
   for (const auto& name : c.programs) {
     const Program p = program_of(name);
     Rig rig(rig_options(c, p, 0));
@@ -465,14 +488,19 @@ int run_cpu(const Common& c, const CpuArgs& a, const std::string& cmd) {
     pacer.wait_next();
     const auto cpu1 = gazed::bench::process_cpu_s(rig.pid());
     const double wall = static_cast<double>(monotonic_ns() - w0) * 1e-9;
-    const double per_frame = static_cast<double>(rig.command_lines() - lines0) / static_cast<double>(n);
+    const double per_frame =
+        static_cast<double>(rig.command_lines() - lines0) / static_cast<double>(n);
     const auto status = rig.status();
     rig.stop();
     if (!cpu0 || !cpu1) throw std::runtime_error("cannot read /proc/PID/stat of " + name);
     const double pct = 100.0 * (*cpu1 - *cpu0) / wall;
     std::printf("%-6s %10.3f %10.2f %12.2f\n", name.c_str(), pct, *cpu1 - *cpu0, per_frame);
-    json r{{"cpu_percent_of_one_core", pct}, {"cpu_s", *cpu1 - *cpu0}, {"wall_s", wall}, {"frames", n},
-           {"command_lines_per_frame", per_frame}, {"late_wakeups", pacer.late()}};
+    json r{{"cpu_percent_of_one_core", pct},
+           {"cpu_s", *cpu1 - *cpu0},
+           {"wall_s", wall},
+           {"frames", n},
+           {"command_lines_per_frame", per_frame},
+           {"late_wakeups", pacer.late()}};
     if (status) r["state"] = (*status).value("state", "");
     if (p == Program::gazed && r.value("state", "") != "stabilizing") ok = false;
     if (per_frame < 0.99) ok = false;
@@ -487,7 +515,8 @@ int run_cpu(const Common& c, const CpuArgs& a, const std::string& cmd) {
   out["run_ok"] = ok;
   emit(c, out);
   if (!ok) return 1;
-  return c.require_targets && out.contains("targets") && !out["targets"]["pass"].get<bool>() ? 3 : 0;
+  return c.require_targets && out.contains("targets") && !out["targets"]["pass"].get<bool>() ? 3
+                                                                                             : 0;
 }
 
 // --- rss -------------------------------------------------------------------------------------
@@ -531,7 +560,8 @@ int run_rss(const Common& c, const RssArgs& a, const std::string& cmd) {
   }
   const double wall = static_cast<double>(monotonic_ns() - w0) * 1e-9;
   const auto cpu1 = gazed::bench::process_cpu_s(rig.pid());
-  const double per_frame = static_cast<double>(rig.command_lines() - lines0) / static_cast<double>(n);
+  const double per_frame =
+      static_cast<double>(rig.command_lines() - lines0) / static_cast<double>(n);
   const auto status = rig.status();
   rig.stop();
 
@@ -558,9 +588,12 @@ int run_rss(const Common& c, const RssArgs& a, const std::string& cmd) {
   // Flat: the last minute within 1 % (at least 100 kB) of the first.
   const double allowed = std::max(100.0, 0.01 * first);
   const bool flat = last - first <= allowed;
-  std::printf("RSS: gazed at %.0f Hz for %.0f s: first %.0f s mean %.0f kB, last %.0f s mean %.0f kB, peak %.0f kB, "
-              "slope %.1f kB/h; flat (growth <= %.0f kB): %s; commands/frame %.2f\n",
-              a.rate_hz, wall, minute, first, minute, last, peak, slope, allowed, flat ? "pass" : "FAIL", per_frame);
+  std::printf(
+      "RSS: gazed at %.0f Hz for %.0f s: first %.0f s mean %.0f kB, last %.0f s mean %.0f kB, peak "
+      "%.0f kB, "
+      "slope %.1f kB/h; flat (growth <= %.0f kB): %s; commands/frame %.2f\n",
+      a.rate_hz, wall, minute, first, minute, last, peak, slope, allowed, flat ? "pass" : "FAIL",
+      per_frame);
   json out{{"benchmark", "rss"},
            {"command", cmd},
            {"date", utc_now()},
@@ -591,7 +624,8 @@ int run_rss(const Common& c, const RssArgs& a, const std::string& cmd) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App cli{"bench_latency: gazed end to end on ptys beside an echo baseline (docs/performance.md)"};
+  CLI::App cli{
+      "bench_latency: gazed end to end on ptys beside an echo baseline (docs/performance.md)"};
   cli.require_subcommand(1);
   Common c;
   LatencyArgs la;
@@ -601,33 +635,55 @@ int main(int argc, char** argv) {
     s->add_option("--gazed", c.gazed, "the gazed binary")->capture_default_str();
     s->add_option("--echo", c.echo, "the echo baseline (gazed_echo_line)")->capture_default_str();
     s->add_option("--json", c.json_path, "write the JSON here (default: stdout)");
-    s->add_option("--scenario", c.scenario, "the arm's motion (sim scenarios)")->capture_default_str();
-    s->add_option("--decimals", c.decimals, "fraction digits of the frames (VAL: 1)")->capture_default_str()->check(CLI::Range(0, 6));
-    s->add_option("--realtime", c.realtime, "run the program and the rig SCHED_FIFO at this priority (0: normal)");
+    s->add_option("--scenario", c.scenario, "the arm's motion (sim scenarios)")
+        ->capture_default_str();
+    s->add_option("--decimals", c.decimals, "fraction digits of the frames (VAL: 1)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 6));
+    s->add_option("--realtime", c.realtime,
+                  "run the program and the rig SCHED_FIFO at this priority (0: normal)");
     s->add_flag("--keep", c.keep, "keep the work directory (config, logs)");
     s->add_flag("--require-targets", c.require_targets, "exit 3 when a target is missed");
-    s->add_option("--warmup-timeout", c.warmup_timeout_s, "seconds of frames to wait for the first command")
+    s->add_option("--warmup-timeout", c.warmup_timeout_s,
+                  "seconds of frames to wait for the first command")
         ->capture_default_str();
   };
-  auto* lat = cli.add_subcommand("latency", "VAL frame written -> first byte of the motor command read");
+  auto* lat =
+      cli.add_subcommand("latency", "VAL frame written -> first byte of the motor command read");
   common(lat);
-  lat->add_option("--frames", la.frames, "frames measured")->capture_default_str()->check(CLI::PositiveNumber);
-  lat->add_option("--rate", la.rate_hz, "frames per second")->capture_default_str()->check(CLI::Range(1.0, 2000.0));
-  lat->add_option("--settle", la.settle, "frames after the first command before measuring")->capture_default_str();
-  lat->add_option("--programs", c.programs, "which, in order (echo gazed gazed+flood)")->capture_default_str();
+  lat->add_option("--frames", la.frames, "frames measured")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  lat->add_option("--rate", la.rate_hz, "frames per second")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 2000.0));
+  lat->add_option("--settle", la.settle, "frames after the first command before measuring")
+      ->capture_default_str();
+  lat->add_option("--programs", c.programs, "which, in order (echo gazed gazed+flood)")
+      ->capture_default_str();
   lat->add_option("--flood-hz", c.flood_hz, "gazed+flood: observe lines a second on its socket")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 1e6));
   auto* cpu = cli.add_subcommand("idle-cpu", "CPU share of one core at a low VAL rate");
   common(cpu);
-  cpu->add_option("--seconds", ca.seconds, "measured time")->capture_default_str()->check(CLI::PositiveNumber);
-  cpu->add_option("--rate", ca.rate_hz, "frames per second")->capture_default_str()->check(CLI::Range(1.0, 2000.0));
+  cpu->add_option("--seconds", ca.seconds, "measured time")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cpu->add_option("--rate", ca.rate_hz, "frames per second")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 2000.0));
   cpu->add_option("--programs", c.programs, "which, in order (echo gazed)")->capture_default_str();
   auto* rss = cli.add_subcommand("rss", "gazed's VmRSS over a long run at a high VAL rate");
   common(rss);
-  rss->add_option("--duration", ra.duration_s, "measured time, s")->capture_default_str()->check(CLI::PositiveNumber);
-  rss->add_option("--rate", ra.rate_hz, "frames per second")->capture_default_str()->check(CLI::Range(1.0, 2000.0));
-  rss->add_option("--sample-every", ra.sample_every_s, "s between samples")->capture_default_str()->check(CLI::PositiveNumber);
+  rss->add_option("--duration", ra.duration_s, "measured time, s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  rss->add_option("--rate", ra.rate_hz, "frames per second")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 2000.0));
+  rss->add_option("--sample-every", ra.sample_every_s, "s between samples")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(cli, argc, argv);
 
   const std::string cmd = command_line(argc, argv);
@@ -636,7 +692,8 @@ int main(int argc, char** argv) {
     sched_param sp{};
     sp.sched_priority = c.realtime;
     if (::sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
-      std::fprintf(stderr, "bench_latency: --realtime %d: SCHED_FIFO refused (%s)\n", c.realtime, std::strerror(errno));
+      std::fprintf(stderr, "bench_latency: --realtime %d: SCHED_FIFO refused (%s)\n", c.realtime,
+                   std::strerror(errno));
       return 1;
     }
   }

@@ -323,8 +323,9 @@ std::vector<Decl> build_table() {
         [tr](auto& c) -> auto& { return tr(c).depth_theta; }));
     t.push_back(real(
         "tracker.stale_after_ms", 300, {1, 60000}, "ms", kTracker,
-        "no observation for this long: status says target_stale",
-        [tr](auto& c) -> auto& { return tr(c).stale_after_ms; }));
+        "no observation for this long: status says target_stale", [tr](auto& c) -> auto& {
+          return tr(c).stale_after_ms;
+        }));
     t.push_back(real(
         "tracker.coast_ms", 200, {0, 10000}, "ms", kTracker,
         "past the last observation's image time the target is predicted at full motion this long",
@@ -339,8 +340,9 @@ std::vector<Decl> build_table() {
         [tr](auto& c) -> auto& { return tr(c).max_rate_hz; }));
     t.push_back(integer(
         "tracker.burst", 4, {1, 1000}, "observations", kTracker,
-        "observations accepted at once above the rate",
-        [tr](auto& c) -> auto& { return tr(c).burst; }));
+        "observations accepted at once above the rate", [tr](auto& c) -> auto& {
+          return tr(c).burst;
+        }));
     t.push_back(real(
         "tracker.max_future_ms", 2, {0, 1000}, "ms", kTracker,
         "an image time this far after the host's clock is refused (from_future)",

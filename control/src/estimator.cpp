@@ -39,8 +39,9 @@ kin::Mat3 reorthonormalize(const kin::Mat3& r) {
 }
 
 bool finite(const PoseEstimate& e) {
-  return e.position_lab.allFinite() && e.velocity_lab.allFinite() && e.acceleration_lab.allFinite() &&
-         e.lab_from_tool.allFinite() && e.angular_velocity_lab.allFinite() && e.angular_acceleration_lab.allFinite();
+  return e.position_lab.allFinite() && e.velocity_lab.allFinite() &&
+         e.acceleration_lab.allFinite() && e.lab_from_tool.allFinite() &&
+         e.angular_velocity_lab.allFinite() && e.angular_acceleration_lab.allFinite();
 }
 
 }  // namespace
@@ -77,16 +78,16 @@ void correct_position(const AbgGains& g, double dt, const kin::Vec3& p, kin::Vec
 PointGains PointGains::fading_memory(double theta, int degree) {
   if (degree != 3) return PointGains{AbgGains::fading_memory(theta), 0.0};
   const double u = 1.0 - theta, t2 = theta * theta;
-  return PointGains{
-      AbgGains{1.0 - t2 * t2, u * u * (11.0 * t2 + 14.0 * theta + 11.0) / 6.0, u * u * u * (1.0 + theta)},
-      u * u * u * u};
+  return PointGains{AbgGains{1.0 - t2 * t2, u * u * (11.0 * t2 + 14.0 * theta + 11.0) / 6.0,
+                             u * u * u * (1.0 + theta)},
+                    u * u * u * u};
 }
 
 bool PointGains::valid() const {
   if (delta == 0) return abg.valid();
   if (!(std::isfinite(abg.alpha) && std::isfinite(abg.beta) && std::isfinite(abg.gamma) &&
-        std::isfinite(delta) && abg.alpha > 0 && abg.alpha <= 1 && abg.beta > 0 &&
-        abg.gamma >= 0 && delta > 0))
+        std::isfinite(delta) && abg.alpha > 0 && abg.alpha <= 1 && abg.beta > 0 && abg.gamma >= 0 &&
+        delta > 0))
     return false;
   // As AbgGains::valid, with the constant-jerk transition.
   Eigen::Matrix4d f;

@@ -11,10 +11,10 @@ namespace gazed::control {
 
 bool TargetTrackerConfig::valid() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  return gains.valid() && depth_gains.valid() && positive(stale_after_s) && std::isfinite(coast_s) && coast_s >= 0 &&
-         positive(stop_s) && positive(max_rate_hz) && std::isfinite(burst) && burst >= 1 &&
-         std::isfinite(max_future_s) && max_future_s >= 0 && positive(max_age_s) &&
-         positive(max_gap_mm);
+  return gains.valid() && depth_gains.valid() && positive(stale_after_s) &&
+         std::isfinite(coast_s) && coast_s >= 0 && positive(stop_s) && positive(max_rate_hz) &&
+         std::isfinite(burst) && burst >= 1 && std::isfinite(max_future_s) && max_future_s >= 0 &&
+         positive(max_age_s) && positive(max_gap_mm);
 }
 
 bool pose_at(const PoseHistory& history, const PoseFilter& filter, double t_s,
@@ -41,8 +41,8 @@ bool pose_at(const PoseHistory& history, const PoseFilter& filter, double t_s,
     const double s = (t_s - a.t_s) / (b.t_s - a.t_s);
     position_lab = a.position_lab + s * (b.position_lab - a.position_lab);
     // The geodesic from a's orientation to b's: exp(s log(R_b R_a^T)) R_a.
-    lab_from_tool = so3_exp(s * so3_log(b.lab_from_tool * a.lab_from_tool.transpose())) *
-                    a.lab_from_tool;
+    lab_from_tool =
+        so3_exp(s * so3_log(b.lab_from_tool * a.lab_from_tool.transpose())) * a.lab_from_tool;
     return true;
   }
   return false;  // before the oldest sample held
@@ -68,8 +68,7 @@ PlacedPixels place_pixels(const HeadPast& past, double t_image_s, const kin::Vec
   for (const AxisModel* a : past.axes)
     if (!a->known()) return out;
   const kin::Loc loc = loc_from_pose(position, rotation);
-  const kin::HeadAngles angles{past.axes[0]->angle_at(t_image_s),
-                               past.axes[1]->angle_at(t_image_s),
+  const kin::HeadAngles angles{past.axes[0]->angle_at(t_image_s), past.axes[1]->angle_at(t_image_s),
                                past.axes[2]->angle_at(t_image_s)};
   const kin::CameraIntrinsics& cam = past.head.geometry().camera;
   // TR259 12 (Duda and Hart): the midpoint of the shortest segment between the two rays.
@@ -122,8 +121,8 @@ ObservationVerdict TargetTracker::check_time(double t_image_s, double t_now_s, d
     tokens_t_s_ = t_now_s;
     tokens_started_ = true;
   }
-  tokens_ = std::min(config_.burst,
-                     tokens_ + std::max(0.0, t_now_s - tokens_t_s_) * config_.max_rate_hz);
+  tokens_ =
+      std::min(config_.burst, tokens_ + std::max(0.0, t_now_s - tokens_t_s_) * config_.max_rate_hz);
   tokens_t_s_ = std::max(tokens_t_s_, t_now_s);
   if (tokens_ < 1.0) return refuse(V::too_fast);
   tokens_ -= 1.0;

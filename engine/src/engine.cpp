@@ -35,7 +35,8 @@ Engine::Engine(const EngineSetup& setup, double t_s)
     supervisor_.fail_at_start(std::string("stabilizer configuration: ") + e.field + ": " +
                               e.problem);
   else if (!tracker_.config().valid())
-    supervisor_.fail_at_start("tracker configuration: tracker.filter_theta gives an unstable filter");
+    supervisor_.fail_at_start(
+        "tracker configuration: tracker.filter_theta gives an unstable filter");
 }
 
 // --- Inputs ----------------------------------------------------------------------------------

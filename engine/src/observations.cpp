@@ -49,8 +49,8 @@ Reply Engine::run(const Observe& c, double t_s) {
     return r;
   }
   ObservationReply o;
-  const bool finite = c.lab_mm ? c.lab_mm->allFinite()
-                               : (*c.pixels)[0].allFinite() && (*c.pixels)[1].allFinite();
+  const bool finite =
+      c.lab_mm ? c.lab_mm->allFinite() : (*c.pixels)[0].allFinite() && (*c.pixels)[1].allFinite();
   if (!finite || !std::isfinite(c.t_us)) return judged(tracker_.refuse(V::non_finite), o);
   const double t_image = c.t_us / 1e6;
   const control::Stabilizer& st = stabilizer_;
@@ -109,8 +109,7 @@ void Engine::track_target(double t_s) {
   stabilizer_.set_target(e.position_lab, e.velocity_lab, t_s, e.acceleration_lab);
   if (!stale_logged_ && tracker_.stale(t_s)) {
     stale_logged_ = true;
-    log_.warn("target_stale: no observation for " +
-              std::to_string(config_.tracker.stale_after_ms) +
+    log_.warn("target_stale: no observation for " + std::to_string(config_.tracker.stale_after_ms) +
               " ms; the target is held at its last estimate");
   }
 }

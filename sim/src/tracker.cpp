@@ -86,7 +86,8 @@ TrackerFeed::TrackerFeed(const TrackerFeedConfig& config, const kin::HeadModel& 
       next_frame_s_(config.start_s) {}
 
 double TrackerFeed::next_event_s() const {
-  double t = next_frame_s_ < config_.stop_s ? next_frame_s_ : std::numeric_limits<double>::infinity();
+  double t =
+      next_frame_s_ < config_.stop_s ? next_frame_s_ : std::numeric_limits<double>::infinity();
   if (!queue_.empty()) t = std::min(t, queue_.front().t_arrival_s);
   return t;
 }

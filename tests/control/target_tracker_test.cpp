@@ -134,10 +134,10 @@ TEST(PlacePixels, PixelsThatMeetBehindTheCamerasAreNoStereo) {
   const kin::HeadAngles a = past.angles(0.5);
   const kin::Vec3 lc = past.head.lab_from_camera(past.loc, a, kin::Side::left).translation();
   const kin::Transform right = past.head.lab_from_camera(past.loc, a, kin::Side::right);
-  const double right_x_in_left = (kin::rigid_inverse(past.head.lab_from_camera(
-                                      past.loc, a, kin::Side::left)) *
-                                  right.translation())
-                                     .x();
+  const double right_x_in_left =
+      (kin::rigid_inverse(past.head.lab_from_camera(past.loc, a, kin::Side::left)) *
+       right.translation())
+          .x();
   ASSERT_GT(std::abs(right_x_in_left), 100.0) << (lc - right.translation()).norm();
   const double out = right_x_in_left > 0 ? -1 : 1;  // the left image's outward direction
   const PlacedPixels p = place_pixels(past.view(), 0.5, kin::Vec2(255 + 200 * out, 255),
@@ -161,7 +161,7 @@ TEST(TargetTracker, EveryRefusalIsCountedAndLeavesTheEstimate) {
   using V = ObservationVerdict;
   EXPECT_EQ(tr.check_time(kNaN, 1.1, 0.0), V::non_finite);
   EXPECT_EQ(tr.check_time(1.1 + cfg.max_future_s + 1e-3, 1.1, 0.0), V::from_future);
-  EXPECT_EQ(tr.check_time(1.02, 1.1, 1.03), V::older_than_history);               // the history
+  EXPECT_EQ(tr.check_time(1.02, 1.1, 1.03), V::older_than_history);  // the history
   EXPECT_EQ(tr.check_time(1.1 - cfg.max_age_s - 0.01, 1.1, 0.0), V::older_than_history);  // age
   EXPECT_EQ(tr.check_time(1.0, 1.1, 0.0), V::out_of_order);
   EXPECT_EQ(tr.check_time(0.99, 1.1, 0.0), V::out_of_order);

@@ -101,7 +101,8 @@ TEST(ControlJson, RequestsBecomeTheirTypedCommands) {
 }
 
 TEST(ControlJson, ObservationsBecomeObserveAndMalformedOnesAreRefused) {
-  const auto lab = command_of({{"cmd", "observe"}, {"t_us", 1500000}, {"lab_mm", {2140, -170, 805}}});
+  const auto lab =
+      command_of({{"cmd", "observe"}, {"t_us", 1500000}, {"lab_mm", {2140, -170, 805}}});
   ASSERT_TRUE(std::holds_alternative<engine::Observe>(lab));
   const auto& o = std::get<engine::Observe>(lab);
   EXPECT_EQ(o.t_us, 1500000.0);
@@ -150,13 +151,13 @@ TEST(ControlJson, AnObservationIsJudgedAndTheStatusShowsTheStream) {
   Fed fed(5);
   const double now = 0.2;
   EXPECT_FALSE(to_json(fed.e.status(now)).contains("tracker")) << "no stream: no tracker key";
-  const json ok = to_json(fed.e.command(
-      engine::Observe{0.19e6, kin::Vec3(2140, -170, 805), std::nullopt}, now));
+  const json ok = to_json(
+      fed.e.command(engine::Observe{0.19e6, kin::Vec3(2140, -170, 805), std::nullopt}, now));
   EXPECT_EQ(ok["ok"], true);
   EXPECT_EQ(ok["verdict"], "accepted");
   EXPECT_EQ(ok["point_lab_mm"], json({2140.0, -170.0, 805.0}));
-  const json future = to_json(fed.e.command(
-      engine::Observe{0.5e6, kin::Vec3(2140, -170, 805), std::nullopt}, now));
+  const json future =
+      to_json(fed.e.command(engine::Observe{0.5e6, kin::Vec3(2140, -170, 805), std::nullopt}, now));
   EXPECT_EQ(future["ok"], false);
   EXPECT_EQ(future["verdict"], "from_future");
   EXPECT_EQ(future["error"], "observe refused: from_future");

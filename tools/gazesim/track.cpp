@@ -84,13 +84,17 @@ int track_main(int argc, char** argv) {
       ->check(cli::one_of({"pixels", "lab"}));
   app.add_option("--target", t.target, "pendulum (150 mm, 4 s) or wander (a random smooth path)")
       ->check(cli::one_of({"pendulum", "wander"}));
-  app.add_option("--duration", t.duration_s, "simulated seconds")->check(cli::positive(7 * 86400.0));
+  app.add_option("--duration", t.duration_s, "simulated seconds")
+      ->check(cli::positive(7 * 86400.0));
   app.add_option("--rate-hz", t.rate_hz, "tracker frames per second")->check(cli::positive(10000));
-  app.add_option("--latency-ms", t.latency_ms, "image to arrival, mean")->check(cli::non_negative(1000));
+  app.add_option("--latency-ms", t.latency_ms, "image to arrival, mean")
+      ->check(cli::non_negative(1000));
   app.add_option("--jitter-ms", t.jitter_ms, "arrival uniform in latency ± this")
       ->check(cli::non_negative(1000));
-  app.add_option("--pixel-noise", t.pixel_noise, "pixel noise sigma, px")->check(cli::non_negative(100));
-  app.add_option("--lab-noise", t.lab_noise_mm, "LAB point noise sigma, mm")->check(cli::non_negative(1000));
+  app.add_option("--pixel-noise", t.pixel_noise, "pixel noise sigma, px")
+      ->check(cli::non_negative(100));
+  app.add_option("--lab-noise", t.lab_noise_mm, "LAB point noise sigma, mm")
+      ->check(cli::non_negative(1000));
   app.add_option("--drop", t.drop, "probability a frame is lost")->check(cli::probability());
   app.add_option("--stop-at", t.stop_at_s, "the stream stops here, s")->check(cli::non_negative());
   app.add_option("--seed", t.seed, "world and tracker seed")->check(cli::whole(0, 2147483647));
@@ -124,15 +128,17 @@ int track_main(int argc, char** argv) {
   if (t.stop_at_s >= 0) f.stop_s = t.stop_at_s;
   f.seed = static_cast<std::uint64_t>(t.seed);
   if (!t.json) {
-    std::printf("| observe | target | latency compensation | rms ° | p95 ° | max ° | accepted | "
-                "refused | beyond limits |\n|---|---|---|---|---|---|---|---|---|\n");
+    std::printf(
+        "| observe | target | latency compensation | rms ° | p95 ° | max ° | accepted | "
+        "refused | beyond limits |\n|---|---|---|---|---|---|---|---|---|\n");
   }
   double rms[2] = {0, 0};
   for (const bool compensated : {true, false}) {
     if (!compensated && !t.compare) break;
     sim::TrackedRunOptions ro = to;
     ro.loop.config.tracker.compensate_latency = compensated;
-    std::FILE* csv = compensated && !t.csv_path.empty() ? std::fopen(t.csv_path.c_str(), "w") : nullptr;
+    std::FILE* csv =
+        compensated && !t.csv_path.empty() ? std::fopen(t.csv_path.c_str(), "w") : nullptr;
     if (csv) {
       std::fprintf(csv, "t_s,error_left_deg,error_right_deg,tilt_deg,pan_left_deg,pan_right_deg\n");
       ro.sink = [csv, n = 0](const sim::TruthRecord& rec) mutable {
@@ -157,11 +163,12 @@ int track_main(int argc, char** argv) {
                 static_cast<unsigned long long>(refused),
                 static_cast<unsigned long long>(r.beyond_limits));
     if (t.stop_at_s >= 0)
-      std::printf("\nstream stopped at %.1f s: target %s, held at (%.1f, %.1f, %.1f) mm moving "
-                  "%.3f mm/s; gaze on it rms %.4f °, max %.4f °\n\n",
-                  t.stop_at_s, r.stale_at_end ? "stale" : "not stale", r.held_target_mm.x(),
-                  r.held_target_mm.y(), r.held_target_mm.z(), r.held_target_speed_mm_s,
-                  r.held_rms_deg, r.held_max_deg);
+      std::printf(
+          "\nstream stopped at %.1f s: target %s, held at (%.1f, %.1f, %.1f) mm moving "
+          "%.3f mm/s; gaze on it rms %.4f °, max %.4f °\n\n",
+          t.stop_at_s, r.stale_at_end ? "stale" : "not stale", r.held_target_mm.x(),
+          r.held_target_mm.y(), r.held_target_mm.z(), r.held_target_speed_mm_s, r.held_rms_deg,
+          r.held_max_deg);
     std::fflush(stdout);
   }
   if (t.compare && !t.json && rms[0] > 0)

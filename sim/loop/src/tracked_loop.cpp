@@ -35,8 +35,8 @@ std::vector<engine::Observe> refusals(const engine::Observe& good, double now_s)
   // out[3]: the same image again (out of order)
   out[4].t_us = good.t_us + 500;  // 0.5 ms later: too fast
   if (good.pixels) {
-    out[5].t_us = good.t_us + 2000;   // in time, but
-    (*out[5].pixels)[0].y() += 40;    // rows 40 px apart: rays centimetres apart
+    out[5].t_us = good.t_us + 2000;  // in time, but
+    (*out[5].pixels)[0].y() += 40;   // rows 40 px apart: rays centimetres apart
   }
   return out;
 }
@@ -61,10 +61,12 @@ TrackedRunResult run_tracked(const TrackedRunOptions& options) {
   TrackedRunResult r;
   const double t_end = options.duration_s;
   const config::Config& cfg = o.config;
-  const double rest_s = options.feed.stop_s + (cfg.tracker.coast_ms + cfg.tracker.stop_ms) / 1000.0 + 1.0;
+  const double rest_s =
+      options.feed.stop_s + (cfg.tracker.coast_ms + cfg.tracker.stop_ms) / 1000.0 + 1.0;
   std::vector<HeldSample> held;
   double next_held_s = rest_s;
-  double place_sq = 0, gap_sq = 0, estimate_sq = 0, velocity_sq = 0, lateral_sq = 0, next_estimate_s = 0;
+  double place_sq = 0, gap_sq = 0, estimate_sq = 0, velocity_sq = 0, lateral_sq = 0,
+         next_estimate_s = 0;
   std::uint64_t estimated = 0;
   std::uint64_t placed = 0;
   while (loop.now() < t_end) {
@@ -73,7 +75,8 @@ TrackedRunResult run_tracked(const TrackedRunOptions& options) {
     const double now = loop.now();
     if (now >= next_estimate_s) {
       if (now >= loop.world().truth_from_s()) {
-        const double d = (loop.engine().stabilizer().target_at(now) - loop.world().target(now)).norm();
+        const double d =
+            (loop.engine().stabilizer().target_at(now) - loop.world().target(now)).norm();
         estimate_sq += d * d;
         const kin::Vec3 e3 = loop.engine().stabilizer().target_at(now) - loop.world().target(now);
         lateral_sq += e3.y() * e3.y() + e3.z() * e3.z();
@@ -103,9 +106,9 @@ TrackedRunResult run_tracked(const TrackedRunOptions& options) {
           ++r.sent;
         }
       if (!reply.ok || !reply.observation || !reply.observation->point_lab_mm) continue;
-      const double d =
-          (*reply.observation->point_lab_mm - loop.world().scenario().target(obs.t_image_s).position_lab)
-              .norm();
+      const double d = (*reply.observation->point_lab_mm -
+                        loop.world().scenario().target(obs.t_image_s).position_lab)
+                           .norm();
       place_sq += d * d;
       r.placement_max_mm = std::max(r.placement_max_mm, d);
       const double gap = reply.observation->gap_mm.value_or(0.0);
@@ -157,8 +160,8 @@ TrackedRunResult run_tracked(const TrackedRunOptions& options) {
   std::size_t n = 0;
   for (const HeldSample& h : held)
     for (kin::Side side : {kin::Side::left, kin::Side::right}) {
-      const double e = kin::rad_to_deg(
-          truth_head.optic_axis_error(h.loc, h.angles, side, r.held_target_mm));
+      const double e =
+          kin::rad_to_deg(truth_head.optic_axis_error(h.loc, h.angles, side, r.held_target_mm));
       sum_sq += e * e;
       r.held_max_deg = std::max(r.held_max_deg, e);
       ++n;

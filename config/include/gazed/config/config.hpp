@@ -191,18 +191,18 @@ struct StabilizationConfig {
 /// `tracker:` targets streamed by an image tracker (`observe`; control/target_tracker.hpp,
 /// docs/stabilization.md "Tracked targets").
 struct TrackerConfig {
-  double filter_theta;        ///< the target's point filter: fading-memory discount
-  int filter_degree;          ///< 2 (constant acceleration) or 3 (constant jerk)
-  double depth_theta;         ///< the same along the line of sight (stereo's depth is noisier)
-  double stale_after_ms;      ///< no observation for this long: status says target_stale
-  double coast_ms;            ///< past the last image the target is predicted this long ...
-  double stop_ms;             ///< ... then decelerates to rest over this long
-  double max_rate_hz;         ///< observations accepted per second, sustained
-  int burst;                  ///< ... and at once
-  double max_future_ms;       ///< an image time this far after now is refused
-  double max_age_ms;          ///< an image older than this is refused
-  double max_gap_mm;          ///< stereo rays passing farther apart are refused
-  bool compensate_latency;    ///< false: an observation counts as of its arrival
+  double filter_theta;      ///< the target's point filter: fading-memory discount
+  int filter_degree;        ///< 2 (constant acceleration) or 3 (constant jerk)
+  double depth_theta;       ///< the same along the line of sight (stereo's depth is noisier)
+  double stale_after_ms;    ///< no observation for this long: status says target_stale
+  double coast_ms;          ///< past the last image the target is predicted this long ...
+  double stop_ms;           ///< ... then decelerates to rest over this long
+  double max_rate_hz;       ///< observations accepted per second, sustained
+  int burst;                ///< ... and at once
+  double max_future_ms;     ///< an image time this far after now is refused
+  double max_age_ms;        ///< an image older than this is refused
+  double max_gap_mm;        ///< stereo rays passing farther apart are refused
+  bool compensate_latency;  ///< false: an observation counts as of its arrival
 };
 
 /// `watchdog:`

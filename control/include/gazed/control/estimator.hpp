@@ -24,7 +24,8 @@ struct AbgGains {
   double beta = kNotSet;
   double gamma = kNotSet;
   /// The critically damped (fading-memory) gains of discount theta in [0, 1): alpha = 1 - th^3,
-  /// beta = 1.5 (1 - th)^2 (1 + th), gamma = 0.5 (1 - th)^3. Larger theta: more smoothing, more lag.
+  /// beta = 1.5 (1 - th)^2 (1 + th), gamma = 0.5 (1 - th)^3. Larger theta: more smoothing, more
+  /// lag.
   static AbgGains fading_memory(double theta);
   /// Finite, alpha in (0, 1], beta > 0, gamma >= 0, and a stable filter: every eigenvalue of
   /// the error transition (I - K H) F at a constant interval inside the unit circle.
@@ -35,11 +36,11 @@ struct AbgGains {
 /// The estimated pose and its rates at a time.
 struct PoseEstimate {
   double t_s = 0;
-  kin::Vec3 position_lab = kin::Vec3::Zero();          ///< mm
-  kin::Vec3 velocity_lab = kin::Vec3::Zero();          ///< mm/s
-  kin::Vec3 acceleration_lab = kin::Vec3::Zero();      ///< mm/s^2
+  kin::Vec3 position_lab = kin::Vec3::Zero();      ///< mm
+  kin::Vec3 velocity_lab = kin::Vec3::Zero();      ///< mm/s
+  kin::Vec3 acceleration_lab = kin::Vec3::Zero();  ///< mm/s^2
   kin::Mat3 lab_from_tool = kin::Mat3::Identity();
-  kin::Vec3 angular_velocity_lab = kin::Vec3::Zero();  ///< rad/s, R' = [w]x R
+  kin::Vec3 angular_velocity_lab = kin::Vec3::Zero();      ///< rad/s, R' = [w]x R
   kin::Vec3 angular_acceleration_lab = kin::Vec3::Zero();  ///< rad/s^2
 };
 

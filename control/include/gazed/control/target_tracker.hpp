@@ -38,9 +38,9 @@ enum class ObservationVerdict : std::uint8_t {
 };
 inline constexpr std::size_t kObservationVerdicts = 8;
 constexpr auto enum_names(ObservationVerdict) {
-  return common::make_enum_names<ObservationVerdict>(
-      {"accepted", "non_finite", "from_future", "older_than_history", "out_of_order", "too_fast",
-       "gap_too_large", "no_stereo"});
+  return common::make_enum_names<ObservationVerdict>({"accepted", "non_finite", "from_future",
+                                                      "older_than_history", "out_of_order",
+                                                      "too_fast", "gap_too_large", "no_stereo"});
 }
 constexpr const char* to_string(ObservationVerdict v) { return common::enum_c_str(v, "unknown"); }
 
@@ -54,15 +54,15 @@ struct TargetTrackerConfig {
   /// ... and along it, where stereo's depth noise is ten times larger and the gaze twenty
   /// times less sensitive (tracker.depth_theta).
   PointGains depth_gains;
-  double stale_after_s = kNotSet;    ///< no observation for this long: the target is stale
-  double coast_s = kNotSet;          ///< predicted at full motion this long past the last image
-  double stop_s = kNotSet;           ///< then decelerated uniformly to rest over this long
-  double max_rate_hz = kNotSet;      ///< sustained observations per second accepted
-  double burst = kNotSet;            ///< observations accepted at once above the rate (>= 1)
-  double max_future_s = kNotSet;     ///< clock tolerance for an image time after now
-  double max_age_s = kNotSet;        ///< an image older than this is refused
-  double max_gap_mm = kNotSet;       ///< stereo rays farther apart: refused
-  bool compensate_latency = true;    ///< false: an observation counts as of its arrival
+  double stale_after_s = kNotSet;  ///< no observation for this long: the target is stale
+  double coast_s = kNotSet;        ///< predicted at full motion this long past the last image
+  double stop_s = kNotSet;         ///< then decelerated uniformly to rest over this long
+  double max_rate_hz = kNotSet;    ///< sustained observations per second accepted
+  double burst = kNotSet;          ///< observations accepted at once above the rate (>= 1)
+  double max_future_s = kNotSet;   ///< clock tolerance for an image time after now
+  double max_age_s = kNotSet;      ///< an image older than this is refused
+  double max_gap_mm = kNotSet;     ///< stereo rays farther apart: refused
+  bool compensate_latency = true;  ///< false: an observation counts as of its arrival
   bool valid() const;
 };
 

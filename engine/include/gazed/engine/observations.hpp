@@ -20,9 +20,9 @@ namespace gazed::engine {
 
 /// `observe`: where the target was seen at t_us; exactly one of lab_mm and pixels.
 struct Observe {
-  double t_us = 0;                                  ///< image time, CLOCK_MONOTONIC µs
-  std::optional<kin::Vec3> lab_mm;                  ///< a LAB point, mm
-  std::optional<std::array<kin::Vec2, 2>> pixels;   ///< left, right (PhysPixel coordinates)
+  double t_us = 0;                                 ///< image time, CLOCK_MONOTONIC µs
+  std::optional<kin::Vec3> lab_mm;                 ///< a LAB point, mm
+  std::optional<std::array<kin::Vec2, 2>> pixels;  ///< left, right (PhysPixel coordinates)
 };
 
 /// How an observation was judged.
