@@ -14,11 +14,13 @@ does not matter as long as it is within tracker.max_age_ms. Pixels are PhysPixel
 ("accepted", or why it was refused: from_future, older_than_history, out_of_order, too_fast,
 gap_too_large, ...).
 
-Here the "tracker" is a stand-in: a target swinging left and right in the images, 30 times a
-second, each frame reported 60 ms after it was taken.
+Here the "tracker" is a stand-in, 30 frames a second, each reported 60 ms after it was taken:
+by default a LAB target swinging 100 mm across the line of sight; with --pixels the line
+format of pixel observations only (the target reported at the image centres, where the cameras
+look: a stand-in that sees nothing, so gazed's estimate just follows its own gaze).
 
   examples/tracker_client.py --socket /run/gazed/gazed.sock --seconds 10
-  examples/tracker_client.py --lab --seconds 10     # LAB points instead of pixels
+  examples/tracker_client.py --pixels --seconds 10  # the pixel form of the lines
 """
 
 import argparse
@@ -34,9 +36,12 @@ def observation(t_us, t_s, lab):
         # The TR394 7 target swinging 100 mm across the line of sight.
         return {"cmd": "observe", "t_us": t_us,
                 "lab_mm": [2140.0, -170.0 + 100.0 * math.sin(t_s), 805.0]}
-    u = 255.0 + 20.0 * math.sin(t_s)
+    # A stand-in that sees nothing: the target reported where both cameras look (the image
+    # centre, half a pixel of wobble). A real tracker reports where the target is in each
+    # image; a fixed offset here would tell gazed the target runs away as the head turns.
+    w = 0.5 * math.sin(7.0 * t_s)
     return {"cmd": "observe", "t_us": t_us,
-            "pixel_left": [u + 3.0, 255.0], "pixel_right": [u - 3.0, 255.0]}
+            "pixel_left": [255.0 + w, 255.0], "pixel_right": [255.0 + w, 255.0]}
 
 
 def main():
@@ -45,7 +50,7 @@ def main():
     p.add_argument("--seconds", type=float, default=10.0)
     p.add_argument("--rate", type=float, default=30.0, help="frames per second")
     p.add_argument("--latency-ms", type=float, default=60.0, help="image to report")
-    p.add_argument("--lab", action="store_true", help="send LAB points, not pixels")
+    p.add_argument("--pixels", action="store_true", help="send pixels, not LAB points")
     a = p.parse_args()
 
     s = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
@@ -59,7 +64,7 @@ def main():
         # A frame: "the exposure" now, its report latency_ms later.
         now = time.monotonic()
         pending.append((now + a.latency_ms / 1000.0,
-                        observation(time.monotonic_ns() // 1000, now - start, a.lab)))
+                        observation(time.monotonic_ns() // 1000, now - start, not a.pixels)))
         while pending and pending[0][0] <= time.monotonic():
             s.sendall((json.dumps(pending.popleft()[1]) + "\n").encode())
             reply = json.loads(replies.readline())
