@@ -4,6 +4,7 @@
 
 #include "gazed/control/so3.hpp"
 #include "gazed/sim/rng.hpp"
+#include "gazed/sim/tracker.hpp"
 
 #include <algorithm>
 #include <array>
@@ -220,7 +221,7 @@ std::unique_ptr<Scenario> make_scenario(std::string_view name, std::uint64_t see
   if (name == "random") return std::make_unique<Random>(seed);
   if (name == "moving-target") return std::make_unique<MovingTarget>();
   if (name == "joint-circle") return make_joint_circle(ArmSetup{});
-  return nullptr;
+  return make_tracked_scenario(name, seed);  // the tracked targets (tracker.hpp)
 }
 
 std::vector<std::string> scenario_names() {
