@@ -26,15 +26,16 @@ deterministic)
   echo "two replays identical: $(grep -c ' tx ' "$tmp/a.gazecap") tx records"
   ;;
 altered)
-  # The first velocity command of the left pan after 6 s (stabilizing), value v.
+  # The first velocity command of the left pan after 6 s (stabilizing), value v: alone in its
+  # record or written with others in one (a host that wrote "VT ...\rVL ...\r" at once).
   # (On the shared line `motor`, or on the left pan's own line `motor.L`.)
-  line=$(awk '$1 >= 6 && ($2 == "motor" || $2 == "motor.L") && $3 == "tx" && $4 == "\"VL" && NF == 5 { print NR; exit }' "$capture")
+  line=$(awk '$1 >= 6 && ($2 == "motor" || $2 == "motor.L") && $3 == "tx" && /("|\\r)VL -?[0-9.]+\\r/ { print NR; exit }' "$capture")
   [ -n "$line" ] || fail "no VL command after 6 s in $capture"
   t=$(awk -v n="$line" 'NR == n { print $1 }' "$capture")
-  v=$(awk -v n="$line" 'NR == n { sub(/\\r"$/, "", $5); print $5 }' "$capture")
+  v=$(awk -v n="$line" 'NR == n { match($0, /VL -?[0-9.]+\\r/); print substr($0, RSTART + 3, RLENGTH - 5) }' "$capture")
   for delta in 0.5 0.005; do
     nv=$(awk -v v="$v" -v d="$delta" 'BEGIN { printf "%.3f", v + d }')
-    awk -v n="$line" -v nv="$nv" 'NR == n { $0 = $1 " " $2 " " $3 " \"VL " nv "\\r\"" } { print }' "$capture" >"$tmp/altered.gazecap"
+    awk -v n="$line" -v v="$v" -v nv="$nv" 'NR == n { i = index($0, "VL " v "\\r"); $0 = substr($0, 1, i + 2) nv substr($0, i + 3 + length(v)) } { print }' "$capture" >"$tmp/altered.gazecap"
     cp "$cfg" "$tmp/"
     grep -q "VL $nv" "$tmp/altered.gazecap" || fail "alteration not written"
     rc=0
