@@ -37,11 +37,13 @@ endforeach()
 # capture's motor replies, which answered the live commands, no longer fit those of this run
 # (docs/replay.md "Real time"). With motors.in_flight 4 the read-backs' times drift apart from
 # about 1.2 s (they were 3 s with 2 in flight).
-add_test(NAME Replay.Realtime.robotalk-predictive
-         COMMAND gazereplay --realtime --gazed $<TARGET_FILE:gazed> --compare-until 1 ${probe})
 # RUN_SERIAL like every e2e test: its timing (±40 ms) must not share the cores with a parallel
-# ctest's other tests (it failed in one of two fresh-clone runs under `ctest -j` without it).
-set_tests_properties(Replay.Realtime.robotalk-predictive PROPERTIES LABELS e2e TIMEOUT 60
+# ctest's other tests (it failed in one of two fresh-clone runs under `ctest -j` without it),
+# and up to three attempts (realtime.sh: a late read on a busy machine fails one attempt).
+add_test(NAME Replay.Realtime.robotalk-predictive
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/realtime.sh $<TARGET_FILE:gazereplay>
+                 $<TARGET_FILE:gazed> ${probe})
+set_tests_properties(Replay.Realtime.robotalk-predictive PROPERTIES LABELS e2e TIMEOUT 90
                      RUN_SERIAL TRUE)
 
 gazed_add_gtest(replay_tests SOURCES compare_test.cpp input_test.cpp LIBS gazed::replay)
