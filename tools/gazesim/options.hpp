@@ -24,7 +24,7 @@ struct Options {
   std::optional<int> baud, val_baud, motor_baud, window, send_every, in_flight;
   std::optional<double> motor_lag_ms, model_lag_ms, readback_hz, filter_theta, rotation_theta,
       feedback_gain;
-  std::optional<bool> maneuver;       ///< --maneuver on|off
+  std::optional<bool> maneuver;  ///< --maneuver on|off
   // Issue 16: a world whose timing gazed's configuration does not know, and gazed's timing.
   std::optional<double> motor_dead_time_ms, model_dead_time_ms, motor_warmup_s, motor_warm_lag_ms,
       motor_warm_dead_time_ms;

@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
     for (const Record& r : records) std::cout << analyse(r);
     if (figure_name.empty() && !all) return 0;
   }
-  std::vector<const Figure*> todo;
+  std::vector<const Figure*> to_draw;
   std::vector<std::string> pngs;
   if (all) {
     if (out_dir.empty() || !figure_name.empty() || !out.empty())
@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
     fs::create_directories(out_dir, ec);
     if (ec) return usage(out_dir + ": " + ec.message());
     for (const Figure& f : figures()) {
-      todo.push_back(&f);
+      to_draw.push_back(&f);
       pngs.push_back((fs::path(out_dir) / (f.name + ".png")).string());
     }
   } else {
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
       return usage("give --figure NAME --out FILE.png, or --all --out-dir DIR");
     const Figure* f = find_figure(figure_name);
     if (!f) return usage("no figure '" + figure_name + "' (gazeplot --list)");
-    todo.push_back(f);
+    to_draw.push_back(f);
     pngs.push_back(out);
   }
   const std::string gp = find_gnuplot(gnuplot);
@@ -140,8 +140,8 @@ int main(int argc, char** argv) {
   const fs::path scratch(tmpl);
   std::string script;
   int failures = 0;
-  for (std::size_t i = 0; i < todo.size(); ++i) {
-    const Figure& f = *todo[i];
+  for (std::size_t i = 0; i < to_draw.size(); ++i) {
+    const Figure& f = *to_draw[i];
     const std::string data = (scratch / (f.name + ".dat")).string();
     std::string error;
     const auto d = draw(f, records, pngs[i], data, error, width, panel_height);
